@@ -1,0 +1,59 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+// A Fast DDS domain participant built from configuration. Fast DDS headers stay out of this
+// header; publishers and subscribers reach the participant through the library's internals.
+namespace react::dds {
+
+// A DDS entity could not be created or configured; the message says which and why.
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Where a participant's configuration comes from. Precedence, highest first:
+//   domain id: `domain_id`, then the REACT_DOMAIN_ID environment variable, then 0;
+//   QoS: the participant profile `profile` from `profiles_file`; if `profiles_file` is empty,
+//        from the file Fast DDS loads itself (FASTRTPS_DEFAULT_PROFILES_FILE or
+//        DEFAULT_FASTRTPS_PROFILES.xml in the working directory) when it defines `profile`;
+//        else Fast DDS's defaults (UDPv4 + shared memory, multicast discovery).
+struct ParticipantOptions {
+  // Participant name shown by discovery tools, e.g. "react_agent/3".
+  std::string name = "react";
+  // DDS domain id, 0..232. Unset: REACT_DOMAIN_ID, else 0.
+  std::optional<int> domain_id;
+  // Fast DDS XML profiles file (config/dds/*.xml). Must exist and load when set.
+  std::string profiles_file;
+  // Name of the <participant profile_name="..."> to use. Required to exist in `profiles_file`
+  // when that is set; optional in an environment-provided file.
+  std::string profile = "react_participant";
+};
+
+// Resolves the domain id: `configured`, else `environment` (the value of REACT_DOMAIN_ID, may
+// be null), else 0. Throws DdsError if the chosen value is not an integer in 0..232.
+int resolve_domain_id(std::optional<int> configured, const char* environment);
+
+class Participant {
+ public:
+  explicit Participant(const ParticipantOptions& options = {});  // throws DdsError
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  int domain_id() const;
+  const std::string& name() const;
+  // Which profile configured the participant ("" for Fast DDS defaults).
+  const std::string& profile_used() const;
+
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace react::dds

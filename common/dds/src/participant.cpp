@@ -1,0 +1,144 @@
+#include <spdlog/spdlog.h>
+
+#include <charconv>
+#include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <filesystem>
+#include <mutex>
+
+#include "participant_impl.hpp"
+#include "type_objects.hpp"
+
+namespace react::dds {
+
+namespace {
+
+constexpr int kMaxDomainId = 232;  // the highest id the RTPS port mapping allows
+
+// Fast DDS keeps XML profiles in one process-wide registry where a second file cannot redefine
+// a profile name. Both shipped files define "react_participant", so a process loads one
+// profiles file only; asking for another is an error instead of silently using the first.
+void load_profiles_file_once(eprosima::fastdds::dds::DomainParticipantFactory& factory,
+                             const std::string& file) {
+  static std::mutex mutex;
+  static std::string loaded;  // canonical path of the file this process loaded
+  std::lock_guard lock(mutex);
+  const std::string canonical = std::filesystem::canonical(file).string();
+  if (loaded == canonical) return;
+  if (!loaded.empty()) {
+    throw DdsError("dds.profiles_file: " + file + ": this process already loaded " + loaded +
+                   " (one Fast DDS profiles file per process)");
+  }
+  if (factory.load_XML_profiles_file(canonical) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("dds.profiles_file: " + file +
+                   ": not a valid Fast DDS XML profiles file (see the Fast DDS log above)");
+  }
+  loaded = canonical;
+}
+
+}  // namespace
+
+int resolve_domain_id(std::optional<int> configured, const char* environment) {
+  if (configured) {
+    if (*configured < 0 || *configured > kMaxDomainId) {
+      throw DdsError("dds.domain_id: must be in 0..232, got " + std::to_string(*configured));
+    }
+    return *configured;
+  }
+  if (environment == nullptr || *environment == '\0') return 0;
+  const std::string_view text(environment);
+  int value = -1;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || value < 0 ||
+      value > kMaxDomainId) {
+    throw DdsError("REACT_DOMAIN_ID: must be an integer in 0..232, got '" + std::string(text) +
+                   "'");
+  }
+  return value;
+}
+
+fdds::Topic* Participant::Impl::acquire_topic(const std::string& topic_name,
+                                              fdds::TypeSupport type) {
+  std::lock_guard lock(mutex_);
+  if (auto it = topics_.find(topic_name); it != topics_.end()) {
+    ++it->second.users;
+    return it->second.topic;
+  }
+  const std::string type_name = type.get_type_name();
+  if (registered_types_.count(type_name) == 0) {
+    if (type.register_type(participant) != ReturnCode_t::RETCODE_OK) {
+      throw DdsError("cannot register type " + type_name);
+    }
+    registered_types_.insert(type_name);
+  }
+  fdds::Topic* topic = participant->create_topic(topic_name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) throw DdsError("cannot create topic " + topic_name);
+  topics_.emplace(topic_name, TopicEntry{topic, 1});
+  return topic;
+}
+
+void Participant::Impl::release_topic(const std::string& topic_name) {
+  std::lock_guard lock(mutex_);
+  auto it = topics_.find(topic_name);
+  if (it == topics_.end() || --it->second.users > 0) return;
+  participant->delete_topic(it->second.topic);
+  topics_.erase(it);
+}
+
+Participant::Impl::~Impl() {
+  if (participant == nullptr) return;
+  participant->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+}
+
+Participant::Participant(const ParticipantOptions& options) : impl_(std::make_unique<Impl>()) {
+  register_type_objects();
+  fdds::DomainParticipantFactory* factory = fdds::DomainParticipantFactory::get_instance();
+  // Loads FASTRTPS_DEFAULT_PROFILES_FILE (or DEFAULT_FASTRTPS_PROFILES.xml) if present.
+  factory->load_profiles();
+
+  fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
+  if (!options.profiles_file.empty()) {
+    const std::string& file = options.profiles_file;
+    if (!std::filesystem::is_regular_file(file)) {
+      throw DdsError("dds.profiles_file: " + file + ": no such file");
+    }
+    load_profiles_file_once(*factory, file);
+    if (factory->get_participant_qos_from_profile(options.profile, qos) !=
+        ReturnCode_t::RETCODE_OK) {
+      throw DdsError("dds.profiles_file: " + file + ": has no participant profile '" +
+                     options.profile + "'");
+    }
+    impl_->profile_used = options.profile;
+  } else if (!options.profile.empty() && factory->get_participant_qos_from_profile(
+                                             options.profile, qos) == ReturnCode_t::RETCODE_OK) {
+    impl_->profile_used = options.profile;
+  }
+
+  impl_->domain_id = resolve_domain_id(options.domain_id, std::getenv("REACT_DOMAIN_ID"));
+  impl_->name = options.name;
+  qos.name(options.name);
+
+  impl_->participant = factory->create_participant(impl_->domain_id, qos);
+  if (impl_->participant == nullptr) {
+    throw DdsError("cannot create DDS participant '" + options.name + "' on domain " +
+                   std::to_string(impl_->domain_id));
+  }
+  impl_->publisher = impl_->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  impl_->subscriber = impl_->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (impl_->publisher == nullptr || impl_->subscriber == nullptr) {
+    throw DdsError("cannot create DDS publisher/subscriber for participant '" + options.name + "'");
+  }
+  spdlog::debug(
+      "dds: participant '{}' on domain {} ({})", options.name, impl_->domain_id,
+      impl_->profile_used.empty() ? "Fast DDS defaults" : "profile " + impl_->profile_used);
+}
+
+Participant::~Participant() = default;
+
+int Participant::domain_id() const { return impl_->domain_id; }
+const std::string& Participant::name() const { return impl_->name; }
+const std::string& Participant::profile_used() const { return impl_->profile_used; }
+
+}  // namespace react::dds

@@ -1,0 +1,53 @@
+#include "react/dds/fastdds_qos.hpp"
+
+namespace react::dds {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::Duration_t;
+
+Duration_t to_duration(std::chrono::milliseconds ms) {
+  const auto count = ms.count();
+  return Duration_t(static_cast<std::int32_t>(count / 1000),
+                    static_cast<std::uint32_t>((count % 1000) * 1'000'000));
+}
+
+// The QoS policies writers and readers share; both QoS classes offer the same accessors.
+template <class Qos>
+void apply_common(const TopicQos& topic, Qos& qos) {
+  qos.reliability().kind = topic.reliability == Reliability::kReliable
+                               ? fdds::RELIABLE_RELIABILITY_QOS
+                               : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind = topic.durability == Durability::kTransientLocal
+                              ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
+                              : fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = topic.history_depth;
+  if (topic.deadline) qos.deadline().period = to_duration(*topic.deadline);
+  if (topic.liveliness_lease) {
+    qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    qos.liveliness().lease_duration = to_duration(*topic.liveliness_lease);
+    // Assert a few times per lease so that one late announcement is not a loss.
+    qos.liveliness().announcement_period = to_duration(*topic.liveliness_lease / 4);
+  }
+  if (topic.large_samples) {
+    qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  }
+}
+
+}  // namespace
+
+fdds::DataWriterQos writer_qos(const TopicQos& topic) {
+  fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
+  apply_common(topic, qos);
+  if (topic.large_samples) qos.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;
+  return qos;
+}
+
+fdds::DataReaderQos reader_qos(const TopicQos& topic) {
+  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  apply_common(topic, qos);
+  return qos;
+}
+
+}  // namespace react::dds

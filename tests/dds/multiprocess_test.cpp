@@ -1,0 +1,229 @@
+// Two real processes exchange samples over Fast DDS (real discovery and transport on this
+// machine). Timeouts only bound how long a failure takes to show; nothing asserts speed.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "all_topics.hpp"
+#include "child_process.hpp"
+#include "react/dds/participant.hpp"
+#include "react/dds/publisher.hpp"
+#include "react/dds/subscriber.hpp"
+#include "samples.hpp"
+
+namespace react::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr auto kGenerous = 60s;  // a loaded 2-core machine can be slow; failures are not
+
+const std::string kPeer = REACT_DDS_PEER;
+const std::string kProfilesDir = std::string(REACT_SOURCE_DIR) + "/config/dds/";
+
+std::vector<std::string> peer_env() {
+  return {"REACT_DOMAIN_ID=" + std::to_string(test_domain_id())};
+}
+
+dds::ParticipantOptions options(const std::string& profiles_file = {}) {
+  dds::ParticipantOptions o;
+  o.name = "multiprocess_test";
+  o.domain_id = test_domain_id();
+  o.profiles_file = profiles_file;
+  return o;
+}
+
+template <class Predicate>
+bool eventually(Predicate predicate, std::chrono::milliseconds timeout = kGenerous) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (predicate()) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return predicate();
+}
+
+class ExchangeEveryTopic : public ::testing::TestWithParam<std::string> {};
+
+// The peer publishes every topic; this process receives each and compares it with what the
+// peer must have sent.
+TEST_P(ExchangeEveryTopic, PeerToTest) {
+  const std::string profiles = GetParam().empty() ? "" : kProfilesDir + GetParam();
+  std::vector<std::string> argv = {kPeer, "publish-all"};
+  if (!profiles.empty()) argv.insert(argv.end(), {"--profiles", profiles});
+  ChildProcess peer(argv, peer_env());
+  ASSERT_TRUE(peer.wait_for_line("ready", kGenerous));
+
+  dds::Participant participant(options(profiles));
+  AllTopicsVerifier verifier(participant);
+  EXPECT_TRUE(eventually([&] { return verifier.complete() || !verifier.mismatches().empty(); }));
+  EXPECT_EQ(verifier.verified().size(), 7U);
+  EXPECT_TRUE(verifier.mismatches().empty()) << verifier.mismatches().front();
+}
+
+// This process publishes every topic; the peer receives, compares, and exits 0 when all match.
+TEST_P(ExchangeEveryTopic, TestToPeer) {
+  const std::string profiles = GetParam().empty() ? "" : kProfilesDir + GetParam();
+  std::vector<std::string> argv = {kPeer, "expect-all"};
+  if (!profiles.empty()) argv.insert(argv.end(), {"--profiles", profiles});
+  ChildProcess peer(argv, peer_env());
+  ASSERT_TRUE(peer.wait_for_line("ready", kGenerous));
+
+  dds::Participant participant(options(profiles));
+  AllTopicsPublisher publisher(participant);
+  std::optional<int> exit_code;
+  for (std::uint64_t round = 1; !exit_code && round < 2000; ++round) {
+    publisher.publish_round(round);
+    exit_code = peer.wait(50ms);
+  }
+  ASSERT_TRUE(exit_code.has_value()) << "the peer never finished";
+  EXPECT_EQ(*exit_code, 0) << "1: a sample differed, 2: a topic never arrived";
+}
+
+INSTANTIATE_TEST_SUITE_P(Profiles, ExchangeEveryTopic,
+                         ::testing::Values("", "default.xml", "udp_only.xml"),
+                         [](const auto& param_info) {
+                           return param_info.param.empty()            ? std::string("FastDdsDefaults")
+                                  : param_info.param == "default.xml" ? std::string("DefaultXml")
+                                                                : std::string("UdpOnlyXml");
+                         });
+
+// A subscriber created after the manager published formations 1..3 receives the last one
+// (transient-local, keep-last 1) and nothing older.
+TEST(Formation, LateJoiningSubscriberReceivesTheLastFormation) {
+  ChildProcess peer({kPeer, "publish-formations", "--count", "3"}, peer_env());
+  ASSERT_TRUE(peer.wait_for_line("ready", kGenerous));
+  ASSERT_TRUE(peer.wait_for_line("published", kGenerous));
+
+  dds::Participant participant(options());
+  std::mutex mutex;
+  std::vector<std::uint32_t> received;
+  dds::Subscriber<dds::FormationTopic>::Options sub_options;
+  sub_options.on_sample = [&](const Formation& f) {
+    std::lock_guard lock(mutex);
+    received.push_back(f.id);
+  };
+  dds::Subscriber<dds::FormationTopic> subscriber(participant, sub_options);
+  ASSERT_TRUE(eventually([&] { return subscriber.latest().has_value(); }));
+
+  EXPECT_EQ(*subscriber.latest(), make_formation(3));
+  std::lock_guard lock(mutex);
+  EXPECT_EQ(received, std::vector<std::uint32_t>{3});
+  EXPECT_EQ(subscriber.statistics().rejected.total(), 0U);
+}
+
+// robot_state is keyed by robot: the cache holds one entry per robot, the latest one.
+TEST(RobotState, KeyedCacheKeepsOneLatestSamplePerRobot) {
+  ChildProcess peer({kPeer, "publish-states"}, peer_env());
+  ASSERT_TRUE(peer.wait_for_line("ready", kGenerous));
+
+  dds::Participant participant(options());
+  std::mutex mutex;
+  std::map<RobotId, std::uint64_t> highest_seen;
+  dds::Subscriber<dds::RobotStateTopic>::Options sub_options;
+  sub_options.roster = dds::RobotRoster(kPeerRobots);
+  sub_options.on_sample = [&](const RobotState& s) {
+    std::lock_guard lock(mutex);
+    highest_seen[s.robot_id] = std::max(highest_seen[s.robot_id], s.seq);
+  };
+  dds::Subscriber<dds::RobotStateTopic> subscriber(participant, sub_options);
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard lock(mutex);
+    return highest_seen.size() == 3 && highest_seen[1] >= 10 && highest_seen[2] >= 10 &&
+           highest_seen[3] >= 10;
+  }));
+  std::map<RobotId, std::uint64_t> before;
+  {
+    std::lock_guard lock(mutex);
+    before = highest_seen;
+  }
+  const std::vector<RobotState> latest = subscriber.latest_per_key();
+  ASSERT_EQ(latest.size(), 3U);
+  for (std::size_t i = 0; i < latest.size(); ++i) {
+    const RobotState& state = latest[i];
+    EXPECT_EQ(state.robot_id, kPeerRobots[i]);
+    EXPECT_GE(state.seq, before[state.robot_id]) << "the cache holds an older sample";
+    EXPECT_EQ(state, make_robot_state(state.robot_id, state.seq));
+  }
+  EXPECT_FALSE(subscriber.latest(4).has_value());
+  EXPECT_EQ(subscriber.statistics().rejected.total(), 0U);
+}
+
+// Trajectories stop (the writer stays alive): the subscriber is told which robots missed the
+// deadline. The writer's process dies: the subscriber is told liveliness changed for them.
+TEST(Trajectory, DeadlineMissedAndLivelinessLostReachTheCaller) {
+  ChildProcess peer({kPeer, "publish-trajectories", "--count", "5"}, peer_env());
+  ASSERT_TRUE(peer.wait_for_line("ready", kGenerous));
+
+  dds::Participant participant(options());
+  std::mutex mutex;
+  std::set<RobotId> deadline_missed;
+  std::set<RobotId> liveliness_lost;
+  int alive_writers = -1;
+  dds::Subscriber<dds::TrajectoryTopic>::Options sub_options;
+  sub_options.roster = dds::RobotRoster(kPeerRobots);
+  sub_options.on_event = [&](const dds::EndpointEvent& event) {
+    std::lock_guard lock(mutex);
+    if (event.kind == dds::EventKind::kDeadlineMissed) {
+      deadline_missed.insert(event.robot_ids.begin(), event.robot_ids.end());
+    }
+    if (event.kind == dds::EventKind::kLivelinessChanged) {
+      alive_writers = event.count;
+      if (event.change < 0) liveliness_lost.insert(event.robot_ids.begin(), event.robot_ids.end());
+    }
+  };
+  dds::Subscriber<dds::TrajectoryTopic> subscriber(participant, sub_options);
+  ASSERT_TRUE(peer.wait_for_line("published", kGenerous));
+  EXPECT_TRUE(eventually([&] {
+    std::lock_guard lock(mutex);
+    return deadline_missed == std::set<RobotId>{1, 2};
+  }));
+  EXPECT_TRUE(subscriber.latest(1).has_value());
+  EXPECT_TRUE(subscriber.latest(2).has_value());
+
+  peer.signal(SIGKILL);
+  EXPECT_TRUE(eventually([&] {
+    std::lock_guard lock(mutex);
+    return alive_writers == 0 && liveliness_lost == std::set<RobotId>{1, 2};
+  }));
+}
+
+// A peer writes invalid trajectories with a plain Fast DDS writer: each is rejected and counted
+// under its reason; only the valid ones reach the cache and the callback.
+TEST(Trajectory, InvalidSamplesFromAnotherProcessAreRejectedPerReason) {
+  ChildProcess peer({kPeer, "publish-invalid"}, peer_env());
+  ASSERT_TRUE(peer.wait_for_line("ready", kGenerous));
+
+  dds::Participant participant(options());
+  std::atomic<int> invalid_delivered{0};
+  std::atomic<int> delivered{0};
+  dds::Subscriber<dds::TrajectoryTopic>::Options sub_options;
+  sub_options.roster = dds::RobotRoster(kPeerRobots);
+  sub_options.on_sample = [&](const PlannedTrajectory& t) {
+    ++delivered;
+    if (!(t == make_trajectory(t.robot_id, t.seq))) ++invalid_delivered;
+  };
+  dds::Subscriber<dds::TrajectoryTopic> subscriber(participant, sub_options);
+  using dds::RejectReason;
+  ASSERT_TRUE(eventually([&] {
+    const dds::RejectionCounts counts = subscriber.statistics().rejected;
+    return counts[RejectReason::kNonFinite] > 0 && counts[RejectReason::kInconsistentSize] > 0 &&
+           counts[RejectReason::kUnknownRobot] > 0 &&
+           counts[RejectReason::kNonPositiveDuration] > 0 &&
+           counts[RejectReason::kOutOfOrder] > 0 && delivered > 0;
+  }));
+  EXPECT_EQ(invalid_delivered, 0);
+  EXPECT_FALSE(subscriber.latest(1).has_value()) << "every robot-1 sample was invalid";
+  EXPECT_FALSE(subscriber.latest(99).has_value());
+  ASSERT_TRUE(subscriber.latest(2).has_value());
+  EXPECT_EQ(*subscriber.latest(2), make_trajectory(2, subscriber.latest(2)->seq));
+}
+
+}  // namespace
+}  // namespace react::test

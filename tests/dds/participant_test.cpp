@@ -1,0 +1,125 @@
+#include "react/dds/participant.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <set>
+#include <thread>
+
+#include "child_process.hpp"
+#include "react/dds/publisher.hpp"
+#include "react/dds/subscriber.hpp"
+#include "samples.hpp"
+
+namespace react::dds {
+namespace {
+
+using namespace std::chrono_literals;
+
+const std::string kProfilesDir = std::string(REACT_SOURCE_DIR) + "/config/dds/";
+
+ParticipantOptions with_profiles(const std::string& file) {
+  ParticipantOptions options;
+  options.name = "participant_test";
+  options.domain_id = test::test_domain_id();
+  options.profiles_file = file;
+  return options;
+}
+
+// One profiles file per process (Fast DDS's registry is process-wide): one test each.
+class ShippedProfile : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShippedProfile, ConfiguresTheParticipant) {
+  Participant participant(with_profiles(kProfilesDir + GetParam()));
+  EXPECT_EQ(participant.profile_used(), "react_participant");
+  EXPECT_EQ(participant.domain_id(), test::test_domain_id());
+  // The same file again is fine; another file is refused rather than silently ignored.
+  Participant second(with_profiles(kProfilesDir + GetParam()));
+  EXPECT_EQ(second.profile_used(), "react_participant");
+  const std::string other = GetParam() == "default.xml" ? "udp_only.xml" : "default.xml";
+  EXPECT_THROW(Participant third(with_profiles(kProfilesDir + other)), DdsError);
+}
+
+INSTANTIATE_TEST_SUITE_P(ConfigDds, ShippedProfile,
+                         ::testing::Values("default.xml", "udp_only.xml"), [](const auto& param_info) {
+                           return param_info.param == "default.xml" ? std::string("Default")
+                                                              : std::string("UdpOnly");
+                         });
+
+TEST(Participant, FallsBackToFastDdsDefaults) {
+  Participant participant(with_profiles(""));
+  EXPECT_EQ(participant.profile_used(), "");
+}
+
+TEST(Participant, MissingProfilesFileIsAClearError) {
+  try {
+    Participant participant(with_profiles("/nonexistent/profiles.xml"));
+    FAIL() << "created a participant from a missing file";
+  } catch (const DdsError& error) {
+    EXPECT_STREQ(error.what(), "dds.profiles_file: /nonexistent/profiles.xml: no such file");
+  }
+}
+
+TEST(Participant, MissingProfileNameIsAClearError) {
+  ParticipantOptions options = with_profiles(kProfilesDir + "default.xml");
+  options.profile = "no_such_profile";
+  try {
+    Participant participant(options);
+    FAIL() << "created a participant from a missing profile";
+  } catch (const DdsError& error) {
+    EXPECT_NE(std::string(error.what()).find("has no participant profile 'no_such_profile'"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
+// The publisher validates what it writes: invalid and out-of-order samples are refused and
+// counted, valid ones are written.
+TEST(Publisher, RefusesInvalidAndOutOfOrderSamples) {
+  Participant participant(with_profiles(""));
+  Publisher<TrajectoryTopic> publisher(participant, {RobotRoster{1, 2}, {}});
+  EXPECT_FALSE(publisher.publish(test::make_trajectory(1, 5)).has_value());
+  PlannedTrajectory broken = test::make_trajectory(1, 6);
+  broken.pieces[0].duration = -1.0;
+  ASSERT_TRUE(publisher.publish(broken).has_value());
+  EXPECT_EQ(publisher.publish(broken)->reason, RejectReason::kNonPositiveDuration);
+  EXPECT_EQ(publisher.publish(test::make_trajectory(1, 5))->reason, RejectReason::kOutOfOrder);
+  EXPECT_EQ(publisher.publish(test::make_trajectory(3, 1))->reason, RejectReason::kUnknownRobot);
+  const PublisherStatistics stats = publisher.statistics();
+  EXPECT_EQ(stats.published, 1U);
+  EXPECT_EQ(stats.refused.total(), 4U);
+}
+
+// In one process: a writer that stops writing is told it missed its offered deadline, naming
+// the robot; the reader is told too.
+TEST(Publisher, OfferedDeadlineMissedNamesTheRobot) {
+  Participant participant(with_profiles(""));
+  std::mutex mutex;
+  std::set<RobotId> writer_missed;
+  Publisher<TrajectoryTopic>::Options options;
+  options.on_event = [&](const EndpointEvent& event) {
+    std::lock_guard lock(mutex);
+    if (event.kind == EventKind::kDeadlineMissed) {
+      writer_missed.insert(event.robot_ids.begin(), event.robot_ids.end());
+    }
+  };
+  Publisher<TrajectoryTopic> publisher(participant, options);
+  Subscriber<TrajectoryTopic> subscriber(participant);
+  ASSERT_TRUE(publisher.wait_for_readers(1, 60s));
+  ASSERT_FALSE(publisher.publish(test::make_trajectory(3, 1)).has_value());
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (std::chrono::steady_clock::now() < deadline) {
+    {
+      std::lock_guard lock(mutex);
+      if (writer_missed.count(3) > 0 && subscriber.statistics().deadline_missed > 0) break;
+    }
+    std::this_thread::sleep_for(10ms);
+  }
+  std::lock_guard lock(mutex);
+  EXPECT_EQ(writer_missed, std::set<RobotId>{3});
+  EXPECT_GT(subscriber.statistics().deadline_missed, 0U);
+  EXPECT_EQ(*subscriber.latest(3), test::make_trajectory(3, 1));
+}
+
+}  // namespace
+}  // namespace react::dds

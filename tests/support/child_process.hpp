@@ -1,0 +1,44 @@
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+// A child process for tests that need two real processes: started with posix_spawn, its
+// stdout readable line by line, killed (SIGKILL) and reaped when the object goes away.
+namespace react::test {
+
+class ChildProcess {
+ public:
+  // Starts `argv[0]` with `argv` and the current environment plus `extra_env` ("NAME=value").
+  ChildProcess(const std::vector<std::string>& argv, const std::vector<std::string>& extra_env);
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  // The next line of the child's stdout, or nullopt on end of file or after `timeout`.
+  std::optional<std::string> read_line(std::chrono::milliseconds timeout);
+  // Reads lines until one equals `line`; false on end of file or timeout.
+  bool wait_for_line(const std::string& line, std::chrono::milliseconds timeout);
+
+  void signal(int signal_number);
+  // Waits for the child to exit; its exit code, or 128 + signal, or nullopt after `timeout`.
+  std::optional<int> wait(std::chrono::milliseconds timeout);
+
+  pid_t pid() const { return pid_; }
+
+ private:
+  pid_t pid_ = -1;
+  int stdout_fd_ = -1;
+  std::string pending_;
+  std::optional<int> exit_code_;
+};
+
+// A DDS domain id for this test process, so that tests running in parallel do not see each
+// other's samples: derived from the process id.
+int test_domain_id();
+
+}  // namespace react::test
