@@ -21,7 +21,6 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
-find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 

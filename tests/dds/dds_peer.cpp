@@ -47,6 +47,7 @@ int usage() {
                "  publish-formations     formations 1..N, then idle\n"
                "  publish-states         robot_state of robots 1..3, round after round\n"
                "  publish-trajectories   N trajectories of robots 1 and 2 at 20 Hz, then idle\n"
+               "  publish-large-map      one map of the largest size the IDL allows, then idle\n"
                "  publish-invalid        invalid trajectories (raw Fast DDS writer), then a valid "
                "one, repeatedly\n"
                "The domain id comes from REACT_DOMAIN_ID.\n";
@@ -156,6 +157,17 @@ int main(int argc, char** argv) {
           std::cerr << "formation refused: " << rejection->detail << "\n";
           return 1;
         }
+      }
+      say("published");
+      idle();
+      return 0;
+    }
+    if (mode == "publish-large-map") {
+      react::dds::Publisher<react::dds::MapTopic> publisher(participant);
+      say("ready");
+      if (auto rejection = publisher.publish(react::test::make_large_map())) {
+        std::cerr << "map refused: " << rejection->detail << "\n";
+        return 1;
       }
       say("published");
       idle();

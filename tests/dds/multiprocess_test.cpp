@@ -89,9 +89,9 @@ TEST_P(ExchangeEveryTopic, TestToPeer) {
 INSTANTIATE_TEST_SUITE_P(Profiles, ExchangeEveryTopic,
                          ::testing::Values("", "default.xml", "udp_only.xml"),
                          [](const auto& param_info) {
-                           return param_info.param.empty()            ? std::string("FastDdsDefaults")
+                           return param_info.param.empty() ? std::string("FastDdsDefaults")
                                   : param_info.param == "default.xml" ? std::string("DefaultXml")
-                                                                : std::string("UdpOnlyXml");
+                                                                      : std::string("UdpOnlyXml");
                          });
 
 // A subscriber created after the manager published formations 1..3 receives the last one
@@ -116,6 +116,19 @@ TEST(Formation, LateJoiningSubscriberReceivesTheLastFormation) {
   std::lock_guard lock(mutex);
   EXPECT_EQ(received, std::vector<std::uint32_t>{3});
   EXPECT_EQ(subscriber.statistics().rejected.total(), 0U);
+}
+
+// The largest map the IDL allows (4 MiB) reaches a subscriber that joins after it was written:
+// fragmentation and transient-local history hold for large samples.
+TEST(Map, LargestMapReachesALateJoiner) {
+  ChildProcess peer({kPeer, "publish-large-map"}, peer_env());
+  ASSERT_TRUE(peer.wait_for_line("ready", kGenerous));
+  ASSERT_TRUE(peer.wait_for_line("published", kGenerous));
+
+  dds::Participant participant(options());
+  dds::Subscriber<dds::MapTopic> subscriber(participant);
+  ASSERT_TRUE(eventually([&] { return subscriber.latest().has_value(); }));
+  EXPECT_TRUE(*subscriber.latest() == make_large_map());
 }
 
 // robot_state is keyed by robot: the cache holds one entry per robot, the latest one.
@@ -168,8 +181,13 @@ TEST(Trajectory, DeadlineMissedAndLivelinessLostReachTheCaller) {
   int alive_writers = -1;
   dds::Subscriber<dds::TrajectoryTopic>::Options sub_options;
   sub_options.roster = dds::RobotRoster(kPeerRobots);
+  std::vector<std::string> log;  // every event, for the failure message
   sub_options.on_event = [&](const dds::EndpointEvent& event) {
     std::lock_guard lock(mutex);
+    std::string robots;
+    for (RobotId id : event.robot_ids) robots += " " + std::to_string(id);
+    log.push_back(std::string(to_string(event.kind)) + " count " + std::to_string(event.count) +
+                  " change " + std::to_string(event.change) + " robots" + robots);
     if (event.kind == dds::EventKind::kDeadlineMissed) {
       deadline_missed.insert(event.robot_ids.begin(), event.robot_ids.end());
     }
@@ -191,7 +209,13 @@ TEST(Trajectory, DeadlineMissedAndLivelinessLostReachTheCaller) {
   EXPECT_TRUE(eventually([&] {
     std::lock_guard lock(mutex);
     return alive_writers == 0 && liveliness_lost == std::set<RobotId>{1, 2};
-  }));
+  })) <<
+      [&] {
+        std::lock_guard lock(mutex);
+        std::string all;
+        for (const std::string& line : log) all += line + "\n";
+        return all;
+      }();
 }
 
 // A peer writes invalid trajectories with a plain Fast DDS writer: each is rejected and counted

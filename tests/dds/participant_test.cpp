@@ -41,9 +41,10 @@ TEST_P(ShippedProfile, ConfiguresTheParticipant) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ConfigDds, ShippedProfile,
-                         ::testing::Values("default.xml", "udp_only.xml"), [](const auto& param_info) {
+                         ::testing::Values("default.xml", "udp_only.xml"),
+                         [](const auto& param_info) {
                            return param_info.param == "default.xml" ? std::string("Default")
-                                                              : std::string("UdpOnly");
+                                                                    : std::string("UdpOnly");
                          });
 
 TEST(Participant, FallsBackToFastDdsDefaults) {

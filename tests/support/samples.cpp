@@ -110,6 +110,21 @@ OccupancyGrid make_map(TimeNs stamp) {
   return map;
 }
 
+OccupancyGrid make_large_map() {
+  OccupancyGrid map;
+  map.map_id = 7;
+  map.stamp = 42;
+  map.resolution = 0.02;
+  map.origin = Pose2{{-20.48, -20.48}, 0.0};
+  map.width = 2048;
+  map.height = 2048;
+  map.cells.resize(OccupancyGrid::kMaxCells);
+  for (std::size_t i = 0; i < map.cells.size(); ++i) {
+    map.cells[i] = static_cast<std::uint8_t>((i * 7919) % 101);  // every value 0..100
+  }
+  return map;
+}
+
 AgentStatus make_agent_status(RobotId robot, std::uint64_t seq) {
   AgentStatus status;
   status.robot_id = robot;

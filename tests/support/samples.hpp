@@ -20,6 +20,8 @@ RobotState make_robot_state(RobotId robot, std::uint64_t seq);
 LaserScan make_scan(RobotId robot, std::uint64_t seq);
 TrackedObstacles make_obstacles(std::uint64_t seq);
 OccupancyGrid make_map(TimeNs stamp);
+// A 2048 x 2048 map: the largest the IDL bound allows (4 MiB of cells).
+OccupancyGrid make_large_map();
 AgentStatus make_agent_status(RobotId robot, std::uint64_t seq);
 
 }  // namespace react::test

@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstring>
@@ -331,15 +332,19 @@ struct Subscriber<Topic>::Impl final : public fdds::DataReaderListener {
   void on_liveliness_changed(fdds::DataReader*,
                              const fdds::LivelinessChangedStatus& status) override {
     std::vector<RobotId> robots;
+    std::int32_t alive = 0;
     {
       std::lock_guard lock(mutex);
-      stats.alive_writers = status.alive_count;
+      // Fast DDS 2.9 can report a writer lost that it never counted alive (seen under load:
+      // alive_count -1); the count of alive writers cannot be negative.
+      alive = std::max(status.alive_count, 0);
+      stats.alive_writers = alive;
       if (auto it = writer_keys.find(status.last_publication_handle); it != writer_keys.end()) {
         robots.assign(it->second.begin(), it->second.end());
       }
     }
     detail::emit(options.on_event, EventKind::kLivelinessChanged, Topic::kName, std::move(robots),
-                 status.alive_count, status.alive_count_change, 0);
+                 alive, status.alive_count_change, 0);
   }
 
   void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& status) override {
