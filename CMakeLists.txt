@@ -22,6 +22,7 @@ find_package(fastrtps 2.9 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(GTest REQUIRED)
+find_package(PNG REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 enable_testing()

@@ -37,6 +37,10 @@ function(react_test name)
   target_link_libraries(${name} PRIVATE react_warnings GTest::gtest GTest::gtest_main ${ARG_DEPS})
   target_compile_definitions(${name} PRIVATE REACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              REACT_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  # Test names are prefixed with the first label ("dds.", "config.", ...) so that
+  # `ctest -R config` selects a library's tests as `ctest -L config` does.
+  list(GET ARG_LABELS 0 prefix)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${prefix}."
+                       PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 include(GoogleTest)

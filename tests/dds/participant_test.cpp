@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "child_process.hpp"
+#include "react/config/system.hpp"
 #include "react/dds/publisher.hpp"
 #include "react/dds/subscriber.hpp"
 #include "samples.hpp"
@@ -46,6 +47,24 @@ INSTANTIATE_TEST_SUITE_P(ConfigDds, ShippedProfile,
                            return param_info.param == "default.xml" ? std::string("Default")
                                                                     : std::string("UdpOnly");
                          });
+
+// What every process does at start-up: the participant and the roster from config/react.yaml.
+TEST(Participant, BuiltFromTheShippedSystemConfig) {
+  const config::SystemConfig system =
+      config::load_system(std::string(REACT_SOURCE_DIR) + "/config/react.yaml");
+  ParticipantOptions options;
+  options.name = "participant_test";
+  options.domain_id = system.dds.domain_id.value_or(test::test_domain_id());
+  options.profiles_file = system.dds.profiles_file.value_or("").string();
+  options.profile = system.dds.participant_profile;
+  Participant participant(options);
+  EXPECT_EQ(participant.profile_used(), "react_participant");
+
+  const RobotRoster roster(system.fleet.robot_ids());
+  Publisher<RobotStateTopic> publisher(participant, {roster, {}});
+  EXPECT_FALSE(publisher.publish(test::make_robot_state(7, 1)).has_value());
+  EXPECT_EQ(publisher.publish(test::make_robot_state(8, 1))->reason, RejectReason::kUnknownRobot);
+}
 
 TEST(Participant, FallsBackToFastDdsDefaults) {
   Participant participant(with_profiles(""));

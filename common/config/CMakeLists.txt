@@ -1,0 +1,14 @@
+# react_config: YAML configuration (fleet, vehicle, planner, scenario, map metadata, system) loaded
+# into plain structs with validation. yaml-cpp stays private: it never appears in public headers.
+react_library(react_config
+  SOURCES
+    src/error.cpp
+    src/reader.cpp
+    src/fleet.cpp
+    src/vehicle.cpp
+    src/planner.cpp
+    src/map.cpp
+    src/scenario.cpp
+    src/system.cpp
+  DEPS react_core
+  PRIVATE_DEPS yaml-cpp)

@@ -1,0 +1,104 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+// Parameters of JSTP, the per-robot joint spatio-temporal trajectory planner (paper Sec. IV,
+// eq. equ-optimization), from config/planner.yaml (reference in docs/configuration.md). Every key
+// is optional; the defaults follow the paper.
+namespace react::config {
+
+// The planned trajectory: M quintic pieces, each sampled K times by the penalty terms
+// (planner.yaml horizon).
+struct PlanningHorizon {
+  double duration_s = 4.0;     // duration_s: initial total duration T_Sigma [s], > 0; default 4.0
+  int pieces = 8;              // pieces M, 1..64; default 8
+  int samples_per_piece = 16;  // samples_per_piece K, >= 1; default 16
+
+  bool operator==(const PlanningHorizon&) const = default;
+};
+
+// The weight vector lambda of the six penalty terms (planner.yaml weights). The collision terms
+// are an order of magnitude above the others (paper Sec. IV-D).
+struct CostWeights {
+  double inter = 10000.0;  // inter: inter-robot collision P_inter, >= 0; default 10000
+  double obs = 10000.0;    // obs: obstacle avoidance P_obs, >= 0; default 10000
+  double dyn = 1000.0;     // dyn: dynamical feasibility P_dyn, >= 0; default 1000
+  double form = 100.0;     // form: formation maintenance P_form, >= 0; default 100
+  double ctrl = 1.0;       // ctrl: control effort (jerk) P_ctrl, >= 0; default 1
+  double time = 10.0;      // time: total time P_time, >= 0; default 10
+
+  bool operator==(const CostWeights&) const = default;
+};
+
+// Safety distances of the collision terms (planner.yaml collision).
+struct CollisionCost {
+  double d_thr_wmr = 0.35;     // d_thr_wmr: inter-robot threshold [m], > 0; default 0.35
+  double d_thr_obs = 0.30;     // d_thr_obs: obstacle threshold [m], > 0; default 0.30
+  double inter_robot_b = 0.5;  // inter_robot_b: b of E = diag(1, b), in (0, 1); default 0.5
+
+  bool operator==(const CollisionCost&) const = default;
+};
+
+// How the formation error f_e = ||L - L*||_F^2 builds its Laplacians.
+enum class LaplacianKind {
+  kNormalized,  // "normalized": symmetrically normalised, scale-free (paper Sec. V-B)
+  kPlain,       // "plain": L = D - A
+};
+
+// "normalized" or "plain".
+std::string_view to_string(LaplacianKind kind);
+
+// The formation term (planner.yaml formation).
+struct FormationCost {
+  double a = 1.0;  // a: a of W = diag(a, 1) in the edge weights, > 0; default 1.0
+  LaplacianKind laplacian = LaplacianKind::kNormalized;  // laplacian: normalized | plain;
+                                                         //   default normalized
+
+  bool operator==(const FormationCost&) const = default;
+};
+
+// Ceres line-search L-BFGS (planner.yaml solver).
+struct SolverSettings {
+  int max_iterations = 100;          // max_iterations, >= 1; default 100
+  double time_cap_ms = 20.0;         // time_cap_ms [ms], > 0 and < 1000 / rate_hz; default 20
+  double function_tolerance = 1e-6;  // function_tolerance, >= 0; default 1e-6
+  double gradient_tolerance = 1e-6;  // gradient_tolerance, >= 0; default 1e-6
+  int lbfgs_memory = 8;              // lbfgs_memory (L-BFGS rank), >= 1; default 8
+
+  bool operator==(const SolverSettings&) const = default;
+};
+
+// The explicit collision check of the result (planner.yaml safety).
+struct SafetyCheck {
+  double check_step_s = 0.02;  // check_step_s: time step [s], > 0 and <= horizon.duration_s;
+                               //   default 0.02
+
+  bool operator==(const SafetyCheck&) const = default;
+};
+
+// config/planner.yaml.
+struct PlannerConfig {
+  std::string source;       // file it was loaded from (for messages); not a key
+  double rate_hz = 20.0;    // rate_hz: replanning rate [Hz], > 0; default 20
+  PlanningHorizon horizon;  // horizon: optional
+  CostWeights weights;      // weights: optional
+  CollisionCost collision;  // collision: optional
+  FormationCost formation;  // formation: optional
+  SolverSettings solver;    // solver: optional
+  SafetyCheck safety;       // safety: optional
+
+  // 1 / rate_hz [s].
+  double period_s() const { return 1.0 / rate_hz; }
+
+  // Compares every field, `source` included.
+  bool operator==(const PlannerConfig&) const = default;
+};
+
+// Reads and validates a planner file. Throws ConfigError.
+PlannerConfig load_planner(const std::filesystem::path& file);
+// The same from text; `source_name` names it in errors. Throws ConfigError.
+PlannerConfig parse_planner(std::string_view yaml, std::string_view source_name);
+
+}  // namespace react::config

@@ -1,0 +1,97 @@
+#include "react/config/planner.hpp"
+
+#include "react/core/trajectory.hpp"
+#include "reader.hpp"
+
+namespace react::config {
+namespace {
+
+using detail::format_number;
+using detail::MapReader;
+
+PlannerConfig read_planner(const detail::Document& document) {
+  PlannerConfig planner;
+  planner.source = document.source.name;
+  MapReader root = detail::root_map(document);
+  const auto positive = detail::greater_than(0.0);
+  const auto non_negative = detail::at_least(0.0);
+
+  root.optional("rate_hz", planner.rate_hz, positive);
+
+  MapReader horizon = root.optional_map("horizon");
+  horizon.optional("duration_s", planner.horizon.duration_s, positive);
+  horizon.optional(
+      "pieces", planner.horizon.pieces,
+      detail::in_closed(std::int64_t{1}, static_cast<std::int64_t>(PlannedTrajectory::kMaxPieces)));
+  horizon.optional("samples_per_piece", planner.horizon.samples_per_piece, detail::at_least(1));
+  horizon.finish();
+
+  MapReader weights = root.optional_map("weights");
+  weights.optional("inter", planner.weights.inter, non_negative);
+  weights.optional("obs", planner.weights.obs, non_negative);
+  weights.optional("dyn", planner.weights.dyn, non_negative);
+  weights.optional("form", planner.weights.form, non_negative);
+  weights.optional("ctrl", planner.weights.ctrl, non_negative);
+  weights.optional("time", planner.weights.time, non_negative);
+  weights.finish();
+
+  MapReader collision = root.optional_map("collision");
+  collision.optional("d_thr_wmr", planner.collision.d_thr_wmr, positive);
+  collision.optional("d_thr_obs", planner.collision.d_thr_obs, positive);
+  collision.optional("inter_robot_b", planner.collision.inter_robot_b, detail::in_open(0.0, 1.0));
+  collision.finish();
+
+  MapReader formation = root.optional_map("formation");
+  formation.optional("a", planner.formation.a, positive);
+  formation.optional_enum(
+      "laplacian", planner.formation.laplacian,
+      {{"normalized", LaplacianKind::kNormalized}, {"plain", LaplacianKind::kPlain}});
+  formation.finish();
+
+  MapReader solver = root.optional_map("solver");
+  solver.optional("max_iterations", planner.solver.max_iterations, detail::at_least(1));
+  solver.optional("time_cap_ms", planner.solver.time_cap_ms, positive);
+  const double period_ms = 1000.0 / planner.rate_hz;
+  if (planner.solver.time_cap_ms >= period_ms) {
+    solver.fail_at("time_cap_ms", "must be < 1000 / rate_hz = " + format_number(period_ms) +
+                                      " ms, got " + format_number(planner.solver.time_cap_ms));
+  }
+  solver.optional("function_tolerance", planner.solver.function_tolerance, non_negative);
+  solver.optional("gradient_tolerance", planner.solver.gradient_tolerance, non_negative);
+  solver.optional("lbfgs_memory", planner.solver.lbfgs_memory, detail::at_least(1));
+  solver.finish();
+
+  MapReader safety = root.optional_map("safety");
+  safety.optional("check_step_s", planner.safety.check_step_s, positive);
+  if (planner.safety.check_step_s > planner.horizon.duration_s) {
+    safety.fail_at("check_step_s", "must be <= horizon.duration_s (" +
+                                       format_number(planner.horizon.duration_s) + "), got " +
+                                       format_number(planner.safety.check_step_s));
+  }
+  safety.finish();
+
+  root.finish();
+  return planner;
+}
+
+}  // namespace
+
+std::string_view to_string(LaplacianKind kind) {
+  switch (kind) {
+    case LaplacianKind::kNormalized:
+      return "normalized";
+    case LaplacianKind::kPlain:
+      return "plain";
+  }
+  return "unknown";
+}
+
+PlannerConfig load_planner(const std::filesystem::path& file) {
+  return read_planner(detail::read_document(file));
+}
+
+PlannerConfig parse_planner(std::string_view yaml, std::string_view source_name) {
+  return read_planner(detail::parse_document(yaml, source_name));
+}
+
+}  // namespace react::config

@@ -1,0 +1,38 @@
+# JSTP, the per-robot joint spatio-temporal trajectory planner (paper Sec. IV, eq.
+# equ-optimization). Reference: docs/configuration.md ("planner.yaml").
+# Every key is optional; the values below are the defaults.
+
+rate_hz: 20                    # replanning rate [Hz], > 0 (paper Sec. IV-D)
+
+horizon:
+  duration_s: 4.0              # initial total duration T_Sigma [s], > 0
+  pieces: 8                    # M quintic pieces, 1..64
+  samples_per_piece: 16        # K samples per piece for the penalty terms, >= 1
+
+# lambda: the collision terms an order of magnitude above the others (paper Sec. IV-D).
+weights:
+  inter: 10000                 # P_inter, inter-robot collision, >= 0
+  obs: 10000                   # P_obs, static and dynamic obstacles, >= 0
+  dyn: 1000                    # P_dyn, speed / acceleration / curvature limits, >= 0
+  form: 100                    # P_form, formation error ||L - L*||_F^2, >= 0
+  ctrl: 1                      # P_ctrl, integral of squared jerk, >= 0
+  time: 10                     # P_time, total duration, >= 0
+
+collision:
+  d_thr_wmr: 0.35              # inter-robot safety threshold [m], > 0
+  d_thr_obs: 0.30              # obstacle safety threshold [m], > 0
+  inter_robot_b: 0.5           # b of E = diag(1, b), in (0, 1): more lateral clearance
+
+formation:
+  a: 1.0                       # a of W = diag(a, 1) in the edge weights, > 0
+  laplacian: normalized        # normalized (scale-free) | plain
+
+solver:                        # Ceres line-search L-BFGS
+  max_iterations: 100          # >= 1
+  time_cap_ms: 20              # [ms], > 0 and < 1000 / rate_hz
+  function_tolerance: 1.0e-6   # >= 0
+  gradient_tolerance: 1.0e-6   # >= 0
+  lbfgs_memory: 8              # L-BFGS rank, >= 1
+
+safety:                        # explicit collision check before a plan is used
+  check_step_s: 0.02           # [s], > 0 and <= horizon.duration_s

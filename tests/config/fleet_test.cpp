@@ -1,0 +1,196 @@
+#include "react/config/fleet.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "test_support.hpp"
+
+namespace react::config {
+namespace {
+
+using testing::error_text;
+
+std::string fleet_error(std::string_view yaml) {
+  return error_text([&] { parse_fleet(yaml, "config/fleet.yaml"); });
+}
+
+TEST(Fleet, ParsesWithDefaults) {
+  const FleetConfig fleet = parse_fleet(R"(name: lab
+robots:
+  - id: 4
+    can: {interface: can0}
+  - id: 2
+    name: left
+    can: {bus: udp, interface: bus-two, traction_node: 10, steering_node: 11}
+)",
+                                        "fleet.yaml");
+  EXPECT_EQ(fleet.source, "fleet.yaml");
+  EXPECT_EQ(fleet.name, "lab");
+  ASSERT_EQ(fleet.robots.size(), 2U);
+  EXPECT_EQ(fleet.robots[0].id, 4U);
+  EXPECT_EQ(fleet.robots[0].name, "robot4");
+  EXPECT_EQ(fleet.robots[0].can.bus, CanBusKind::kSocketCan);
+  EXPECT_EQ(fleet.robots[0].can.interface, "can0");
+  EXPECT_EQ(fleet.robots[0].can.traction_node, 1);
+  EXPECT_EQ(fleet.robots[0].can.steering_node, 2);
+  EXPECT_EQ(fleet.robots[1].name, "left");
+  EXPECT_EQ(fleet.robots[1].can.bus, CanBusKind::kUdp);
+  EXPECT_EQ(fleet.robots[1].can.interface, "bus-two");
+  EXPECT_EQ(fleet.robots[1].can.traction_node, 10);
+  EXPECT_EQ(fleet.robots[1].can.steering_node, 11);
+
+  EXPECT_EQ(fleet.robot_ids(), (std::vector<RobotId>{4, 2}));
+  ASSERT_NE(fleet.find_robot(2), nullptr);
+  EXPECT_EQ(fleet.find_robot(2)->name, "left");
+  EXPECT_EQ(fleet.find_robot(3), nullptr);
+}
+
+TEST(Fleet, BusNames) {
+  EXPECT_EQ(to_string(CanBusKind::kSocketCan), "socketcan");
+  EXPECT_EQ(to_string(CanBusKind::kUdp), "udp");
+}
+
+// The issue's example, literally.
+TEST(Fleet, InterfaceOfTheWrongType) {
+  EXPECT_EQ(fleet_error(R"(name: lab
+robots:
+  - {id: 1, can: {interface: can0}}
+  - {id: 2, can: {interface: can1}}
+  - {id: 3, can: {interface: can2}}
+  - id: 4
+    can:
+      interface: {name: can3}
+)"),
+            "config/fleet.yaml: robots[3].can.interface: expected string, got map "
+            "(line 8, column 18)");
+}
+
+TEST(Fleet, MissingRequiredKeys) {
+  EXPECT_EQ(fleet_error("robots:\n  - {id: 1, can: {interface: can0}}\n"),
+            "config/fleet.yaml: name: missing required key (line 1, column 1)");
+  EXPECT_EQ(fleet_error("name: lab\n"),
+            "config/fleet.yaml: robots: missing required key (line 1, column 1)");
+  EXPECT_EQ(fleet_error("name: lab\nrobots:\n  - {can: {interface: can0}}\n"),
+            "config/fleet.yaml: robots[0].id: missing required key (line 3, column 5)");
+  EXPECT_EQ(fleet_error("name: lab\nrobots:\n  - id: 1\n    can:\n      bus: udp\n"),
+            "config/fleet.yaml: robots[0].can.interface: missing required key "
+            "(line 5, column 7)");
+  EXPECT_EQ(fleet_error("name: lab\nrobots:\n  - {id: 1}\n"),
+            "config/fleet.yaml: robots[0].can: missing required key (line 3, column 5)");
+}
+
+TEST(Fleet, UnknownKeys) {
+  EXPECT_EQ(fleet_error("name: lab\nrobot:\n  - {id: 1, can: {interface: can0}}\n"),
+            "config/fleet.yaml: robots: missing required key (line 1, column 1)");
+  EXPECT_EQ(fleet_error("name: lab\nrobots:\n  - {id: 1, can: {interface: can0}}\nrobot: []\n"),
+            "config/fleet.yaml: robot: unknown key (expected one of: name, robots) "
+            "(line 4, column 1)");
+  EXPECT_EQ(fleet_error("name: lab\nrobots:\n  - {id: 1, nmae: x, can: {interface: can0}}\n"),
+            "config/fleet.yaml: robots[0].nmae: unknown key (expected one of: id, name, can) "
+            "(line 3, column 13)");
+  EXPECT_EQ(fleet_error("name: lab\nrobots:\n  - id: 1\n    can:\n      interfce: can0\n"
+                        "      interface: can0\n"),
+            "config/fleet.yaml: robots[0].can.interfce: unknown key (expected one of: bus, "
+            "interface, traction_node, steering_node) (line 5, column 7)");
+}
+
+TEST(Fleet, RobotIdRange) {
+  EXPECT_EQ(fleet_error("name: lab\nrobots:\n  - {id: 0, can: {interface: can0}}\n"),
+            "config/fleet.yaml: robots[0].id: must be >= 1, got 0 (line 3, column 10)");
+  EXPECT_EQ(fleet_error("name: lab\nrobots:\n  - {id: -3, can: {interface: can0}}\n"),
+            "config/fleet.yaml: robots[0].id: must be >= 1, got -3 (line 3, column 10)");
+}
+
+TEST(Fleet, DuplicateRobotId) {
+  EXPECT_EQ(fleet_error(R"(name: lab
+robots:
+  - {id: 3, can: {interface: can0, traction_node: 1, steering_node: 2}}
+  - {id: 4, can: {interface: can0, traction_node: 3, steering_node: 4}}
+  - {id: 3, can: {interface: can0, traction_node: 5, steering_node: 6}}
+)"),
+            "config/fleet.yaml: robots[2].id: duplicate robot id 3 (also robots[0]) "
+            "(line 5, column 10)");
+}
+
+TEST(Fleet, DuplicateRobotName) {
+  EXPECT_EQ(fleet_error(R"(name: lab
+robots:
+  - {id: 1, can: {interface: can1}}
+  - {id: 2, name: robot1, can: {interface: can2}}
+)"),
+            "config/fleet.yaml: robots[1].name: duplicate robot name 'robot1' (also robots[0]) "
+            "(line 4, column 19)");
+  EXPECT_EQ(fleet_error("name: lab\nrobots:\n  - {id: 1, name: '', can: {interface: can1}}\n"),
+            "config/fleet.yaml: robots[0].name: must not be empty (line 3, column 19)");
+}
+
+TEST(Fleet, RobotCount) {
+  EXPECT_EQ(fleet_error("name: lab\nrobots: []\n"),
+            "config/fleet.yaml: robots: must have at least 1 element, got 0 (line 2, column 9)");
+  std::string yaml = "name: lab\nrobots:\n";
+  for (int id = 1; id <= 257; ++id) {
+    yaml += "  - {id: " + std::to_string(id) + ", can: {bus: udp, interface: bus" +
+            std::to_string(id) + "}}\n";
+  }
+  EXPECT_EQ(fleet_error(yaml),
+            "config/fleet.yaml: robots: must have at most 256 elements, got 257 "
+            "(line 3, column 3)");
+  EXPECT_EQ(fleet_error("name: lab\nrobots: {id: 1}\n"),
+            "config/fleet.yaml: robots: expected sequence, got map (line 2, column 9)");
+  EXPECT_EQ(fleet_error("name: lab\nrobots:\n  - 1\n"),
+            "config/fleet.yaml: robots[0]: expected map, got '1' (line 3, column 5)");
+}
+
+TEST(Fleet, BadBusName) {
+  EXPECT_EQ(fleet_error("name: lab\nrobots:\n  - {id: 1, can: {bus: can, interface: can0}}\n"),
+            "config/fleet.yaml: robots[0].can.bus: expected socketcan or udp, got 'can' "
+            "(line 3, column 24)");
+}
+
+TEST(Fleet, InterfaceName) {
+  EXPECT_EQ(fleet_error("name: lab\nrobots:\n  - {id: 1, can: {interface: ''}}\n"),
+            "config/fleet.yaml: robots[0].can.interface: must not be empty (line 3, column 30)");
+  EXPECT_EQ(fleet_error("name: lab\nrobots:\n  - {id: 1, can: {interface: 'can 0'}}\n"),
+            "config/fleet.yaml: robots[0].can.interface: must not contain whitespace, got "
+            "'can 0' (line 3, column 30)");
+  // 15 characters is the SocketCAN limit; the user-space bus has none.
+  EXPECT_NO_THROW(
+      parse_fleet("name: lab\nrobots:\n  - {id: 1, can: {interface: abcdefghijklmno}}\n", "f"));
+  EXPECT_EQ(fleet_error("name: lab\nrobots:\n  - {id: 1, can: {interface: abcdefghijklmnop}}\n"),
+            "config/fleet.yaml: robots[0].can.interface: must be at most 15 characters for "
+            "socketcan, got 16 ('abcdefghijklmnop') (line 3, column 30)");
+  EXPECT_NO_THROW(parse_fleet(
+      "name: lab\nrobots:\n  - {id: 1, can: {bus: udp, interface: a-long-user-space-bus}}\n", "f"));
+}
+
+TEST(Fleet, NodeIds) {
+  EXPECT_EQ(fleet_error("name: lab\nrobots:\n  - {id: 1, can: {interface: c, steering_node: 0}}\n"),
+            "config/fleet.yaml: robots[0].can.steering_node: must be in [1, 127], got 0 "
+            "(line 3, column 48)");
+  EXPECT_EQ(fleet_error("name: lab\nrobots:\n  - {id: 1, can: {interface: c, traction_node: 2}}\n"),
+            "config/fleet.yaml: robots[0].can.steering_node: must differ from traction_node (2) "
+            "(line 3, column 18)");
+}
+
+TEST(Fleet, NodeIdsAreUniquePerInterface) {
+  EXPECT_EQ(fleet_error(R"(name: lab
+robots:
+  - {id: 1, can: {interface: can0, traction_node: 1, steering_node: 2}}
+  - {id: 2, can: {interface: can0, traction_node: 3, steering_node: 1}}
+)"),
+            "config/fleet.yaml: robots[1].can.steering_node: duplicate node id 1 on socketcan "
+            "interface 'can0' (also robots[0].can.traction_node) (line 4, column 69)");
+  // The same node ids on different interfaces, or on a UDP bus of the same name, are fine.
+  const FleetConfig fleet = parse_fleet(R"(name: lab
+robots:
+  - {id: 1, can: {interface: can0}}
+  - {id: 2, can: {interface: can1}}
+  - {id: 3, can: {bus: udp, interface: can0}}
+)",
+                                        "f");
+  EXPECT_EQ(fleet.robots.size(), 3U);
+}
+
+}  // namespace
+}  // namespace react::config

@@ -1,0 +1,171 @@
+#include "react/config/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace react::config {
+namespace {
+
+using testing::error_text;
+
+std::string planner_error(std::string_view yaml) {
+  return error_text([&] { parse_planner(yaml, "config/planner.yaml"); });
+}
+
+TEST(Planner, DefaultsFollowThePaper) {
+  const PlannerConfig planner = parse_planner("{}", "p");
+  EXPECT_DOUBLE_EQ(planner.rate_hz, 20.0);
+  EXPECT_DOUBLE_EQ(planner.period_s(), 0.05);
+  EXPECT_DOUBLE_EQ(planner.horizon.duration_s, 4.0);
+  EXPECT_EQ(planner.horizon.pieces, 8);
+  EXPECT_EQ(planner.horizon.samples_per_piece, 16);
+  EXPECT_DOUBLE_EQ(planner.weights.inter, 10000.0);
+  EXPECT_DOUBLE_EQ(planner.weights.obs, 10000.0);
+  EXPECT_DOUBLE_EQ(planner.weights.dyn, 1000.0);
+  EXPECT_DOUBLE_EQ(planner.weights.form, 100.0);
+  EXPECT_DOUBLE_EQ(planner.weights.ctrl, 1.0);
+  EXPECT_DOUBLE_EQ(planner.weights.time, 10.0);
+  EXPECT_DOUBLE_EQ(planner.collision.d_thr_wmr, 0.35);
+  EXPECT_DOUBLE_EQ(planner.collision.d_thr_obs, 0.30);
+  EXPECT_DOUBLE_EQ(planner.collision.inter_robot_b, 0.5);
+  EXPECT_DOUBLE_EQ(planner.formation.a, 1.0);
+  EXPECT_EQ(planner.formation.laplacian, LaplacianKind::kNormalized);
+  EXPECT_EQ(planner.solver.max_iterations, 100);
+  EXPECT_DOUBLE_EQ(planner.solver.time_cap_ms, 20.0);
+  EXPECT_DOUBLE_EQ(planner.solver.function_tolerance, 1e-6);
+  EXPECT_DOUBLE_EQ(planner.solver.gradient_tolerance, 1e-6);
+  EXPECT_EQ(planner.solver.lbfgs_memory, 8);
+  EXPECT_DOUBLE_EQ(planner.safety.check_step_s, 0.02);
+  // The collision terms an order of magnitude above the others (paper Sec. IV-D).
+  EXPECT_GE(planner.weights.inter, 10.0 * planner.weights.dyn);
+  EXPECT_GE(planner.weights.obs, 10.0 * planner.weights.dyn);
+}
+
+TEST(Planner, ReadsEveryKey) {
+  const PlannerConfig planner = parse_planner(R"(
+rate_hz: 10
+horizon: {duration_s: 6, pieces: 12, samples_per_piece: 4}
+weights: {inter: 1, obs: 2, dyn: 3, form: 4, ctrl: 5, time: 0}
+collision: {d_thr_wmr: 0.5, d_thr_obs: 0.4, inter_robot_b: 0.25}
+formation: {a: 2.5, laplacian: plain}
+solver: {max_iterations: 30, time_cap_ms: 99.5, function_tolerance: 0, gradient_tolerance: 1e-8,
+         lbfgs_memory: 3}
+safety: {check_step_s: 0.1}
+)",
+                                              "p");
+  EXPECT_DOUBLE_EQ(planner.rate_hz, 10.0);
+  EXPECT_DOUBLE_EQ(planner.horizon.duration_s, 6.0);
+  EXPECT_EQ(planner.horizon.pieces, 12);
+  EXPECT_EQ(planner.horizon.samples_per_piece, 4);
+  EXPECT_DOUBLE_EQ(planner.weights.inter, 1.0);
+  EXPECT_DOUBLE_EQ(planner.weights.obs, 2.0);
+  EXPECT_DOUBLE_EQ(planner.weights.dyn, 3.0);
+  EXPECT_DOUBLE_EQ(planner.weights.form, 4.0);
+  EXPECT_DOUBLE_EQ(planner.weights.ctrl, 5.0);
+  EXPECT_DOUBLE_EQ(planner.weights.time, 0.0);
+  EXPECT_DOUBLE_EQ(planner.collision.d_thr_wmr, 0.5);
+  EXPECT_DOUBLE_EQ(planner.collision.d_thr_obs, 0.4);
+  EXPECT_DOUBLE_EQ(planner.collision.inter_robot_b, 0.25);
+  EXPECT_DOUBLE_EQ(planner.formation.a, 2.5);
+  EXPECT_EQ(planner.formation.laplacian, LaplacianKind::kPlain);
+  EXPECT_EQ(planner.solver.max_iterations, 30);
+  EXPECT_DOUBLE_EQ(planner.solver.time_cap_ms, 99.5);
+  EXPECT_DOUBLE_EQ(planner.solver.function_tolerance, 0.0);
+  EXPECT_DOUBLE_EQ(planner.solver.gradient_tolerance, 1e-8);
+  EXPECT_EQ(planner.solver.lbfgs_memory, 3);
+  EXPECT_DOUBLE_EQ(planner.safety.check_step_s, 0.1);
+}
+
+TEST(Planner, LaplacianNames) {
+  EXPECT_EQ(to_string(LaplacianKind::kNormalized), "normalized");
+  EXPECT_EQ(to_string(LaplacianKind::kPlain), "plain");
+  EXPECT_EQ(planner_error("formation: {laplacian: normalised}\n"),
+            "config/planner.yaml: formation.laplacian: expected normalized or plain, got "
+            "'normalised' (line 1, column 24)");
+}
+
+TEST(Planner, InterRobotBStrictlyBetweenZeroAndOne) {
+  EXPECT_EQ(planner_error("collision:\n  inter_robot_b: 1.5\n"),
+            "config/planner.yaml: collision.inter_robot_b: must be in (0, 1), got 1.5 "
+            "(line 2, column 18)");
+  EXPECT_EQ(planner_error("collision:\n  inter_robot_b: 1\n"),
+            "config/planner.yaml: collision.inter_robot_b: must be in (0, 1), got 1 "
+            "(line 2, column 18)");
+  EXPECT_EQ(planner_error("collision:\n  inter_robot_b: 0\n"),
+            "config/planner.yaml: collision.inter_robot_b: must be in (0, 1), got 0 "
+            "(line 2, column 18)");
+}
+
+TEST(Planner, WeightsNonNegative) {
+  EXPECT_EQ(planner_error("weights:\n  inter: -1\n"),
+            "config/planner.yaml: weights.inter: must be >= 0, got -1 (line 2, column 10)");
+  EXPECT_EQ(planner_error("weights:\n  inter: high\n"),
+            "config/planner.yaml: weights.inter: expected number, got 'high' (line 2, column 10)");
+  EXPECT_EQ(planner_error("weights:\n  inter: [1, 2]\n"),
+            "config/planner.yaml: weights.inter: expected number, got sequence "
+            "(line 2, column 10)");
+  EXPECT_EQ(planner_error("weights:\n  lambda_inter: 1\n"),
+            "config/planner.yaml: weights.lambda_inter: unknown key (expected one of: inter, obs, "
+            "dyn, form, ctrl, time) (line 2, column 3)");
+}
+
+TEST(Planner, ThresholdsPositive) {
+  EXPECT_EQ(planner_error("collision: {d_thr_wmr: 0}\n"),
+            "config/planner.yaml: collision.d_thr_wmr: must be > 0, got 0 (line 1, column 24)");
+  EXPECT_EQ(planner_error("collision: {d_thr_obs: -0.3}\n"),
+            "config/planner.yaml: collision.d_thr_obs: must be > 0, got -0.3 (line 1, column 24)");
+  EXPECT_EQ(planner_error("formation: {a: 0}\n"),
+            "config/planner.yaml: formation.a: must be > 0, got 0 (line 1, column 16)");
+  EXPECT_EQ(planner_error("rate_hz: 0\n"),
+            "config/planner.yaml: rate_hz: must be > 0, got 0 (line 1, column 10)");
+}
+
+TEST(Planner, Horizon) {
+  EXPECT_EQ(planner_error("horizon: {pieces: 65}\n"),
+            "config/planner.yaml: horizon.pieces: must be in [1, 64], got 65 (line 1, column 19)");
+  EXPECT_EQ(planner_error("horizon: {pieces: 0}\n"),
+            "config/planner.yaml: horizon.pieces: must be in [1, 64], got 0 (line 1, column 19)");
+  EXPECT_EQ(planner_error("horizon: {pieces: 8.5}\n"),
+            "config/planner.yaml: horizon.pieces: expected integer, got '8.5' "
+            "(line 1, column 19)");
+  EXPECT_EQ(planner_error("horizon: {samples_per_piece: 0}\n"),
+            "config/planner.yaml: horizon.samples_per_piece: must be >= 1, got 0 "
+            "(line 1, column 30)");
+  EXPECT_EQ(planner_error("horizon: {duration_s: 0}\n"),
+            "config/planner.yaml: horizon.duration_s: must be > 0, got 0 (line 1, column 23)");
+}
+
+TEST(Planner, TimeCapBelowThePlanningPeriod) {
+  EXPECT_EQ(planner_error("rate_hz: 50\nsolver: {time_cap_ms: 20}\n"),
+            "config/planner.yaml: solver.time_cap_ms: must be < 1000 / rate_hz = 20 ms, got 20 "
+            "(line 2, column 23)");
+  // The default cap (20 ms) against a faster rate, without the key written.
+  EXPECT_EQ(planner_error("rate_hz: 100\n"),
+            "config/planner.yaml: solver.time_cap_ms: must be < 1000 / rate_hz = 10 ms, got 20 "
+            "(line 1, column 1)");
+  EXPECT_EQ(planner_error("solver: {time_cap_ms: 0}\n"),
+            "config/planner.yaml: solver.time_cap_ms: must be > 0, got 0 (line 1, column 23)");
+}
+
+TEST(Planner, Solver) {
+  EXPECT_EQ(planner_error("solver: {max_iterations: 0}\n"),
+            "config/planner.yaml: solver.max_iterations: must be >= 1, got 0 "
+            "(line 1, column 26)");
+  EXPECT_EQ(planner_error("solver: {lbfgs_memory: 0}\n"),
+            "config/planner.yaml: solver.lbfgs_memory: must be >= 1, got 0 (line 1, column 24)");
+  EXPECT_EQ(planner_error("solver: {gradient_tolerance: -1e-6}\n"),
+            "config/planner.yaml: solver.gradient_tolerance: must be >= 0, got -1e-06 "
+            "(line 1, column 30)");
+}
+
+TEST(Planner, SafetyCheckStep) {
+  EXPECT_EQ(planner_error("safety: {check_step_s: 0}\n"),
+            "config/planner.yaml: safety.check_step_s: must be > 0, got 0 (line 1, column 24)");
+  EXPECT_EQ(planner_error("safety: {check_step_s: 5}\n"),
+            "config/planner.yaml: safety.check_step_s: must be <= horizon.duration_s (4), got 5 "
+            "(line 1, column 24)");
+}
+
+}  // namespace
+}  // namespace react::config
