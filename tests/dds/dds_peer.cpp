@@ -48,6 +48,7 @@ int usage() {
                "  publish-states         robot_state of robots 1..3, round after round\n"
                "  publish-trajectories   N trajectories of robots 1 and 2 at 20 Hz, then idle\n"
                "  publish-large-map      one map of the largest size the IDL allows, then idle\n"
+               "  print-profile          print the participant profile used, then exit\n"
                "  publish-invalid        invalid trajectories (raw Fast DDS writer), then a valid "
                "one, repeatedly\n"
                "The domain id comes from REACT_DOMAIN_ID.\n";
@@ -123,6 +124,13 @@ int main(int argc, char** argv) {
     if (mode == "publish-invalid") return publish_invalid();
     react::dds::Participant participant(options);
 
+    if (mode == "print-profile") {
+      std::cout << "profile "
+                << (participant.profile_used().empty() ? "(Fast DDS defaults)"
+                                                       : participant.profile_used())
+                << std::endl;
+      return 0;
+    }
     if (mode == "publish-all") {
       react::test::AllTopicsPublisher publisher(participant);
       say("ready");

@@ -94,6 +94,20 @@ INSTANTIATE_TEST_SUITE_P(Profiles, ExchangeEveryTopic,
                                                                       : std::string("UdpOnlyXml");
                          });
 
+// Without a configured profiles file, the file named by FASTRTPS_DEFAULT_PROFILES_FILE provides
+// the participant profile; without either, Fast DDS's defaults apply.
+TEST(Participant, ProfileFromTheFastDdsEnvironmentVariable) {
+  std::vector<std::string> env = peer_env();
+  env.push_back("FASTRTPS_DEFAULT_PROFILES_FILE=" + kProfilesDir + "udp_only.xml");
+  ChildProcess with_env({kPeer, "print-profile"}, env);
+  EXPECT_EQ(with_env.read_line(kGenerous), "profile react_participant");
+  EXPECT_EQ(with_env.wait(kGenerous), 0);
+
+  ChildProcess without({kPeer, "print-profile"}, peer_env());
+  EXPECT_EQ(without.read_line(kGenerous), "profile (Fast DDS defaults)");
+  EXPECT_EQ(without.wait(kGenerous), 0);
+}
+
 // A subscriber created after the manager published formations 1..3 receives the last one
 // (transient-local, keep-last 1) and nothing older.
 TEST(Formation, LateJoiningSubscriberReceivesTheLastFormation) {

@@ -81,6 +81,7 @@ struct Publisher<Topic>::Impl final : public fdds::DataWriterListener {
   SequenceGate gate;                            // guarded by mutex
   PublisherStatistics stats;                    // guarded by mutex
   std::map<InstanceHandle, RobotId> instances;  // guarded by mutex
+  std::set<RobotId> registered_keys;            // guarded by mutex
   log::RateLimiter write_failure_log{kNanosecondsPerSecond};
   log::RateLimiter refusal_log{kNanosecondsPerSecond};
 
@@ -121,9 +122,11 @@ struct Publisher<Topic>::Impl final : public fdds::DataWriterListener {
     }
     if constexpr (Topic::kKeyed) {
       // Remember which instance is which robot, to name it in deadline events.
-      const InstanceHandle handle = writer->register_instance(&buffer);
-      if (handle != eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) {
-        instances.emplace(handle, Topic::key(sample));
+      if (registered_keys.insert(Topic::key(sample)).second) {
+        const InstanceHandle handle = writer->register_instance(&buffer);
+        if (handle != eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) {
+          instances.emplace(handle, Topic::key(sample));
+        }
       }
     }
     if (writer->write(&buffer)) {
