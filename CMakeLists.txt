@@ -23,6 +23,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(GTest REQUIRED)
 find_package(PNG REQUIRED)
+find_package(LEMON REQUIRED NAMES lemon)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 enable_testing()
