@@ -101,6 +101,8 @@ TEST(TcfR2t, NeverSwapsAlongAnEdge) {
   const TcfR2tResult r = solve_checked(p);
   EXPECT_EQ(r.solution.makespan, 0);
   EXPECT_EQ(r.solution.assignment, (std::vector<int>{1, 0}));
+  const TcfR2tResult direct = solve_checked(p, {.expansion = EdgeExpansion::kDirectArcs});
+  EXPECT_EQ(direct.solution.assignment, (std::vector<int>{1, 0}));
 }
 
 TEST(TcfR2t, RefusesInvalidProblems) {
@@ -169,9 +171,12 @@ TEST(TcfR2t, RandomInstancesAreOptimalForTheirHorizon) {
     }
     for (HorizonSearch search : {HorizonSearch::kLinear, HorizonSearch::kDoublingBisection}) {
       for (bool lower_bound : {false, true}) {
-        const TcfR2tResult other = solve_checked(p, {search, lower_bound});
-        EXPECT_EQ(other.solution.makespan, horizon);
-        EXPECT_EQ(other.solution.cost, r.solution.cost);
+        for (EdgeExpansion expansion : {EdgeExpansion::kPaperGadget, EdgeExpansion::kDirectArcs}) {
+          // solve_checked runs the conflict checker: direct arcs never yield a swap.
+          const TcfR2tResult other = solve_checked(p, {search, lower_bound, expansion});
+          EXPECT_EQ(other.solution.makespan, horizon);
+          EXPECT_EQ(other.solution.cost, r.solution.cost);
+        }
       }
     }
   }

@@ -1,45 +1,29 @@
 #include "react/assignment/flow_network.hpp"
 
 #include <algorithm>
-#include <functional>
 #include <limits>
 
 namespace react::assignment {
 
 void FlowNetwork::reset(int node_count) {
   first_.assign(static_cast<std::size_t>(node_count), -1);
-  next_.clear();
-  head_.clear();
-  residual_.clear();
-  capacity_.clear();
-  cost_.clear();
+  arcs_.clear();
 }
 
 int FlowNetwork::add_arc(int u, int v, int capacity, Cost cost) {
-  const int arc = static_cast<int>(head_.size());
-  head_.push_back(v);
-  residual_.push_back(capacity);
-  capacity_.push_back(capacity);
-  cost_.push_back(cost);
-  next_.push_back(first_[static_cast<std::size_t>(u)]);
-  first_[static_cast<std::size_t>(u)] = arc;
-
-  head_.push_back(u);
-  residual_.push_back(0);
-  capacity_.push_back(0);
-  cost_.push_back(-cost);
-  next_.push_back(first_[static_cast<std::size_t>(v)]);
-  first_[static_cast<std::size_t>(v)] = arc + 1;
+  const int arc = static_cast<int>(arcs_.size());
+  int& first_u = first_[static_cast<std::size_t>(u)];
+  arcs_.push_back(Arc{v, first_u, capacity, capacity, cost});
+  first_u = arc;
+  int& first_v = first_[static_cast<std::size_t>(v)];
+  arcs_.push_back(Arc{u, first_v, 0, 0, -cost});
+  first_v = arc + 1;
   return arc;
 }
 
-void FlowNetwork::set_capacity(int arc, int capacity) {
-  capacity_[static_cast<std::size_t>(arc)] = capacity;
-  residual_[static_cast<std::size_t>(arc)] = capacity;
-  residual_[static_cast<std::size_t>(arc ^ 1)] = 0;
+void FlowNetwork::clear_flow() {
+  for (Arc& arc : arcs_) arc.residual = arc.capacity;
 }
-
-void FlowNetwork::clear_flow() { residual_ = capacity_; }
 
 // ------------------------------------------------------------------------------------ MaxFlow
 
@@ -50,13 +34,11 @@ bool MaxFlow::build_levels(const FlowNetwork& network, int source, int sink) {
   level_[static_cast<std::size_t>(source)] = 0;
   for (std::size_t head = 0; head < queue_.size(); ++head) {
     const int u = queue_[head];
-    for (int a = network.first_[static_cast<std::size_t>(u)]; a >= 0;
-         a = network.next_[static_cast<std::size_t>(a)]) {
-      const int v = network.head_[static_cast<std::size_t>(a)];
-      if (network.residual_[static_cast<std::size_t>(a)] > 0 &&
-          level_[static_cast<std::size_t>(v)] < 0) {
-        level_[static_cast<std::size_t>(v)] = level_[static_cast<std::size_t>(u)] + 1;
-        queue_.push_back(v);
+    for (int a = network.first_[static_cast<std::size_t>(u)]; a >= 0; a = network.at(a).next) {
+      const FlowNetwork::Arc& arc = network.at(a);
+      if (arc.residual > 0 && level_[static_cast<std::size_t>(arc.head)] < 0) {
+        level_[static_cast<std::size_t>(arc.head)] = level_[static_cast<std::size_t>(u)] + 1;
+        queue_.push_back(arc.head);
       }
     }
   }
@@ -65,18 +47,16 @@ bool MaxFlow::build_levels(const FlowNetwork& network, int source, int sink) {
 
 int MaxFlow::push(FlowNetwork& network, int node, int sink, int amount) {
   if (node == sink) return amount;
-  for (int& a = current_[static_cast<std::size_t>(node)]; a >= 0;
-       a = network.next_[static_cast<std::size_t>(a)]) {
-    const int v = network.head_[static_cast<std::size_t>(a)];
-    if (network.residual_[static_cast<std::size_t>(a)] <= 0 ||
-        level_[static_cast<std::size_t>(v)] != level_[static_cast<std::size_t>(node)] + 1) {
+  for (int& a = current_[static_cast<std::size_t>(node)]; a >= 0; a = network.at(a).next) {
+    FlowNetwork::Arc& arc = network.arcs_[static_cast<std::size_t>(a)];
+    if (arc.residual <= 0 ||
+        level_[static_cast<std::size_t>(arc.head)] != level_[static_cast<std::size_t>(node)] + 1) {
       continue;
     }
-    const int pushed =
-        push(network, v, sink, std::min(amount, network.residual_[static_cast<std::size_t>(a)]));
+    const int pushed = push(network, arc.head, sink, std::min(amount, arc.residual));
     if (pushed > 0) {
-      network.residual_[static_cast<std::size_t>(a)] -= pushed;
-      network.residual_[static_cast<std::size_t>(a ^ 1)] += pushed;
+      arc.residual -= pushed;
+      network.arcs_[static_cast<std::size_t>(a ^ 1)].residual += pushed;
       return pushed;
     }
   }
@@ -99,105 +79,107 @@ int MaxFlow::solve(FlowNetwork& network, int source, int sink, int limit) {
 // -------------------------------------------------------------------------------- MinCostFlow
 
 bool MinCostFlow::dijkstra(const FlowNetwork& network, int source, int sink) {
+  // Dial's bucket queue: reduced costs are small non-negative integers, so Dijkstra costs
+  // O(arcs + largest distance). It stops once the sink is settled.
   constexpr FlowNetwork::Cost kInfinity = std::numeric_limits<FlowNetwork::Cost>::max() / 4;
   distance_.assign(static_cast<std::size_t>(network.node_count()), kInfinity);
-  heap_.clear();
+  for (std::vector<int>& bucket : buckets_) bucket.clear();
+  const auto enqueue = [this](FlowNetwork::Cost d, int v) {
+    const std::size_t index = static_cast<std::size_t>(d);
+    if (index >= buckets_.size()) buckets_.resize(index + 1);
+    buckets_[index].push_back(v);
+  };
   distance_[static_cast<std::size_t>(source)] = 0;
-  heap_.emplace_back(0, source);
-  const auto greater = std::greater<std::pair<FlowNetwork::Cost, int>>();
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), greater);
-    const auto [d, u] = heap_.back();
-    heap_.pop_back();
-    if (d > distance_[static_cast<std::size_t>(u)]) continue;
-    const FlowNetwork::Cost pu = potential_[static_cast<std::size_t>(u)];
-    for (int a = network.first_[static_cast<std::size_t>(u)]; a >= 0;
-         a = network.next_[static_cast<std::size_t>(a)]) {
-      if (network.residual_[static_cast<std::size_t>(a)] <= 0) continue;
-      const int v = network.head_[static_cast<std::size_t>(a)];
-      const FlowNetwork::Cost reduced =
-          network.cost_[static_cast<std::size_t>(a)] + pu - potential_[static_cast<std::size_t>(v)];
-      const FlowNetwork::Cost candidate = d + reduced;
-      if (candidate < distance_[static_cast<std::size_t>(v)]) {
-        distance_[static_cast<std::size_t>(v)] = candidate;
-        heap_.emplace_back(candidate, v);
-        std::push_heap(heap_.begin(), heap_.end(), greater);
+  enqueue(0, source);
+  FlowNetwork::Cost to_sink = kInfinity;
+  for (std::size_t d = 0; d < buckets_.size() && to_sink == kInfinity; ++d) {
+    // Index, not reference: enqueue may grow buckets_ (and bucket d itself) meanwhile.
+    for (std::size_t k = 0; k < buckets_[d].size(); ++k) {
+      const int u = buckets_[d][k];
+      const auto du = static_cast<FlowNetwork::Cost>(d);
+      if (distance_[static_cast<std::size_t>(u)] != du) continue;  // a stale entry
+      if (u == sink) {
+        to_sink = du;
+        break;
+      }
+      const FlowNetwork::Cost base = du + potential_[static_cast<std::size_t>(u)];
+      for (int a = network.first_[static_cast<std::size_t>(u)]; a >= 0; a = network.at(a).next) {
+        const FlowNetwork::Arc& arc = network.at(a);
+        if (arc.residual <= 0) continue;
+        const FlowNetwork::Cost candidate =
+            base + arc.cost - potential_[static_cast<std::size_t>(arc.head)];
+        if (candidate < distance_[static_cast<std::size_t>(arc.head)]) {
+          distance_[static_cast<std::size_t>(arc.head)] = candidate;
+          enqueue(candidate, arc.head);
+        }
       }
     }
   }
-  const FlowNetwork::Cost to_sink = distance_[static_cast<std::size_t>(sink)];
-  if (to_sink >= kInfinity) return false;
-  // Johnson's update, capped at the sink's distance so reduced costs stay non-negative for
-  // nodes Dijkstra did not settle below it.
+  if (to_sink == kInfinity) return false;
+  sink_distance_ = to_sink;
+  // Johnson's update, capped at the sink's distance: nodes not settled below it are at least
+  // that far, and the cap keeps every residual arc's reduced cost non-negative.
   for (std::size_t v = 0; v < distance_.size(); ++v) {
     potential_[v] += std::min(distance_[v], to_sink);
   }
   return true;
 }
 
-int MinCostFlow::push(FlowNetwork& network, int node, int sink, int amount) {
-  if (node == sink) return amount;
-  const FlowNetwork::Cost pu = potential_[static_cast<std::size_t>(node)];
-  for (int& a = current_[static_cast<std::size_t>(node)]; a >= 0;
-       a = network.next_[static_cast<std::size_t>(a)]) {
-    if (network.residual_[static_cast<std::size_t>(a)] <= 0) continue;
-    const int v = network.head_[static_cast<std::size_t>(a)];
-    // Admissible: reduced cost 0 and one BFS level further (no zero-cost cycles).
-    if (level_[static_cast<std::size_t>(v)] != level_[static_cast<std::size_t>(node)] + 1 ||
-        network.cost_[static_cast<std::size_t>(a)] + pu - potential_[static_cast<std::size_t>(v)] !=
-            0) {
+bool MinCostFlow::augment(FlowNetwork& network, int source, int sink) {
+  // Iterative depth-first search over admissible arcs (residual > 0, reduced cost 0). A node
+  // it leaves without reaching the sink is a dead end for the rest of the phase: augmenting
+  // along a path cannot open a way from it to the sink.
+  stack_arcs_.clear();
+  int node = source;
+  mark_[static_cast<std::size_t>(source)] = phase_mark_;
+  while (true) {
+    if (node == sink) {
+      for (int a : stack_arcs_) {
+        --network.arcs_[static_cast<std::size_t>(a)].residual;
+        ++network.arcs_[static_cast<std::size_t>(a ^ 1)].residual;
+        mark_[static_cast<std::size_t>(network.at(a).head)] = 0;  // path nodes stay usable
+      }
+      mark_[static_cast<std::size_t>(source)] = 0;
+      return true;
+    }
+    const FlowNetwork::Cost pu = potential_[static_cast<std::size_t>(node)];
+    int& a = current_[static_cast<std::size_t>(node)];
+    while (a >= 0) {
+      const FlowNetwork::Arc& arc = network.at(a);
+      // Only nodes Dijkstra reached within the sink's distance can lie on a shortest path.
+      if (arc.residual > 0 && mark_[static_cast<std::size_t>(arc.head)] != phase_mark_ &&
+          distance_[static_cast<std::size_t>(arc.head)] <= sink_distance_ &&
+          arc.cost + pu == potential_[static_cast<std::size_t>(arc.head)]) {
+        break;
+      }
+      a = arc.next;
+    }
+    if (a >= 0) {  // advance
+      stack_arcs_.push_back(a);
+      node = network.at(a).head;
+      mark_[static_cast<std::size_t>(node)] = phase_mark_;
       continue;
     }
-    const int pushed =
-        push(network, v, sink, std::min(amount, network.residual_[static_cast<std::size_t>(a)]));
-    if (pushed > 0) {
-      network.residual_[static_cast<std::size_t>(a)] -= pushed;
-      network.residual_[static_cast<std::size_t>(a ^ 1)] += pushed;
-      return pushed;
-    }
+    if (stack_arcs_.empty()) return false;  // the source itself is a dead end
+    // Retreat: `node` stays marked (dead); its parent tries its next arc.
+    const int back = stack_arcs_.back();
+    stack_arcs_.pop_back();
+    node = network.at(back ^ 1).head;
+    current_[static_cast<std::size_t>(node)] = network.at(back).next;
   }
-  return 0;
 }
 
 MinCostFlow::Outcome MinCostFlow::solve(FlowNetwork& network, int source, int sink, int limit) {
   Outcome outcome;
   const std::size_t n = static_cast<std::size_t>(network.node_count());
   potential_.assign(n, 0);  // costs are non-negative: zero potentials are feasible
+  mark_.assign(n, 0);
+  phase_mark_ = 0;
   while (outcome.flow < limit && dijkstra(network, source, sink)) {
     ++outcome.phases;
-    // Blocking flow on the admissible subgraph, level by level (Dinic).
-    while (outcome.flow < limit) {
-      level_.assign(n, -1);
-      queue_.clear();
-      queue_.push_back(source);
-      level_[static_cast<std::size_t>(source)] = 0;
-      for (std::size_t head = 0; head < queue_.size(); ++head) {
-        const int u = queue_[head];
-        const FlowNetwork::Cost pu = potential_[static_cast<std::size_t>(u)];
-        for (int a = network.first_[static_cast<std::size_t>(u)]; a >= 0;
-             a = network.next_[static_cast<std::size_t>(a)]) {
-          const int v = network.head_[static_cast<std::size_t>(a)];
-          if (network.residual_[static_cast<std::size_t>(a)] > 0 &&
-              level_[static_cast<std::size_t>(v)] < 0 &&
-              network.cost_[static_cast<std::size_t>(a)] + pu -
-                      potential_[static_cast<std::size_t>(v)] ==
-                  0) {
-            level_[static_cast<std::size_t>(v)] = level_[static_cast<std::size_t>(u)] + 1;
-            queue_.push_back(v);
-          }
-        }
-      }
-      if (level_[static_cast<std::size_t>(sink)] < 0) break;
-      current_ = network.first_;
-      int phase_flow = 0;
-      while (outcome.flow < limit) {
-        const int pushed = push(network, source, sink, limit - outcome.flow);
-        if (pushed == 0) break;
-        outcome.flow += pushed;
-        phase_flow += pushed;
-      }
-      if (phase_flow == 0) break;
-    }
+    ++phase_mark_;
+    current_ = network.first_;
+    while (outcome.flow < limit && augment(network, source, sink)) ++outcome.flow;
   }
   outcome.cost = 0;
   for (int a = 0; a < network.arc_count(); a += 2) {

@@ -52,7 +52,7 @@ int bottleneck_lower_bound(const GridProblem& problem) {
 }
 
 bool TcfR2tSolver::feasible(const GridProblem& problem, int horizon) {
-  network_.build(problem, horizon);
+  network_.build(problem, horizon, options_.expansion);
   const int n = static_cast<int>(problem.robots.size());
   return max_flow_.solve(network_.flow_network(), network_.source(), network_.sink(), n) == n;
 }
@@ -72,16 +72,25 @@ Result<TcfR2tResult> TcfR2tSolver::solve(const GridProblem& problem) {
   const int upper = n + largest;
   stats.lower_bound = options_.bottleneck_lower_bound ? bottleneck_lower_bound(problem) : 0;
 
+  // Paper Algorithm 1 runs the min-cost max-flow at every horizon; its flow tells whether the
+  // horizon is feasible. The doubling search runs it at the lower bound (usually the answer)
+  // and only a max-flow at the other horizons it tries.
+  const auto min_cost_flow_at = [&](int horizon) {
+    ++stats.horizons_tried;
+    network_.build(problem, horizon, options_.expansion);
+    return min_cost_flow_.solve(network_.flow_network(), network_.source(), network_.sink(), n);
+  };
   const auto check = [&](int horizon) {
     ++stats.horizons_tried;
     return feasible(problem, horizon);
   };
   int horizon = stats.lower_bound;
-  if (options_.search == HorizonSearch::kLinear) {
-    while (horizon <= upper && !check(horizon)) ++horizon;
-  } else if (!check(horizon)) {
+  MinCostFlow::Outcome outcome = min_cost_flow_at(horizon);
+  if (outcome.flow < n && options_.search == HorizonSearch::kLinear) {
+    while (horizon < upper && outcome.flow < n) outcome = min_cost_flow_at(++horizon);
+  } else if (outcome.flow < n) {
     // Feasibility is monotone in T (robots can wait on their targets): grow the step until a
-    // feasible horizon, then bisect between the last infeasible and it.
+    // feasible horizon, then bisect between the last infeasible one and it.
     int infeasible = horizon;
     int step = 1;
     int candidate = std::min(horizon + 1, upper);
@@ -100,18 +109,11 @@ Result<TcfR2tResult> TcfR2tSolver::solve(const GridProblem& problem) {
       }
     }
     horizon = candidate;
+    if (horizon <= upper) outcome = min_cost_flow_at(horizon);
   }
-  if (horizon > upper) {
+  if (outcome.flow < n) {
     return Error{"no conflict-free plan within " + std::to_string(upper) +
                  " steps (N + largest distance): the grid is too small for the robots"};
-  }
-
-  network_.build(problem, horizon);
-  const MinCostFlow::Outcome outcome =
-      min_cost_flow_.solve(network_.flow_network(), network_.source(), network_.sink(), n);
-  if (outcome.flow != n) {
-    return Error{"internal: the min-cost flow carried " + std::to_string(outcome.flow) + " of " +
-                 std::to_string(n) + " robots at a feasible horizon"};
   }
   stats.mcmf_phases = outcome.phases;
   stats.network_nodes = network_.flow_network().node_count();

@@ -33,18 +33,25 @@ void grid_distances(const GridGraph& grid, const std::vector<GridPoint>& sources
 
 }  // namespace
 
+// Node layout: source 0, sink 1, "0 out" of every vertex, then per step t the block
+// ["t in" of every vertex, "t out" of every vertex, gadget ins, gadget outs].
+int TimeExpandedNetwork::layer_size() const {
+  return 2 * vertices_ + (expansion_ == EdgeExpansion::kPaperGadget ? 2 * edges_ : 0);
+}
+
 int TimeExpandedNetwork::out_node(int t, int v) const {
   if (t == 0) return 2 + v;
-  return 2 + vertices_ + (t - 1) * (2 * vertices_ + 2 * edges_) + vertices_ + v;
+  return 2 + vertices_ + (t - 1) * layer_size() + vertices_ + v;
 }
 
 int TimeExpandedNetwork::in_node(int t, int v) const {
-  return 2 + vertices_ + (t - 1) * (2 * vertices_ + 2 * edges_) + v;
+  return 2 + vertices_ + (t - 1) * layer_size() + v;
 }
 
-void TimeExpandedNetwork::build(const GridProblem& problem, int horizon) {
+void TimeExpandedNetwork::build(const GridProblem& problem, int horizon, EdgeExpansion expansion) {
   const GridGraph& grid = problem.grid;
   horizon_ = horizon;
+  expansion_ = expansion;
   vertices_ = grid.vertex_count();
   edge_list_.clear();
   for (int y = 0; y < grid.height(); ++y) {
@@ -62,7 +69,7 @@ void TimeExpandedNetwork::build(const GridProblem& problem, int horizon) {
            distance_to_targets_[static_cast<std::size_t>(v)] <= horizon - t;
   };
 
-  network_.reset(2 + vertices_ + horizon * (2 * vertices_ + 2 * edges_));
+  network_.reset(2 + vertices_ + horizon * layer_size());
   for (const GridPoint& r : problem.robots) {
     if (usable(0, grid.index(r))) network_.add_arc(source(), out_node(0, grid.index(r)), 1, 0);
   }
@@ -78,10 +85,14 @@ void TimeExpandedNetwork::build(const GridProblem& problem, int horizon) {
       const bool a_to_b = usable(t - 1, a) && usable(t, b);
       const bool b_to_a = usable(t - 1, b) && usable(t, a);
       if (!a_to_b && !b_to_a) continue;
+      const FlowNetwork::Cost move = move_cost(problem, grid.point(a), grid.point(b));
+      if (expansion == EdgeExpansion::kDirectArcs) {
+        if (a_to_b) network_.add_arc(out_node(t - 1, a), in_node(t, b), 1, move);
+        if (b_to_a) network_.add_arc(out_node(t - 1, b), in_node(t, a), 1, move);
+        continue;
+      }
       const int gadget_in = gadget_base + e;
       const int gadget_out = gadget_base + edges_ + e;
-      const FlowNetwork::Cost cost =
-          move_cost(problem, grid.point(a), grid.point(b));  // Delta x_max or 1
       if (a_to_b) {
         network_.add_arc(out_node(t - 1, a), gadget_in, 1, 0);
         network_.add_arc(gadget_out, in_node(t, b), 1, 0);
@@ -90,7 +101,7 @@ void TimeExpandedNetwork::build(const GridProblem& problem, int horizon) {
         network_.add_arc(out_node(t - 1, b), gadget_in, 1, 0);
         network_.add_arc(gadget_out, in_node(t, a), 1, 0);
       }
-      network_.add_arc(gadget_in, gadget_out, 1, cost);
+      network_.add_arc(gadget_in, gadget_out, 1, move);  // Delta x_max or 1
     }
   }
   for (const GridPoint& g : problem.targets) {
@@ -119,9 +130,9 @@ void TimeExpandedNetwork::decode(const GridProblem& problem, GridSolution& solut
     path.push_back(problem.robots[i]);
     for (int t = 1; t <= horizon_; ++t) {
       int node = network_.head(flowing_arc(out_node(t - 1, v)));
-      if (node != in_node(t, v)) {                // entered an edge gadget: cross it
-        node = network_.head(flowing_arc(node));  // gadget in -> gadget out
-        node = network_.head(flowing_arc(node));  // gadget out -> "t in" of the other end
+      if (node >= in_node(t, 0) + 2 * vertices_) {  // entered an edge gadget: cross it
+        node = network_.head(flowing_arc(node));    // gadget in -> gadget out
+        node = network_.head(flowing_arc(node));    // gadget out -> "t in" of the other end
       }
       v = node - in_node(t, 0);
       path.push_back(grid.point(v));

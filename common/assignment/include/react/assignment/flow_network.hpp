@@ -4,8 +4,8 @@
 #include <vector>
 
 // A directed flow network in forward-star form, arcs stored in pairs (arc a and its residual
-// a ^ 1), with the two solvers TCF-R2T needs: a unit-capacity max-flow (feasibility of a
-// horizon) and a min-cost max-flow with an optimality guarantee.
+// a ^ 1), with the two solvers TCF-R2T needs: a max-flow (feasibility of a horizon) and a
+// min-cost max-flow with an optimality guarantee.
 namespace react::assignment {
 
 class FlowNetwork {
@@ -20,33 +20,36 @@ class FlowNetwork {
   int add_arc(int u, int v, int capacity, Cost cost);
 
   int node_count() const { return static_cast<int>(first_.size()); }
-  int arc_count() const { return static_cast<int>(head_.size()); }
+  int arc_count() const { return static_cast<int>(arcs_.size()); }
 
-  int head(int arc) const { return head_[static_cast<std::size_t>(arc)]; }
-  int residual(int arc) const { return residual_[static_cast<std::size_t>(arc)]; }
-  // Flow on a forward arc (what its residual holds).
-  int flow(int arc) const { return residual_[static_cast<std::size_t>(arc ^ 1)]; }
-  Cost cost(int arc) const { return cost_[static_cast<std::size_t>(arc)]; }
-  int capacity(int arc) const { return capacity_[static_cast<std::size_t>(arc)]; }
+  int head(int arc) const { return at(arc).head; }
+  int residual(int arc) const { return at(arc).residual; }
+  // Flow on a forward arc (what its residual arc holds).
+  int flow(int arc) const { return at(arc ^ 1).residual; }
+  Cost cost(int arc) const { return at(arc).cost; }
+  int capacity(int arc) const { return at(arc).capacity; }
   int first_arc(int node) const { return first_[static_cast<std::size_t>(node)]; }
-  int next_arc(int arc) const { return next_[static_cast<std::size_t>(arc)]; }
-  // Sets a forward arc's capacity, clearing its flow.
-  void set_capacity(int arc, int capacity);
+  int next_arc(int arc) const { return at(arc).next; }
   // Clears the flow on every arc.
   void clear_flow();
 
  private:
   friend class MaxFlow;
   friend class MinCostFlow;
-  std::vector<int> first_;     // first arc out of each node, -1 if none
-  std::vector<int> next_;      // next arc out of the same tail
-  std::vector<int> head_;      // arc's head node
-  std::vector<int> residual_;  // residual capacity
-  std::vector<int> capacity_;  // original capacity (forward arcs; 0 for residual arcs)
-  std::vector<Cost> cost_;     // cost per unit (residual arcs: negated)
+  struct Arc {
+    int head;      // the arc's head node
+    int next;      // next arc out of the same tail, -1 at the end
+    int residual;  // residual capacity
+    int capacity;  // original capacity (0 for residual arcs)
+    Cost cost;     // cost per unit (residual arcs: negated)
+  };
+  const Arc& at(int arc) const { return arcs_[static_cast<std::size_t>(arc)]; }
+
+  std::vector<int> first_;  // first arc out of each node, -1 if none
+  std::vector<Arc> arcs_;
 };
 
-// Dinic's max-flow, sized for unit capacities. Keeps its work arrays between calls.
+// Dinic's max-flow. Keeps its work arrays between calls.
 class MaxFlow {
  public:
   // Maximum flow from `source` to `sink`, stopping once `limit` is reached. Leaves the flow in
@@ -61,12 +64,13 @@ class MaxFlow {
   std::vector<int> queue_;
 };
 
-// Min-cost max-flow by the primal-dual method: Dijkstra on reduced costs (node potentials keep
-// them non-negative) finds the shortest augmenting-path length, then a blocking flow on the
-// arcs of reduced cost 0 pushes every shortest path of that length at once. With all costs
-// non-negative the result is optimal: among flows of maximum value (up to `limit`) it has the
-// least cost. Successive shortest paths (paper Sec. III) is the special case of one path per
-// phase. Keeps its work arrays between calls.
+// Min-cost max-flow for unit-capacity networks with non-negative costs, by the primal-dual
+// method: Dijkstra on reduced costs (node potentials keep them non-negative; a bucket queue,
+// since costs are small integers) finds the shortest augmenting-path length, then depth-first
+// search over the arcs of reduced cost 0 pushes every shortest path of that length (a blocking
+// flow, dead ends pruned). Successive shortest paths (paper Sec. III) is the special case of
+// one path per Dijkstra. Optimal: among flows of maximum value (up to `limit`) the result has
+// the least cost. Keeps its work arrays between calls.
 class MinCostFlow {
  public:
   struct Outcome {
@@ -78,13 +82,17 @@ class MinCostFlow {
 
  private:
   bool dijkstra(const FlowNetwork& network, int source, int sink);
-  int push(FlowNetwork& network, int node, int sink, int amount);
+  // Pushes one unit along an admissible path; false if none is left in this phase.
+  bool augment(FlowNetwork& network, int source, int sink);
+
   std::vector<FlowNetwork::Cost> potential_;
   std::vector<FlowNetwork::Cost> distance_;
-  std::vector<int> level_;
-  std::vector<int> current_;
-  std::vector<int> queue_;
-  std::vector<std::pair<FlowNetwork::Cost, int>> heap_;
+  std::vector<std::vector<int>> buckets_;  // Dial's bucket queue, by distance
+  std::vector<int> mark_;                  // dead end or on the search stack, this phase
+  std::vector<int> stack_arcs_;            // the search path, as arcs
+  std::vector<int> current_;               // next arc to try per node
+  int phase_mark_ = 0;
+  FlowNetwork::Cost sink_distance_ = 0;  // of the current phase
 };
 
 }  // namespace react::assignment

@@ -21,6 +21,8 @@ struct TcfR2tOptions {
   // than its distance; the best assignment's longest distance bounds the makespan) instead of
   // the paper's T_min = 0. The result does not change; fewer horizons are tried.
   bool bottleneck_lower_bound = true;
+  // The paper's edge gadget, or direct arcs (same optimum, smaller network: see EdgeExpansion).
+  EdgeExpansion expansion = EdgeExpansion::kPaperGadget;
 };
 
 struct TcfR2tStatistics {

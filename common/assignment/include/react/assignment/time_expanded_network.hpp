@@ -7,6 +7,18 @@
 
 namespace react::assignment {
 
+// How a grid edge is expanded between two time layers.
+enum class EdgeExpansion {
+  // The edge gadget of Fig. TCF-R2T(d): swaps are impossible by construction.
+  kPaperGadget,
+  // Two direct arcs "(t-1) out" A -> "t in" B and B -> A with the move's cost. Swaps become
+  // possible in the network but never in an optimal flow: a swap costs 2 c(A, B) > 0 and the
+  // same occupancy is reached by both robots waiting (cost 0, their wait arcs are free). So the
+  // optimal cost, the feasibility of every horizon and the absence of conflicts in the decoded
+  // solution are the paper's, on a network with about half the arcs and a third of the nodes.
+  kDirectArcs,
+};
+
 // The T-step time-expanded network N^T of paper Sec. III, Fig. TCF-R2T(c)-(d), built from the
 // grid graph G of a GridProblem:
 //   - 2T + 1 layers of vertex copies: "0 out", and for t = 1..T "t in" and "t out";
@@ -25,7 +37,8 @@ namespace react::assignment {
 class TimeExpandedNetwork {
  public:
   // Rebuilds the network for `horizon` steps, reusing the memory of previous builds.
-  void build(const GridProblem& problem, int horizon);
+  void build(const GridProblem& problem, int horizon,
+             EdgeExpansion expansion = EdgeExpansion::kPaperGadget);
 
   FlowNetwork& flow_network() { return network_; }
   const FlowNetwork& flow_network() const { return network_; }
@@ -40,11 +53,13 @@ class TimeExpandedNetwork {
  private:
   int out_node(int t, int v) const;
   int in_node(int t, int v) const;
+  int layer_size() const;
 
   FlowNetwork network_;
   int horizon_ = 0;
   int vertices_ = 0;
   int edges_ = 0;
+  EdgeExpansion expansion_ = EdgeExpansion::kPaperGadget;
   std::vector<std::pair<int, int>> edge_list_;  // grid edges (A, B), A < B
   std::vector<int> distance_from_robots_;
   std::vector<int> distance_to_targets_;

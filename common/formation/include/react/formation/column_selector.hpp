@@ -1,0 +1,89 @@
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <span>
+#include <string_view>
+
+#include "react/formation/interlaced.hpp"
+#include "react/formation/result.hpp"
+
+// When to change the number of columns of the interlaced formation as the navigable width
+// changes along the route (paper Sec. II-B: "significant changes in the navigable area
+// invalidate the current formation"), with hysteresis so that the formation does not oscillate:
+//
+//  - Narrowing acts at once: if the narrowest width ahead (within narrowing_horizon) holds fewer
+//    columns than the current count, the decision is that many columns, however far ahead the
+//    narrowing is.
+//  - Widening waits: C > current columns only when the width is at least
+//    required_width(C) + widening_band over the whole lookahead window [.., L_C] ahead, L_C the
+//    lookahead length (by default the longer of the current and the C-column formation plus
+//    lookahead_margin), and only when the profile reaches L_C. The largest such C is chosen
+//    (never more than the narrowing horizon holds, nor the robots, nor max_columns).
+//
+// The band makes a width that flickers (from one decision to the next) around a threshold hold
+// the lower count; the window makes a width that alternates along the route do the same.
+namespace react::formation {
+
+// The navigable width at arc length s along the reference path; s = 0 at the formation's front,
+// increasing ahead. Samples at s < 0 (beside the formation) are allowed and count like the
+// others. The width between samples is taken as unknown beyond the two samples around it: a
+// window [.., s_end] includes every sample with s <= s_end and the first one after it.
+struct WidthSample {
+  double s = 0.0;      // [m], finite, strictly increasing along the profile
+  double width = 0.0;  // [m], finite, >= 0
+
+  bool operator==(const WidthSample&) const = default;
+};
+
+struct ColumnSelectorOptions {
+  InterlacedOptions layout;  // required_width() and the formation lengths come from here
+
+  // Widening needs this much width beyond required_width(C) [m], finite, >= 0; default 0.05.
+  double widening_band = 0.05;
+  // The length of width ahead that widening to C columns needs [m], finite, > 0; default none:
+  // max(length of the current formation, length of the C-column one) + lookahead_margin.
+  std::optional<double> lookahead_length;
+  // Added to the formation length for the default lookahead [m], finite, >= 0; default 0.5.
+  double lookahead_margin = 0.5;
+  // How far ahead a narrowing counts [m], > 0 (may be infinite); default infinity: the whole
+  // profile.
+  double narrowing_horizon = std::numeric_limits<double>::infinity();
+};
+
+// Error::kInvalidArgument naming the first bad option (layout options included), or nothing.
+std::optional<Error> validate(const ColumnSelectorOptions& options);
+
+enum class ColumnChange { kKeep, kNarrow, kWiden };
+
+// "keep", "narrow" or "widen".
+std::string_view to_string(ColumnChange change);
+
+struct ColumnDecision {
+  int columns = 0;  // the column count to use from now on
+  ColumnChange change = ColumnChange::kKeep;
+
+  bool operator==(const ColumnDecision&) const = default;
+};
+
+class ColumnSelector {
+ public:
+  explicit ColumnSelector(const ColumnSelectorOptions& options = {})
+      : options_(options), generator_(options.layout) {}
+
+  const ColumnSelectorOptions& options() const { return options_; }
+
+  // The column count for num_robots robots, now in current_columns columns, given the width
+  // profile ahead. A current count above what the robots or max_columns allow is reduced
+  // (kNarrow). Errors: kNoRobots; kInvalidArgument (bad option, current_columns < 1, empty
+  // profile, non-finite or decreasing s, non-finite or negative width); kTooNarrow (within the
+  // narrowing horizon the width does not hold one column; the message says where).
+  Result<ColumnDecision> decide(int current_columns, int num_robots,
+                                std::span<const WidthSample> profile) const;
+
+ private:
+  ColumnSelectorOptions options_;
+  InterlacedGenerator generator_;
+};
+
+}  // namespace react::formation

@@ -1,0 +1,154 @@
+#include "react/formation/column_selector.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <utility>
+
+namespace react::formation {
+namespace {
+
+constexpr double kWidthTolerance = 1e-9;   // [m], as in InterlacedGenerator::fit_columns
+constexpr double kLengthTolerance = 1e-9;  // [m]: a profile that reaches the lookahead up to
+                                           //   rounding covers it
+
+std::string format(double value) {
+  std::ostringstream stream;
+  stream << value;
+  return stream.str();
+}
+
+Error invalid(std::string message) {
+  return Error{ErrorCode::kInvalidArgument, std::move(message)};
+}
+
+// The narrowest sample of the window [.., s_end]: every sample with s <= s_end and the first one
+// after it (the width at s_end lies between the two).
+const WidthSample& narrowest(std::span<const WidthSample> profile, double s_end) {
+  const WidthSample* result = &profile.front();
+  for (const WidthSample& sample : profile) {
+    if (sample.width < result->width) {
+      result = &sample;
+    }
+    if (sample.s > s_end) {
+      break;
+    }
+  }
+  return *result;
+}
+
+std::optional<Error> check_profile(std::span<const WidthSample> profile) {
+  if (profile.empty()) {
+    return invalid("formation: the width profile is empty");
+  }
+  for (std::size_t i = 0; i < profile.size(); ++i) {
+    const WidthSample& sample = profile[i];
+    const std::string where = "width profile sample " + std::to_string(i);
+    if (!std::isfinite(sample.s)) {
+      return invalid("formation: " + where + ": s must be finite, got " + format(sample.s));
+    }
+    if (i > 0 && !(sample.s > profile[i - 1].s)) {
+      return invalid("formation: " + where + ": s must increase strictly, got " + format(sample.s) +
+                     " after " + format(profile[i - 1].s));
+    }
+    if (!std::isfinite(sample.width) || sample.width < 0.0) {
+      return invalid("formation: " + where + ": width must be finite and >= 0, got " +
+                     format(sample.width));
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string_view to_string(ColumnChange change) {
+  switch (change) {
+    case ColumnChange::kKeep:
+      return "keep";
+    case ColumnChange::kNarrow:
+      return "narrow";
+    case ColumnChange::kWiden:
+      return "widen";
+  }
+  return "invalid";
+}
+
+std::optional<Error> validate(const ColumnSelectorOptions& options) {
+  if (auto error = validate(options.layout)) {
+    return error;
+  }
+  if (!std::isfinite(options.widening_band) || options.widening_band < 0.0) {
+    return invalid("formation: widening_band must be finite and >= 0, got " +
+                   format(options.widening_band));
+  }
+  if (options.lookahead_length &&
+      (!std::isfinite(*options.lookahead_length) || *options.lookahead_length <= 0.0)) {
+    return invalid("formation: lookahead_length must be finite and > 0, got " +
+                   format(*options.lookahead_length));
+  }
+  if (!std::isfinite(options.lookahead_margin) || options.lookahead_margin < 0.0) {
+    return invalid("formation: lookahead_margin must be finite and >= 0, got " +
+                   format(options.lookahead_margin));
+  }
+  if (std::isnan(options.narrowing_horizon) || options.narrowing_horizon <= 0.0) {
+    return invalid("formation: narrowing_horizon must be > 0, got " +
+                   format(options.narrowing_horizon));
+  }
+  return std::nullopt;
+}
+
+Result<ColumnDecision> ColumnSelector::decide(int current_columns, int num_robots,
+                                              std::span<const WidthSample> profile) const {
+  if (auto error = validate(options_)) {
+    return *error;
+  }
+  if (num_robots < 1) {
+    return Error{ErrorCode::kNoRobots,
+                 "formation: the number of robots must be >= 1, got " + std::to_string(num_robots)};
+  }
+  if (current_columns < 1) {
+    return invalid("formation: the current number of columns must be >= 1, got " +
+                   std::to_string(current_columns));
+  }
+  if (auto error = check_profile(profile)) {
+    return *error;
+  }
+  const int cap = std::min(num_robots, options_.layout.max_columns);
+  const int current = std::min(current_columns, cap);
+
+  // Narrowing: at once, to what the narrowest width within the horizon holds.
+  const WidthSample& limit = narrowest(profile, options_.narrowing_horizon);
+  const Result<int> fit = generator_.fit_columns(num_robots, limit.width);
+  if (!fit) {
+    Error error = fit.error();
+    error.message += " at s = " + format(limit.s) + " m";
+    return error;
+  }
+  if (fit.value() < current) {
+    return ColumnDecision{fit.value(), ColumnChange::kNarrow};
+  }
+  if (current < current_columns) {
+    return ColumnDecision{current, ColumnChange::kNarrow};  // fewer robots or a lower cap
+  }
+
+  // Widening: the most columns whose band-widened width holds over their whole lookahead.
+  const double current_length = generator_.length(num_robots, current).value();
+  for (int columns = fit.value(); columns > current; --columns) {
+    const double lookahead =
+        options_.lookahead_length
+            ? *options_.lookahead_length
+            : std::max(current_length, generator_.length(num_robots, columns).value()) +
+                  options_.lookahead_margin;
+    if (profile.back().s + kLengthTolerance < lookahead) {
+      continue;  // the profile does not show enough width ahead
+    }
+    const double needed = generator_.required_width(columns) + options_.widening_band;
+    if (narrowest(profile, lookahead).width + kWidthTolerance >= needed) {
+      return ColumnDecision{columns, ColumnChange::kWiden};
+    }
+  }
+  return ColumnDecision{current, ColumnChange::kKeep};
+}
+
+}  // namespace react::formation

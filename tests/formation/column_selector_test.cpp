@@ -1,0 +1,248 @@
+#include "react/formation/column_selector.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <vector>
+
+namespace react::formation {
+namespace {
+
+// 7 robots of the paper; required_width = 0.39, 0.89, 1.39 m for 1, 2, 3 columns. Lengths:
+// 3 columns 1.2 m, 2 columns 1.8 m, 1 column 3.6 m.
+ColumnSelectorOptions paper_options() {
+  ColumnSelectorOptions options;
+  options.layout.lateral_spacing = 0.5;
+  options.layout.longitudinal_spacing = 0.3;
+  options.layout.robot_width = 0.19;
+  options.layout.safety_margin = 0.1;
+  return options;
+}
+
+constexpr int kRobots = 7;
+
+// Samples every 0.1 m on [from, to] of width(s).
+std::vector<WidthSample> profile(double from, double to,
+                                 const std::function<double(double)>& width) {
+  std::vector<WidthSample> samples;
+  const int n = static_cast<int>(std::lround((to - from) / 0.1));
+  for (int i = 0; i <= n; ++i) {
+    const double s = from + 0.1 * i;
+    samples.push_back({s, width(s)});
+  }
+  return samples;
+}
+
+std::vector<WidthSample> uniform(double width, double length = 5.0) {
+  return profile(0.0, length, [width](double) { return width; });
+}
+
+ColumnDecision decide(const ColumnSelector& selector, int current,
+                      const std::vector<WidthSample>& samples, int robots = kRobots) {
+  const Result<ColumnDecision> result = selector.decide(current, robots, samples);
+  EXPECT_TRUE(result.ok()) << (result.ok() ? "" : result.error().message);
+  return result.ok() ? *result : ColumnDecision{-1, ColumnChange::kKeep};
+}
+
+TEST(ColumnSelector, KeepsAFittingFormation) {
+  const ColumnSelector selector(paper_options());
+  EXPECT_EQ(decide(selector, 3, uniform(1.5)), (ColumnDecision{3, ColumnChange::kKeep}));
+  EXPECT_EQ(decide(selector, 2, uniform(1.2)), (ColumnDecision{2, ColumnChange::kKeep}));
+  EXPECT_EQ(decide(selector, 1, uniform(0.5)), (ColumnDecision{1, ColumnChange::kKeep}));
+}
+
+TEST(ColumnSelector, NarrowingActsAtOnce) {
+  const ColumnSelector selector(paper_options());
+  // A passage of 1.0 m (two columns) 3 m ahead, for 2 m.
+  const auto passage = profile(0.0, 8.0, [](double s) { return s >= 3.0 && s < 5.0 ? 1.0 : 2.0; });
+  EXPECT_EQ(decide(selector, 3, passage), (ColumnDecision{2, ColumnChange::kNarrow}));
+  // Straight from 3 to 1 column.
+  const auto narrow = profile(0.0, 8.0, [](double s) { return s >= 3.0 ? 0.6 : 2.0; });
+  EXPECT_EQ(decide(selector, 3, narrow), (ColumnDecision{1, ColumnChange::kNarrow}));
+  // No band on narrowing: 1.39 m still holds 3 columns, 1.389 m does not.
+  EXPECT_EQ(decide(selector, 3, uniform(1.39)).columns, 3);
+  EXPECT_EQ(decide(selector, 3, uniform(1.389)).columns, 2);
+}
+
+TEST(ColumnSelector, NarrowingHorizonLimitsHowFarAheadANarrowingCounts) {
+  ColumnSelectorOptions options = paper_options();
+  options.narrowing_horizon = 3.0;
+  const ColumnSelector selector(options);
+  const auto far = profile(0.0, 8.0, [](double s) { return s >= 4.0 ? 1.0 : 1.6; });
+  EXPECT_EQ(decide(selector, 3, far), (ColumnDecision{3, ColumnChange::kKeep}));
+  // The first sample beyond the horizon counts (the width at the horizon lies before it).
+  const auto edge = profile(0.0, 8.0, [](double s) { return s > 3.05 ? 1.0 : 1.6; });
+  EXPECT_EQ(decide(selector, 3, edge), (ColumnDecision{2, ColumnChange::kNarrow}));
+  // Without the horizon, the whole profile counts.
+  EXPECT_EQ(decide(ColumnSelector(paper_options()), 3, far).columns, 2);
+}
+
+TEST(ColumnSelector, WideningWaitsForEnoughLengthAhead) {
+  const ColumnSelector selector(paper_options());
+  // Default lookahead from 2 columns: max(1.8, 1.2) + 0.5 = 2.3 m of >= 1.39 + 0.05 m.
+  const auto wide_from = [](double start) {
+    return profile(0.0, 6.0, [start](double s) { return s >= start ? 1.6 : 1.0; });
+  };
+  EXPECT_EQ(decide(selector, 2, wide_from(0.0)), (ColumnDecision{3, ColumnChange::kWiden}));
+  EXPECT_EQ(decide(selector, 2, wide_from(1.0)).columns, 2);  // a narrow part inside the window
+  EXPECT_EQ(decide(selector, 2, wide_from(2.0)).columns, 2);
+  // A wide stretch shorter than the lookahead, then narrow again: no widening.
+  const auto short_wide = profile(0.0, 6.0, [](double s) { return s < 2.0 ? 1.6 : 1.0; });
+  EXPECT_EQ(decide(selector, 2, short_wide).columns, 2);
+  // A profile that ends before the lookahead does not show enough: no widening.
+  EXPECT_EQ(decide(selector, 2, uniform(1.6, 2.2)).columns, 2);
+  EXPECT_EQ(decide(selector, 2, uniform(1.6, 2.3)).columns, 3);
+  // Widening may add several columns at once, as many as the window holds.
+  EXPECT_EQ(decide(selector, 1, uniform(1.6, 6.0)), (ColumnDecision{3, ColumnChange::kWiden}));
+  EXPECT_EQ(decide(selector, 1, uniform(1.0, 6.0)), (ColumnDecision{2, ColumnChange::kWiden}));
+  // From one column (3.6 m long) the default lookahead is 4.1 m.
+  EXPECT_EQ(decide(selector, 1, uniform(1.6, 4.0)).columns, 1);
+  EXPECT_EQ(decide(selector, 1, uniform(1.6, 4.1)).columns, 3);
+}
+
+TEST(ColumnSelector, FixedLookaheadLength) {
+  ColumnSelectorOptions options = paper_options();
+  options.lookahead_length = 1.0;
+  const ColumnSelector selector(options);
+  EXPECT_EQ(decide(selector, 2, uniform(1.6, 1.0)).columns, 3);
+  EXPECT_EQ(decide(selector, 2, uniform(1.6, 0.9)).columns, 2);
+  // Beyond the lookahead a narrowing still counts (it is within the narrowing horizon).
+  const auto later = profile(0.0, 6.0, [](double s) { return s < 3.0 ? 1.6 : 1.0; });
+  EXPECT_EQ(decide(selector, 2, later).columns, 2);
+}
+
+TEST(ColumnSelector, WideningNeedsTheBand) {
+  const ColumnSelector selector(paper_options());
+  EXPECT_EQ(decide(selector, 2, uniform(1.43)).columns, 2);
+  EXPECT_EQ(decide(selector, 2, uniform(1.44)).columns, 3);
+  ColumnSelectorOptions no_band = paper_options();
+  no_band.widening_band = 0.0;
+  EXPECT_EQ(decide(ColumnSelector(no_band), 2, uniform(1.39)).columns, 3);
+}
+
+TEST(ColumnSelector, AWidthFlickeringAroundAThresholdDoesNotOscillate) {
+  const ColumnSelector selector(paper_options());
+  // From one decision to the next the measured width alternates around 1.39 m.
+  int columns = 3;
+  int changes = 0;
+  for (int i = 0; i < 40; ++i) {
+    const double width = i % 2 == 0 ? 1.395 : 1.385;
+    const ColumnDecision decision = decide(selector, columns, uniform(width));
+    changes += decision.columns != columns ? 1 : 0;
+    columns = decision.columns;
+  }
+  EXPECT_EQ(columns, 2);
+  EXPECT_EQ(changes, 1);  // one narrowing, never back
+
+  // Along the route, the width alternates every 0.5 m between 1.38 and 1.6 m.
+  const auto ripple = profile(0.0, 6.0, [](double s) {
+    return static_cast<int>(std::floor(s / 0.5)) % 2 == 0 ? 1.6 : 1.38;
+  });
+  EXPECT_EQ(decide(selector, 3, ripple).columns, 2);
+  EXPECT_EQ(decide(selector, 2, ripple).columns, 2);
+}
+
+TEST(ColumnSelector, DrivingThroughANarrowing) {
+  // The formation's front moves from s = 0 to 20 m of a route 1.6 m wide except 0.9 m on
+  // [6, 10) m (the paper's 3 -> 2 -> 3 transition); the profile is the 5 m ahead of the front.
+  const ColumnSelector selector(paper_options());
+  const auto route_width = [](double s) { return s >= 6.0 && s < 10.0 ? 0.9 : 1.6; };
+  int columns = 3;
+  std::vector<std::pair<double, int>> changes;
+  for (int step = 0; step <= 200; ++step) {
+    const double front = 0.1 * step;
+    const auto ahead = profile(0.0, 5.0, [&](double s) { return route_width(front + s); });
+    const ColumnDecision decision = decide(selector, columns, ahead);
+    if (decision.columns != columns) {
+      changes.emplace_back(front, decision.columns);
+    }
+    columns = decision.columns;
+  }
+  ASSERT_EQ(changes.size(), 2u);
+  // Narrowing as soon as the narrow part enters the 5 m profile.
+  EXPECT_NEAR(changes[0].first, 1.0, 1e-9);
+  EXPECT_EQ(changes[0].second, 2);
+  // Widening once the front is at 10 m: the next 2.3 m ahead are all wide.
+  EXPECT_NEAR(changes[1].first, 10.0, 1e-9);
+  EXPECT_EQ(changes[1].second, 3);
+}
+
+TEST(ColumnSelector, ReducesACountAboveTheRobotsOrTheCap) {
+  const ColumnSelector selector(paper_options());
+  EXPECT_EQ(decide(selector, 5, uniform(5.0), 3), (ColumnDecision{3, ColumnChange::kNarrow}));
+  ColumnSelectorOptions capped = paper_options();
+  capped.layout.max_columns = 2;
+  EXPECT_EQ(decide(ColumnSelector(capped), 3, uniform(5.0)),
+            (ColumnDecision{2, ColumnChange::kNarrow}));
+  EXPECT_EQ(decide(ColumnSelector(capped), 1, uniform(5.0)),
+            (ColumnDecision{2, ColumnChange::kWiden}));
+}
+
+TEST(ColumnSelector, SamplesBehindTheFrontCount) {
+  const ColumnSelector selector(paper_options());
+  auto samples = profile(-1.0, 5.0, [](double s) { return s < -0.5 ? 1.0 : 1.6; });
+  EXPECT_EQ(decide(selector, 3, samples).columns, 2);
+  EXPECT_EQ(decide(selector, 2, samples).columns, 2);
+}
+
+TEST(ColumnSelector, TooNarrowIsAClearError) {
+  const ColumnSelector selector(paper_options());
+  const auto blocked = profile(0.0, 5.0, [](double s) { return s >= 2.5 ? 0.3 : 2.0; });
+  const Result<ColumnDecision> result = selector.decide(3, kRobots, blocked);
+  ASSERT_FALSE(result.ok());
+  EXPECT_EQ(result.error().code, ErrorCode::kTooNarrow);
+  EXPECT_NE(result.error().message.find("s = 2.5"), std::string::npos) << result.error().message;
+}
+
+TEST(ColumnSelector, BadInputIsAClearError) {
+  const ColumnSelector selector(paper_options());
+  const auto code = [&](int current, int robots, std::vector<WidthSample> samples) {
+    const Result<ColumnDecision> result = selector.decide(current, robots, samples);
+    EXPECT_FALSE(result.ok());
+    return result.ok() ? ErrorCode::kInvalidArgument : result.error().code;
+  };
+  EXPECT_EQ(code(3, 0, uniform(2.0)), ErrorCode::kNoRobots);
+  EXPECT_EQ(code(0, kRobots, uniform(2.0)), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code(-1, kRobots, uniform(2.0)), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code(3, kRobots, {}), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code(3, kRobots, {{0.0, 2.0}, {0.0, 2.0}}), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code(3, kRobots, {{1.0, 2.0}, {0.5, 2.0}}), ErrorCode::kInvalidArgument);
+  const double nan = std::nan("");
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(code(3, kRobots, {{0.0, 2.0}, {nan, 2.0}}), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code(3, kRobots, {{0.0, 2.0}, {inf, 2.0}}), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code(3, kRobots, {{0.0, 2.0}, {1.0, nan}}), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code(3, kRobots, {{0.0, 2.0}, {1.0, inf}}), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code(3, kRobots, {{0.0, 2.0}, {1.0, -0.1}}), ErrorCode::kInvalidArgument);
+
+  const auto rejects = [](ColumnSelectorOptions options, const char* name) {
+    const std::optional<Error> error = validate(options);
+    ASSERT_TRUE(error.has_value()) << name;
+    EXPECT_NE(error->message.find(name), std::string::npos) << error->message;
+    EXPECT_EQ(ColumnSelector(options).decide(3, kRobots, uniform(2.0)).error(), *error);
+  };
+  ColumnSelectorOptions options = paper_options();
+  options.widening_band = -0.1;
+  rejects(options, "widening_band");
+  options = paper_options();
+  options.lookahead_length = 0.0;
+  rejects(options, "lookahead_length");
+  options.lookahead_length = std::numeric_limits<double>::infinity();
+  rejects(options, "lookahead_length");
+  options = paper_options();
+  options.lookahead_margin = std::nan("");
+  rejects(options, "lookahead_margin");
+  options = paper_options();
+  options.narrowing_horizon = 0.0;
+  rejects(options, "narrowing_horizon");
+  options = paper_options();
+  options.layout.longitudinal_spacing = 0.0;
+  rejects(options, "longitudinal_spacing");
+  EXPECT_FALSE(validate(ColumnSelectorOptions{}).has_value());
+  EXPECT_EQ(to_string(ColumnChange::kWiden), "widen");
+}
+
+}  // namespace
+}  // namespace react::formation
