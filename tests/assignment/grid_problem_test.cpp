@@ -29,7 +29,7 @@ TEST(MakeGridProblem, AlignsTargetsLongitudinallyAndRounds) {
   options.cell_y = 1.0;
   const Result<GridInstance> instance =
       make_grid_problem({{10.0, 0.0}, {10.0, 1.0}}, {{30.0, 0.0}, {30.5, 1.0}}, options);
-  ASSERT_TRUE(instance.ok()) << instance.error();
+  ASSERT_TRUE(instance.ok()) << instance.error().message;
   const GridProblem& p = instance->problem;
   EXPECT_EQ(p.robots, (std::vector<GridPoint>{{0, 0}, {0, 1}}));
   EXPECT_EQ(p.targets, (std::vector<GridPoint>{{0, 0}, {1, 1}}));
@@ -42,14 +42,15 @@ TEST(MakeGridProblem, AlignsTargetsLongitudinallyAndRounds) {
 
 TEST(MakeGridProblem, RefusesBadInputWithAReason) {
   const GridOptions options;
-  EXPECT_EQ(make_grid_problem({}, {}, options).error(), "no robots");
-  EXPECT_EQ(make_grid_problem({{0, 0}}, {}, options).error(), "1 robots but 0 targets");
-  EXPECT_EQ(
-      make_grid_problem({{std::numeric_limits<double>::quiet_NaN(), 0}}, {{0, 0}}, options).error(),
-      "robot 0 is not finite");
-  EXPECT_EQ(make_grid_problem({{0, 0}, {0.1, 0}}, {{0, 0}, {3, 0}}, options).error(),
+  EXPECT_EQ(make_grid_problem({}, {}, options).error().message, "no robots");
+  EXPECT_EQ(make_grid_problem({{0, 0}}, {}, options).error().message, "1 robots but 0 targets");
+  EXPECT_EQ(make_grid_problem({{std::numeric_limits<double>::quiet_NaN(), 0}}, {{0, 0}}, options)
+                .error()
+                .message,
+            "robot 0 is not finite");
+  EXPECT_EQ(make_grid_problem({{0, 0}, {0.1, 0}}, {{0, 0}, {3, 0}}, options).error().message,
             "robot 1 shares cell (0, 0) with another robot after rounding");
-  EXPECT_EQ(make_grid_problem({{0, 0}, {3, 0}}, {{5, 1}, {5.2, 1}}, options).error(),
+  EXPECT_EQ(make_grid_problem({{0, 0}, {3, 0}}, {{5, 1}, {5.2, 1}}, options).error().message,
             "target 1 shares cell (0, 1) with another target after rounding");
   GridOptions bad = options;
   bad.cell_x = 0.0;

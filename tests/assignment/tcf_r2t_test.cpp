@@ -5,8 +5,10 @@
 #include <random>
 #include <set>
 
+#include "exhaustive.hpp"
 #include "lemon_reference.hpp"
 #include "react/assignment/conflict_checker.hpp"
+#include "react/assignment/hungarian_baseline.hpp"
 
 namespace react::assignment {
 namespace {
@@ -24,7 +26,7 @@ GridProblem make_problem(int width, int height, std::vector<GridPoint> robots,
 TcfR2tResult solve_checked(const GridProblem& problem, TcfR2tOptions options = {}) {
   TcfR2tSolver solver(options);
   Result<TcfR2tResult> result = solver.solve(problem);
-  EXPECT_TRUE(result.ok()) << result.error();
+  EXPECT_TRUE(result.ok()) << result.error().message;
   if (!result.ok()) return {};
   const ConflictReport report = check_solution(problem, result->solution);
   EXPECT_TRUE(report.ok()) << report.problems.front();
@@ -43,7 +45,7 @@ TEST(TcfR2t, TwoRobotExample) {
   GridOptions options;
   const Result<GridInstance> instance =
       make_grid_problem({{0.0, 0.0}, {1.0, 0.0}}, {{5.0, 1.0}, {6.0, 1.0}}, options);
-  ASSERT_TRUE(instance.ok()) << instance.error();
+  ASSERT_TRUE(instance.ok()) << instance.error().message;
   const GridProblem& p = instance->problem;
   EXPECT_EQ(p.targets, (std::vector<GridPoint>{{0, 1}, {1, 1}}));
   const TcfR2tResult r = solve_checked(p);
@@ -101,21 +103,21 @@ TEST(TcfR2t, NeverSwapsAlongAnEdge) {
   const TcfR2tResult r = solve_checked(p);
   EXPECT_EQ(r.solution.makespan, 0);
   EXPECT_EQ(r.solution.assignment, (std::vector<int>{1, 0}));
-  const TcfR2tResult direct = solve_checked(p, {.expansion = EdgeExpansion::kDirectArcs});
+  const TcfR2tResult direct = solve_checked(p, {.expansion = EdgeExpansion::kPaperGadget});
   EXPECT_EQ(direct.solution.assignment, (std::vector<int>{1, 0}));
 }
 
 TEST(TcfR2t, RefusesInvalidProblems) {
   TcfR2tSolver solver;
-  EXPECT_EQ(solver.solve(make_problem(3, 1, {}, {})).error(), "no robots");
-  EXPECT_EQ(solver.solve(make_problem(3, 1, {{0, 0}}, {{1, 0}, {2, 0}})).error(),
+  EXPECT_EQ(solver.solve(make_problem(3, 1, {}, {})).error().message, "no robots");
+  EXPECT_EQ(solver.solve(make_problem(3, 1, {{0, 0}}, {{1, 0}, {2, 0}})).error().message,
             "1 robots but 2 targets");
-  EXPECT_EQ(solver.solve(make_problem(3, 1, {{0, 0}, {0, 0}}, {{1, 0}, {2, 0}})).error(),
+  EXPECT_EQ(solver.solve(make_problem(3, 1, {{0, 0}, {0, 0}}, {{1, 0}, {2, 0}})).error().message,
             "robot 1 shares cell (0, 0) with another robot after rounding");
   EXPECT_FALSE(solver.solve(make_problem(3, 1, {{0, 0}}, {{5, 0}})).ok());
   GridProblem zero_cost = make_problem(3, 1, {{0, 0}}, {{2, 0}});
   zero_cost.dx_max = 0;
-  EXPECT_EQ(solver.solve(zero_cost).error(), "dx_max must be >= 1");
+  EXPECT_EQ(solver.solve(zero_cost).error().message, "dx_max must be >= 1");
 }
 
 TEST(TcfR2t, MetricPathsFollowTheGridFrame) {
@@ -195,6 +197,72 @@ TEST(TcfR2t, DoublingTriesFewerHorizonsThanTheLinearSearchFromZero) {
   EXPECT_EQ(paper.solution.cost, fast.solution.cost);
   EXPECT_EQ(paper.statistics.horizons_tried, paper.solution.makespan + 1);
   EXPECT_LT(fast.statistics.horizons_tried, paper.statistics.horizons_tried);
+}
+
+// A random problem of n robots on a width x height grid (targets may share cells with robots).
+GridProblem random_problem(std::mt19937& rng, int width, int height, int n) {
+  const GridGraph grid(width, height);
+  std::vector<int> ids(static_cast<std::size_t>(grid.vertex_count()));
+  for (int i = 0; i < grid.vertex_count(); ++i) ids[static_cast<std::size_t>(i)] = i;
+  std::vector<GridPoint> robots;
+  std::vector<GridPoint> targets;
+  std::shuffle(ids.begin(), ids.end(), rng);
+  for (int i = 0; i < n; ++i) robots.push_back(grid.point(ids[static_cast<std::size_t>(i)]));
+  std::shuffle(ids.begin(), ids.end(), rng);
+  for (int i = 0; i < n; ++i) targets.push_back(grid.point(ids[static_cast<std::size_t>(i)]));
+  return make_problem(width, height, robots, targets);
+}
+
+// Tiny grids: an exhaustive search over joint configurations (sharing no code with TCF-R2T)
+// finds no plan one step shorter, and none cheaper at TCF-R2T's horizon.
+TEST(TcfR2t, MatchesExhaustiveSearchOnTinyGrids) {
+  std::mt19937 rng(7);
+  int checked = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    const int width = std::uniform_int_distribution<int>(2, 4)(rng);
+    const int height = std::uniform_int_distribution<int>(1, 3)(rng);
+    const int n = std::uniform_int_distribution<int>(1, std::min(3, width * height - 1))(rng);
+    const GridProblem p = random_problem(rng, width, height, n);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const TcfR2tResult r = solve_checked(p);
+    if (r.solution.makespan > testing::ExhaustiveLimits{}.max_horizon) continue;
+    const auto at = testing::solve_exhaustive(p, r.solution.makespan);
+    ASSERT_TRUE(at.ok()) << at.error().message;
+    ASSERT_TRUE(at->feasible);
+    EXPECT_EQ(at->cost, r.solution.cost);
+    if (r.solution.makespan > 0) {
+      const auto shorter = testing::solve_exhaustive(p, r.solution.makespan - 1);
+      ASSERT_TRUE(shorter.ok()) << shorter.error().message;
+      EXPECT_FALSE(shorter->feasible);
+    }
+    ++checked;
+  }
+  EXPECT_GT(checked, 60);
+}
+
+// TCF-R2T and the Hungarian-based baseline agree on feasibility: whenever the baseline finds a
+// conflict-free solution TCF-R2T finds one too, never with a longer makespan, and TCF-R2T always
+// finds one (anonymous robots on a connected grid).
+TEST(TcfR2t, AgreesWithTheHungarianBaselineOnFeasibility) {
+  std::mt19937 rng(99);
+  int baseline_found = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const int width = std::uniform_int_distribution<int>(2, 10)(rng);
+    const int height = std::uniform_int_distribution<int>(1, 5)(rng);
+    const int n = std::uniform_int_distribution<int>(1, std::min(12, width * height / 2))(rng);
+    const GridProblem p = random_problem(rng, width, height, n);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const TcfR2tResult r = solve_checked(p);
+    HungarianBaselineOptions options;
+    options.max_assignments = 200;
+    const auto baseline = solve_hungarian_baseline(p, options);
+    ASSERT_TRUE(baseline.ok()) << baseline.error().message;
+    if (!baseline->found) continue;
+    ++baseline_found;
+    EXPECT_TRUE(check_solution(p, baseline->solution).ok());
+    EXPECT_LE(r.solution.makespan, baseline->solution.makespan);
+  }
+  EXPECT_GT(baseline_found, 30);
 }
 
 }  // namespace

@@ -8,21 +8,25 @@ namespace react::assignment {
 void FlowNetwork::reset(int node_count) {
   first_.assign(static_cast<std::size_t>(node_count), -1);
   arcs_.clear();
+  capacity_.clear();
 }
 
 int FlowNetwork::add_arc(int u, int v, int capacity, Cost cost) {
   const int arc = static_cast<int>(arcs_.size());
   int& first_u = first_[static_cast<std::size_t>(u)];
-  arcs_.push_back(Arc{v, first_u, capacity, capacity, cost});
+  const auto stored = static_cast<std::int32_t>(cost);
+  arcs_.push_back(Arc{v, first_u, capacity, stored});
   first_u = arc;
   int& first_v = first_[static_cast<std::size_t>(v)];
-  arcs_.push_back(Arc{u, first_v, 0, 0, -cost});
+  arcs_.push_back(Arc{u, first_v, 0, -stored});
   first_v = arc + 1;
+  capacity_.push_back(capacity);
+  capacity_.push_back(0);
   return arc;
 }
 
 void FlowNetwork::clear_flow() {
-  for (Arc& arc : arcs_) arc.residual = arc.capacity;
+  for (std::size_t a = 0; a < arcs_.size(); ++a) arcs_[a].residual = capacity_[a];
 }
 
 // ------------------------------------------------------------------------------------ MaxFlow

@@ -98,7 +98,7 @@ Result<GridInstance> make_grid_problem(const std::vector<Eigen::Vector2d>& robot
   instance.problem.grid = GridGraph(static_cast<int>(width), static_cast<int>(height));
   instance.problem.dx_max = std::max<std::int64_t>(1, width - 1);
   instance.frame = frame;
-  if (Result<bool> valid = validate(instance.problem); !valid) return Error{valid.error()};
+  if (Result<bool> valid = validate(instance.problem); !valid) return valid.error();
   return instance;
 }
 

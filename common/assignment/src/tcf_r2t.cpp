@@ -58,7 +58,7 @@ bool TcfR2tSolver::feasible(const GridProblem& problem, int horizon) {
 }
 
 Result<TcfR2tResult> TcfR2tSolver::solve(const GridProblem& problem) {
-  if (Result<bool> valid = validate(problem); !valid) return Error{valid.error()};
+  if (Result<bool> valid = validate(problem); !valid) return valid.error();
   const int n = static_cast<int>(problem.robots.size());
   TcfR2tResult result;
   TcfR2tStatistics& stats = result.statistics;

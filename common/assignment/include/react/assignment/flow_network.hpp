@@ -15,8 +15,8 @@ class FlowNetwork {
   // Removes every node and arc but keeps the memory, so a network rebuilt for another horizon
   // does not allocate again.
   void reset(int node_count);
-  // Adds an arc u -> v with the capacity and cost given, and its residual v -> u. Returns the
-  // arc's index (even); its residual is index + 1.
+  // Adds an arc u -> v with the capacity and cost given (|cost| < 2^31), and its residual
+  // v -> u. Returns the arc's index (even); its residual is index + 1.
   int add_arc(int u, int v, int capacity, Cost cost);
 
   int node_count() const { return static_cast<int>(first_.size()); }
@@ -27,7 +27,7 @@ class FlowNetwork {
   // Flow on a forward arc (what its residual arc holds).
   int flow(int arc) const { return at(arc ^ 1).residual; }
   Cost cost(int arc) const { return at(arc).cost; }
-  int capacity(int arc) const { return at(arc).capacity; }
+  int capacity(int arc) const { return capacity_[static_cast<std::size_t>(arc)]; }
   int first_arc(int node) const { return first_[static_cast<std::size_t>(node)]; }
   int next_arc(int arc) const { return at(arc).next; }
   // Clears the flow on every arc.
@@ -36,17 +36,18 @@ class FlowNetwork {
  private:
   friend class MaxFlow;
   friend class MinCostFlow;
+  // 16 bytes, so that the arcs of a network for 100 robots stay within the caches.
   struct Arc {
-    int head;      // the arc's head node
-    int next;      // next arc out of the same tail, -1 at the end
-    int residual;  // residual capacity
-    int capacity;  // original capacity (0 for residual arcs)
-    Cost cost;     // cost per unit (residual arcs: negated)
+    int head;           // the arc's head node
+    int next;           // next arc out of the same tail, -1 at the end
+    int residual;       // residual capacity
+    std::int32_t cost;  // cost per unit (residual arcs: negated)
   };
   const Arc& at(int arc) const { return arcs_[static_cast<std::size_t>(arc)]; }
 
   std::vector<int> first_;  // first arc out of each node, -1 if none
   std::vector<Arc> arcs_;
+  std::vector<int> capacity_;  // original capacity per arc (0 for residual arcs)
 };
 
 // Dinic's max-flow. Keeps its work arrays between calls.

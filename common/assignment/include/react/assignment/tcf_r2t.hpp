@@ -21,8 +21,9 @@ struct TcfR2tOptions {
   // than its distance; the best assignment's longest distance bounds the makespan) instead of
   // the paper's T_min = 0. The result does not change; fewer horizons are tried.
   bool bottleneck_lower_bound = true;
-  // The paper's edge gadget, or direct arcs (same optimum, smaller network: see EdgeExpansion).
-  EdgeExpansion expansion = EdgeExpansion::kPaperGadget;
+  // Direct arcs (the default: same optimum and conflict-freedom on a smaller network, see
+  // EdgeExpansion) or the paper's edge gadget of Fig. TCF-R2T(d).
+  EdgeExpansion expansion = EdgeExpansion::kDirectArcs;
 };
 
 struct TcfR2tStatistics {

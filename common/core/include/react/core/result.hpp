@@ -1,5 +1,6 @@
 #pragma once
 
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <variant>
@@ -9,33 +10,55 @@ namespace react {
 // What went wrong, in words that name the input and the rule it broke.
 struct Error {
   std::string message;
+
+  bool operator==(const Error&) const = default;
 };
 
-// A value or an Error: the return type of pure algorithm entry points that can refuse their
-// input (Ceres style: no exceptions for bad input, a clear reason instead).
-template <class T>
+// A value or an error: the return type of pure algorithm entry points that can refuse their
+// input (Ceres style: no exceptions for bad input, a clear reason instead). std::expected is
+// C++23, which GCC 12 lacks. `E` must have a `message` string; libraries with error codes use
+// their own E (e.g. react::formation::Error).
+template <class T, class E = Error>
 class Result {
  public:
-  Result(T value) : state_(std::move(value)) {}      // NOLINT: implicit by design
-  Result(Error error) : state_(std::move(error)) {}  // NOLINT: implicit by design
+  Result(T value) : state_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
+  Result(E error) : state_(std::move(error)) {}  // NOLINT(google-explicit-constructor)
 
-  bool ok() const { return std::holds_alternative<T>(state_); }
+  bool ok() const { return state_.index() == 0; }
   explicit operator bool() const { return ok(); }
 
-  const T& value() const& { return std::get<T>(state_); }
-  T& value() & { return std::get<T>(state_); }
-  T&& value() && { return std::get<T>(std::move(state_)); }
+  // The value; throws std::logic_error carrying the error message if there is none (a
+  // programming error: check ok() first).
+  const T& value() const& {
+    check();
+    return std::get<0>(state_);
+  }
+  T& value() & {
+    check();
+    return std::get<0>(state_);
+  }
+  T&& value() && {
+    check();
+    return std::get<0>(std::move(state_));
+  }
   const T& operator*() const& { return value(); }
   const T* operator->() const { return &value(); }
 
-  // The error message; empty when ok().
-  const std::string& error() const {
-    static const std::string kNone;
-    return ok() ? kNone : std::get<Error>(state_).message;
+  // The error; throws std::logic_error if the result holds a value.
+  const E& error() const {
+    if (ok()) throw std::logic_error("react::Result::error() called on a value");
+    return std::get<1>(state_);
   }
 
  private:
-  std::variant<T, Error> state_;
+  void check() const {
+    if (!ok()) {
+      throw std::logic_error("react::Result::value() called on an error: " +
+                             std::get<1>(state_).message);
+    }
+  }
+
+  std::variant<T, E> state_;
 };
 
 }  // namespace react
