@@ -250,44 +250,44 @@ int run_assignment_bench(const AssignmentBenchOptions& options, std::ostream& ou
   out << "Runtime of conflict-free assignment, median of " << options.repeat
       << " runs [ms] (interlaced 4 -> 2 columns)\n";
   out << std::left << std::setw(22) << "N";
-  for (const json& row : results) out << std::right << std::setw(10) << row["n"].get<int>();
+  for (const json& row : results) out << std::right << std::setw(11) << row["n"].get<int>();
   out << "\n" << std::left << std::setw(22) << "Hungarian-based";
   for (const json& row : results) {
     const bool found = row["hungarian"]["found"].get<bool>();
-    out << std::right << std::setw(10)
+    out << std::right << std::setw(11)
         << (found ? cell(row["hungarian_ms"]["median"].get<double>()) : std::string("cap"));
   }
   out << "\n" << std::left << std::setw(22) << "TCF-R2T";
   for (const json& row : results) {
-    out << std::right << std::setw(10) << cell(row["tcf_ms"]["median"].get<double>());
+    out << std::right << std::setw(11) << cell(row["tcf_ms"]["median"].get<double>());
   }
   out << "\n" << std::left << std::setw(22) << "Reduction [%]";
   for (const json& row : results) {
     const double h = row["hungarian_ms"]["median"].get<double>();
     const double t = row["tcf_ms"]["median"].get<double>();
     const bool found = row["hungarian"]["found"].get<bool>();
-    out << std::right << std::setw(10) << (found ? cell(100.0 * (h - t) / h) : std::string("-"));
+    out << std::right << std::setw(11) << (found ? cell(100.0 * (h - t) / h) : std::string("-"));
   }
   out << "\n" << std::left << std::setw(22) << "Hungarian, lateral 1st";
   for (const json& row : results) {
     const bool found = row["hungarian_lateral_first"]["found"].get<bool>();
-    out << std::right << std::setw(10)
+    out << std::right << std::setw(11)
         << (found ? cell(row["hungarian_lateral_first_ms"]["median"].get<double>())
                   : std::string("cap"));
   }
   out << "\n" << std::left << std::setw(22) << "TCF-R2T (paper gadget)";
   for (const json& row : results) {
-    out << std::right << std::setw(10) << cell(row["tcf_paper_gadget_ms"]["median"].get<double>());
+    out << std::right << std::setw(11) << cell(row["tcf_paper_gadget_ms"]["median"].get<double>());
   }
   out << "\n" << std::left << std::setw(22) << "MCMF ours / LEMON NS";
   for (const json& row : results) {
     const double ours = row["mcmf_comparison"]["primal_dual_ms"]["median"].get<double>();
     const double lemon = row["mcmf_comparison"]["lemon_network_simplex_ms"]["median"].get<double>();
-    out << std::right << std::setw(10) << cell(ours / lemon);
+    out << std::right << std::setw(11) << cell(ours / lemon);
   }
   out << "\n" << std::left << std::setw(22) << "TCF makespan / cost";
   for (const json& row : results) {
-    out << std::right << std::setw(10)
+    out << std::right << std::setw(11)
         << (std::to_string(row["tcf"]["makespan"].get<int>()) + "/" +
             std::to_string(row["tcf"]["cost"].get<long>()));
   }

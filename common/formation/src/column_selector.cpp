@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
 #include <utility>
+
+#include "errors.hpp"
 
 namespace react::formation {
 namespace {
@@ -13,15 +14,8 @@ constexpr double kWidthTolerance = 1e-9;   // [m], as in InterlacedGenerator::fi
 constexpr double kLengthTolerance = 1e-9;  // [m]: a profile that reaches the lookahead up to
                                            //   rounding covers it
 
-std::string format(double value) {
-  std::ostringstream stream;
-  stream << value;
-  return stream.str();
-}
-
-Error invalid(std::string message) {
-  return Error{ErrorCode::kInvalidArgument, std::move(message)};
-}
+using detail::format;
+using detail::invalid;
 
 // The narrowest sample of the window [.., s_end]: every sample with s <= s_end and the first one
 // after it (the width at s_end lies between the two).

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
 #include <utility>
+
+#include "errors.hpp"
 
 namespace react::formation {
 namespace {
@@ -13,15 +14,8 @@ namespace {
 // holds C columns.
 constexpr double kWidthTolerance = 1e-9;
 
-std::string format(double value) {
-  std::ostringstream stream;
-  stream << value;
-  return stream.str();
-}
-
-Error invalid(std::string message) {
-  return Error{ErrorCode::kInvalidArgument, std::move(message)};
-}
+using detail::format;
+using detail::invalid;
 
 std::optional<Error> check_robots(int num_robots) {
   if (num_robots < 1) {
