@@ -3,52 +3,63 @@
 #include <algorithm>
 
 namespace react::assignment {
-namespace {
-
-// Kuhn's augmenting paths: is there a perfect matching using pairs at distance <= limit?
-bool perfect_matching_within(const GridProblem& problem, int limit) {
+int bottleneck_lower_bound(const GridProblem& problem) {
+  // Raise the threshold through the distinct distances, starting where every robot and every
+  // target has at least one partner, and keep the matching found so far: a matching within a
+  // threshold stays one within a larger threshold, so only unmatched robots are augmented
+  // (Kuhn's augmenting paths) and the whole search costs about one matching's work.
   const std::size_t n = problem.robots.size();
+  std::vector<int> distance(n * n);
+  std::vector<int> distinct;
+  distinct.reserve(n * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      distance[i * n + j] = manhattan(problem.robots[i], problem.targets[j]);
+      distinct.push_back(distance[i * n + j]);
+    }
+  }
+  int start = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    int nearest_target = distance[i * n];
+    int nearest_robot = distance[i];
+    for (std::size_t j = 1; j < n; ++j) {
+      nearest_target = std::min(nearest_target, distance[i * n + j]);
+      nearest_robot = std::min(nearest_robot, distance[j * n + i]);
+    }
+    start = std::max({start, nearest_target, nearest_robot});
+  }
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+
   std::vector<int> target_owner(n, -1);
-  std::vector<char> visited(n);
+  std::vector<int> robot_target(n, -1);
+  std::vector<int> visited(n, -1);
+  int limit = 0;
+  int stamp = 0;
   const auto augment = [&](auto&& self, std::size_t robot) -> bool {
     for (std::size_t j = 0; j < n; ++j) {
-      if (visited[j] || manhattan(problem.robots[robot], problem.targets[j]) > limit) continue;
-      visited[j] = 1;
+      if (visited[j] == stamp || distance[robot * n + j] > limit) continue;
+      visited[j] = stamp;
       if (target_owner[j] < 0 || self(self, static_cast<std::size_t>(target_owner[j]))) {
         target_owner[j] = static_cast<int>(robot);
+        robot_target[robot] = static_cast<int>(j);
         return true;
       }
     }
     return false;
   };
-  for (std::size_t i = 0; i < n; ++i) {
-    std::fill(visited.begin(), visited.end(), 0);
-    if (!augment(augment, i)) return false;
-  }
-  return true;
-}
-
-}  // namespace
-
-int bottleneck_lower_bound(const GridProblem& problem) {
-  std::vector<int> distances;
-  distances.reserve(problem.robots.size() * problem.targets.size());
-  for (const GridPoint& r : problem.robots) {
-    for (const GridPoint& g : problem.targets) distances.push_back(manhattan(r, g));
-  }
-  std::sort(distances.begin(), distances.end());
-  distances.erase(std::unique(distances.begin(), distances.end()), distances.end());
-  std::size_t lo = 0;
-  std::size_t hi = distances.size() - 1;  // the largest distance always admits a matching
-  while (lo < hi) {
-    const std::size_t mid = (lo + hi) / 2;
-    if (perfect_matching_within(problem, distances[mid])) {
-      hi = mid;
-    } else {
-      lo = mid + 1;
+  std::size_t matched = 0;
+  for (int d : distinct) {
+    if (d < start) continue;
+    limit = d;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (robot_target[i] >= 0) continue;
+      ++stamp;
+      if (augment(augment, i)) ++matched;
     }
+    if (matched == n) return d;
   }
-  return distances[lo];
+  return distinct.back();  // not reached: the largest distance admits a perfect matching
 }
 
 bool TcfR2tSolver::feasible(const GridProblem& problem, int horizon) {
