@@ -41,6 +41,6 @@ function(react_test name)
   # `ctest -R config` selects a library's tests as `ctest -L config` does.
   list(GET ARG_LABELS 0 prefix)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${prefix}."
-                       PROPERTIES LABELS "${ARG_LABELS}")
+                       PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 300)
 endfunction()
 include(GoogleTest)

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <set>
 #include <thread>
@@ -138,7 +139,76 @@ TEST(Publisher, OfferedDeadlineMissedNamesTheRobot) {
   std::lock_guard lock(mutex);
   EXPECT_EQ(writer_missed, std::set<RobotId>{3});
   EXPECT_GT(subscriber.statistics().deadline_missed, 0U);
+  ASSERT_TRUE(subscriber.latest(3).has_value());
   EXPECT_EQ(*subscriber.latest(3), test::make_trajectory(3, 1));
+}
+
+// Keyed topics hold one instance per robot for a whole fleet, not Fast DDS's default of 10.
+TEST(KeyedTopic, CarriesMoreThanTenRobots) {
+  Participant participant(with_profiles(""));
+  Publisher<RobotStateTopic> publisher(participant);
+  Subscriber<RobotStateTopic> subscriber(participant);
+  ASSERT_TRUE(publisher.wait_for_readers(1, 60s));
+  constexpr RobotId kRobots = 40;
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  for (std::uint64_t seq = 1; std::chrono::steady_clock::now() < deadline; ++seq) {
+    for (RobotId robot = 1; robot <= kRobots; ++robot) {
+      ASSERT_FALSE(publisher.publish(test::make_robot_state(robot, seq)).has_value());
+    }
+    if (subscriber.latest_per_key().size() == kRobots) break;
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_EQ(subscriber.latest_per_key().size(), kRobots);
+  EXPECT_EQ(publisher.statistics().write_failures, 0U);
+}
+
+// Publishing while the deadline timer fires for other instances must not deadlock (the
+// listener and publish() used to take each other's locks in opposite order).
+TEST(Publisher, PublishesWhileDeadlinesFire) {
+  Participant participant(with_profiles(""));
+  std::atomic<int> deadline_events{0};
+  Publisher<TrajectoryTopic>::Options options;
+  options.on_event = [&](const EndpointEvent& event) {
+    if (event.kind == EventKind::kDeadlineMissed) ++deadline_events;
+  };
+  Publisher<TrajectoryTopic> publisher(participant, options);
+  Subscriber<TrajectoryTopic> subscriber(participant);
+  ASSERT_TRUE(publisher.wait_for_readers(1, 60s));
+  // Ten robots written about once per deadline period (200 ms): misses keep firing.
+  for (std::uint64_t round = 1; round <= 25; ++round) {
+    for (RobotId robot = 1; robot <= 10; ++robot) {
+      ASSERT_FALSE(publisher.publish(test::make_trajectory(robot, round)).has_value());
+      std::this_thread::sleep_for(20ms + std::chrono::milliseconds(robot % 3));
+    }
+  }
+  EXPECT_EQ(publisher.statistics().published, 250U);
+  EXPECT_GT(deadline_events.load(), 0);
+}
+
+// A subscriber destroyed while samples arrive must not deadlock with the delivering thread.
+TEST(Subscriber, DestroyedWhileReceiving) {
+  Participant participant(with_profiles(""));
+  Publisher<RobotStateTopic> publisher(participant);
+  std::atomic<bool> stop{false};
+  std::thread writer([&] {
+    for (std::uint64_t seq = 1; !stop; ++seq) {
+      for (RobotId robot = 1; robot <= 5; ++robot) {
+        (void)publisher.publish(test::make_robot_state(robot, seq));
+      }
+    }
+  });
+  int received = 0;
+  for (int lifetime = 0; lifetime < 40; ++lifetime) {
+    Subscriber<RobotStateTopic> subscriber(participant);
+    const auto deadline = std::chrono::steady_clock::now() + 60s;
+    while (subscriber.statistics().accepted == 0 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(1ms);
+    }
+    received += subscriber.statistics().accepted > 0 ? 1 : 0;
+  }
+  stop = true;
+  writer.join();
+  EXPECT_EQ(received, 40);
 }
 
 }  // namespace

@@ -75,15 +75,21 @@ struct Publisher<Topic>::Impl final : public fdds::DataWriterListener {
   fdds::Topic* topic = nullptr;
   fdds::DataWriter* writer = nullptr;
 
+  // Two locks, never nested the other way round: write_mutex serialises publish() (it is held
+  // while calling into Fast DDS, which takes the writer's own mutex); mutex guards what the
+  // listener callbacks touch, and is never held while calling into Fast DDS. Fast DDS calls
+  // the listeners holding the writer's mutex, so a listener taking write_mutex would deadlock.
+  std::mutex write_mutex;
+  Msg buffer;                                                 // guarded by write_mutex
+  SequenceGate gate;                                          // guarded by write_mutex
+  std::set<RobotId> registered_keys;                          // guarded by write_mutex
+  log::RateLimiter write_failure_log{kNanosecondsPerSecond};  // guarded by write_mutex
+  log::RateLimiter refusal_log{kNanosecondsPerSecond};        // guarded by write_mutex
+
   mutable std::mutex mutex;
   mutable std::condition_variable matched_changed;
-  Msg buffer;                                   // guarded by mutex
-  SequenceGate gate;                            // guarded by mutex
   PublisherStatistics stats;                    // guarded by mutex
   std::map<InstanceHandle, RobotId> instances;  // guarded by mutex
-  std::set<RobotId> registered_keys;            // guarded by mutex
-  log::RateLimiter write_failure_log{kNanosecondsPerSecond};
-  log::RateLimiter refusal_log{kNanosecondsPerSecond};
 
   Impl(Participant& owner, Options opts) : participant(owner.impl()), options(std::move(opts)) {
     topic = participant.acquire_topic(topic_name,
@@ -103,7 +109,7 @@ struct Publisher<Topic>::Impl final : public fdds::DataWriterListener {
   }
 
   std::optional<Rejection> publish(const Sample& sample) {
-    std::lock_guard lock(mutex);
+    std::lock_guard write_lock(write_mutex);
     to_msg(sample, buffer);
     std::optional<Rejection> rejection = check(buffer, options.roster);
     if (!rejection && !gate.accept(Topic::key(sample), detail::kSelf, Topic::sequence(sample))) {
@@ -113,7 +119,10 @@ struct Publisher<Topic>::Impl final : public fdds::DataWriterListener {
                                 std::to_string(gate.last(Topic::key(sample)).value_or(0))};
     }
     if (rejection) {
-      ++stats.refused.by_reason[static_cast<std::size_t>(rejection->reason)];
+      {
+        std::lock_guard lock(mutex);
+        ++stats.refused.by_reason[static_cast<std::size_t>(rejection->reason)];
+      }
       if (auto suppressed = refusal_log.allow(detail::steady_now())) {
         spdlog::error("{}: refused to write an invalid sample ({}): {} ({} more suppressed)",
                       topic_name, to_string(rejection->reason), rejection->detail, *suppressed);
@@ -125,15 +134,21 @@ struct Publisher<Topic>::Impl final : public fdds::DataWriterListener {
       if (registered_keys.insert(Topic::key(sample)).second) {
         const InstanceHandle handle = writer->register_instance(&buffer);
         if (handle != eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) {
+          std::lock_guard lock(mutex);
           instances.emplace(handle, Topic::key(sample));
         }
       }
     }
-    if (writer->write(&buffer)) {
-      ++stats.published;
-    } else if (auto suppressed = write_failure_log.allow(detail::steady_now())) {
-      spdlog::warn("{}: DDS write failed ({} similar failures suppressed)", topic_name,
-                   *suppressed);
+    const bool written = writer->write(&buffer);
+    {
+      std::lock_guard lock(mutex);
+      ++(written ? stats.published : stats.write_failures);
+    }
+    if (!written) {
+      if (auto suppressed = write_failure_log.allow(detail::steady_now())) {
+        spdlog::warn("{}: DDS write failed ({} similar failures suppressed)", topic_name,
+                     *suppressed);
+      }
     }
     return std::nullopt;
   }
@@ -258,8 +273,9 @@ struct Subscriber<Topic>::Impl final : public fdds::DataReaderListener {
   }
 
   ~Impl() override {
+    // No new callbacks after this; delete_datareader waits for one that is running (it holds
+    // the reader's mutex). Taking take_mutex here would deadlock against such a callback.
     reader->set_listener(nullptr);
-    std::lock_guard lock(take_mutex);  // let a running on_data_available finish
     participant.subscriber->delete_datareader(reader);
     participant.release_topic(topic_name);
   }

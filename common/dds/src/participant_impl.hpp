@@ -2,16 +2,15 @@
 
 // Internal: the Fast DDS side of a Participant, shared by publishers and subscribers.
 
-#include <map>
-#include <mutex>
-#include <set>
-#include <string>
-
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <map>
+#include <mutex>
+#include <set>
+#include <string>
 
 #include "react/dds/participant.hpp"
 

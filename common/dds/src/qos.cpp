@@ -30,6 +30,10 @@ void apply_common(const TopicQos& topic, Qos& qos) {
     // Assert a few times per lease so that one late announcement is not a loss.
     qos.liveliness().announcement_period = to_duration(*topic.liveliness_lease / 4);
   }
+  // One instance per robot on keyed topics (Fast DDS's default allows only 10).
+  qos.resource_limits().max_instances = static_cast<std::int32_t>(kMaxRobots);
+  qos.resource_limits().max_samples_per_instance = topic.history_depth;
+  qos.resource_limits().max_samples = static_cast<std::int32_t>(kMaxRobots) * topic.history_depth;
   if (topic.large_samples) {
     qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   }

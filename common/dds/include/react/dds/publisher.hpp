@@ -15,7 +15,8 @@ namespace react::dds {
 
 struct PublisherStatistics {
   std::uint64_t published = 0;
-  RejectionCounts refused;  // samples that failed validation and were not written
+  RejectionCounts refused;           // samples that failed validation and were not written
+  std::uint64_t write_failures = 0;  // valid samples Fast DDS failed to write (logged)
   std::int32_t matched_readers = 0;
   std::uint32_t deadline_missed = 0;
   std::uint32_t liveliness_lost = 0;
