@@ -83,6 +83,13 @@ TEST(ConflictChecker, FindsBrokenPathsAndBookkeeping) {
   short_path.paths[1].pop_back();
   EXPECT_FALSE(check_solution(p, short_path).ok());
 
+  GridSolution negative = straight(p);
+  negative.makespan = -1;
+  negative.paths = {{}, {}};
+  const ConflictReport negative_report = check_solution(p, negative);
+  ASSERT_FALSE(negative_report.ok());
+  EXPECT_EQ(negative_report.problems[0], "makespan -1 is negative");
+
   GridSolution wrong_cost = straight(p);
   wrong_cost.cost = 1;
   const ConflictReport report = check_solution(p, wrong_cost);

@@ -96,15 +96,15 @@ TEST(TcfR2t, ForcesWaiting) {
   EXPECT_EQ(r.solution.cost, 9);
 }
 
-// A head-on exchange in a single lane is impossible, but robots are anonymous: the solver keeps
-// each robot where it is instead of swapping them.
-TEST(TcfR2t, NeverSwapsAlongAnEdge) {
+// Robots that already stand on targets (in the other order) stay: anonymous robots are never
+// exchanged, with either edge expansion.
+TEST(TcfR2t, RobotsOnEachOthersTargetsStay) {
   const GridProblem p = make_problem(2, 1, {{0, 0}, {1, 0}}, {{1, 0}, {0, 0}});
   const TcfR2tResult r = solve_checked(p);
   EXPECT_EQ(r.solution.makespan, 0);
   EXPECT_EQ(r.solution.assignment, (std::vector<int>{1, 0}));
-  const TcfR2tResult direct = solve_checked(p, {.expansion = EdgeExpansion::kPaperGadget});
-  EXPECT_EQ(direct.solution.assignment, (std::vector<int>{1, 0}));
+  const TcfR2tResult gadget = solve_checked(p, {.expansion = EdgeExpansion::kPaperGadget});
+  EXPECT_EQ(gadget.solution.assignment, (std::vector<int>{1, 0}));
 }
 
 TEST(TcfR2t, RefusesInvalidProblems) {
@@ -118,6 +118,17 @@ TEST(TcfR2t, RefusesInvalidProblems) {
   GridProblem zero_cost = make_problem(3, 1, {{0, 0}}, {{2, 0}});
   zero_cost.dx_max = 0;
   EXPECT_EQ(solver.solve(zero_cost).error().message, "dx_max must be >= 1");
+  GridProblem huge_cost = make_problem(3, 1, {{0, 0}}, {{2, 0}});
+  huge_cost.dx_max = std::int64_t{1} << 31;
+  EXPECT_EQ(solver.solve(huge_cost).error().message, "dx_max must be <= 2^22");
+  EXPECT_EQ(solver.solve(make_problem(4096, 2048, {{0, 0}}, {{1, 0}})).error().message,
+            "the grid has more than 2^22 vertices");
+  // A long corridor: the robot's distance needs a network beyond the size limit.
+  const Result<TcfR2tResult> too_far =
+      solver.solve(make_problem(4000, 1000, {{0, 0}}, {{3999, 999}}));
+  ASSERT_FALSE(too_far.ok());
+  EXPECT_NE(too_far.error().message.find("2^24 nodes"), std::string::npos)
+      << too_far.error().message;
 }
 
 TEST(TcfR2t, MetricPathsFollowTheGridFrame) {

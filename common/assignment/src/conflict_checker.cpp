@@ -22,6 +22,10 @@ ConflictReport check_solution(const GridProblem& problem, const GridSolution& so
          std::to_string(solution.paths.size()));
     return report;
   }
+  if (solution.makespan < 0) {
+    fail("makespan " + std::to_string(solution.makespan) + " is negative");
+    return report;
+  }
   std::vector<bool> target_used(n, false);
   for (std::size_t i = 0; i < n; ++i) {
     const int target = solution.assignment[i];

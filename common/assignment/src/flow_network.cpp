@@ -1,6 +1,7 @@
 #include "react/assignment/flow_network.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <limits>
 
 namespace react::assignment {
@@ -12,6 +13,8 @@ void FlowNetwork::reset(int node_count) {
 }
 
 int FlowNetwork::add_arc(int u, int v, int capacity, Cost cost) {
+  // MinCostFlow needs non-negative costs; they are stored in 32 bits.
+  assert(cost >= 0 && cost < (Cost{1} << 31));
   const int arc = static_cast<int>(arcs_.size());
   int& first_u = first_[static_cast<std::size_t>(u)];
   const auto stored = static_cast<std::int32_t>(cost);

@@ -109,7 +109,11 @@ Result<bool> validate(const GridProblem& problem) {
                  std::to_string(problem.targets.size()) + " targets"};
   }
   if (problem.grid.width() <= 0 || problem.grid.height() <= 0) return Error{"empty grid"};
+  if (static_cast<long>(problem.grid.width()) * problem.grid.height() > kMaxGridVertices) {
+    return Error{"the grid has more than 2^22 vertices"};
+  }
   if (problem.dx_max < 1) return Error{"dx_max must be >= 1"};
+  if (problem.dx_max > kMaxGridVertices) return Error{"dx_max must be <= 2^22"};
   std::set<GridPoint> starts;
   std::set<GridPoint> goals;
   for (std::size_t i = 0; i < problem.robots.size(); ++i) {

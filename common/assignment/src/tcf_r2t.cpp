@@ -7,8 +7,10 @@ int bottleneck_lower_bound(const GridProblem& problem) {
   // Raise the threshold through the distinct distances, starting where every robot and every
   // target has at least one partner, and keep the matching found so far: a matching within a
   // threshold stays one within a larger threshold, so only unmatched robots are augmented
-  // (Kuhn's augmenting paths) and the whole search costs about one matching's work.
+  // (Kuhn's augmenting paths); a robot that cannot be matched yet is retried at each larger
+  // threshold.
   const std::size_t n = problem.robots.size();
+  if (n == 0 || problem.targets.size() != n) return 0;
   std::vector<int> distance(n * n);
   std::vector<int> distinct;
   distinct.reserve(n * n);
@@ -62,6 +64,13 @@ int bottleneck_lower_bound(const GridProblem& problem) {
   return distinct.back();  // not reached: the largest distance admits a perfect matching
 }
 
+namespace {
+
+// The most nodes a time-expanded network may have (about 1 GiB of arcs at the worst).
+constexpr std::int64_t kMaxNetworkNodes = std::int64_t{1} << 24;
+
+}  // namespace
+
 bool TcfR2tSolver::feasible(const GridProblem& problem, int horizon) {
   network_.build(problem, horizon, options_.expansion);
   const int n = static_cast<int>(problem.robots.size());
@@ -81,6 +90,15 @@ Result<TcfR2tResult> TcfR2tSolver::solve(const GridProblem& problem) {
     for (const GridPoint& g : problem.targets) largest = std::max(largest, manhattan(r, g));
   }
   const int upper = n + largest;
+  // A horizon whose network would exceed kMaxNetworkNodes is not built; it counts as
+  // infeasible and, if the search ends there, the solve fails with the reason.
+  bool too_large = false;
+  const auto fits = [&](int horizon) {
+    const bool ok =
+        TimeExpandedNetwork::node_count(problem, horizon, options_.expansion) <= kMaxNetworkNodes;
+    too_large = too_large || !ok;
+    return ok;
+  };
   stats.lower_bound = options_.bottleneck_lower_bound ? bottleneck_lower_bound(problem) : 0;
 
   // Paper Algorithm 1 runs the min-cost max-flow at every horizon; its flow tells whether the
@@ -88,12 +106,13 @@ Result<TcfR2tResult> TcfR2tSolver::solve(const GridProblem& problem) {
   // and only a max-flow at the other horizons it tries.
   const auto min_cost_flow_at = [&](int horizon) {
     ++stats.horizons_tried;
+    if (!fits(horizon)) return MinCostFlow::Outcome{};
     network_.build(problem, horizon, options_.expansion);
     return min_cost_flow_.solve(network_.flow_network(), network_.source(), network_.sink(), n);
   };
   const auto check = [&](int horizon) {
     ++stats.horizons_tried;
-    return feasible(problem, horizon);
+    return fits(horizon) && feasible(problem, horizon);
   };
   int horizon = stats.lower_bound;
   MinCostFlow::Outcome outcome = min_cost_flow_at(horizon);
@@ -121,6 +140,11 @@ Result<TcfR2tResult> TcfR2tSolver::solve(const GridProblem& problem) {
     }
     horizon = candidate;
     if (horizon <= upper) outcome = min_cost_flow_at(horizon);
+  }
+  if (outcome.flow < n && too_large) {
+    return Error{
+        "the time-expanded network would exceed 2^24 nodes before a feasible horizon: "
+        "the grid is too large for TCF-R2T"};
   }
   if (outcome.flow < n) {
     return Error{"no conflict-free plan within " + std::to_string(upper) +

@@ -39,6 +39,17 @@ int TimeExpandedNetwork::layer_size() const {
   return 2 * vertices_ + (expansion_ == EdgeExpansion::kPaperGadget ? 2 * edges_ : 0);
 }
 
+std::int64_t TimeExpandedNetwork::node_count(const GridProblem& problem, int horizon,
+                                             EdgeExpansion expansion) {
+  const std::int64_t width = problem.grid.width();
+  const std::int64_t height = problem.grid.height();
+  const std::int64_t vertices = width * height;
+  const std::int64_t edges = (width - 1) * height + width * (height - 1);
+  const std::int64_t layer =
+      2 * vertices + (expansion == EdgeExpansion::kPaperGadget ? 2 * edges : 0);
+  return 2 + vertices + std::int64_t{horizon} * layer;
+}
+
 int TimeExpandedNetwork::out_node(int t, int v) const {
   if (t == 0) return 2 + v;
   return 2 + vertices_ + (t - 1) * layer_size() + vertices_ + v;
@@ -69,7 +80,7 @@ void TimeExpandedNetwork::build(const GridProblem& problem, int horizon, EdgeExp
            distance_to_targets_[static_cast<std::size_t>(v)] <= horizon - t;
   };
 
-  network_.reset(2 + vertices_ + horizon * layer_size());
+  network_.reset(static_cast<int>(node_count(problem, horizon, expansion)));
   for (const GridPoint& r : problem.robots) {
     if (usable(0, grid.index(r))) network_.add_arc(source(), out_node(0, grid.index(r)), 1, 0);
   }

@@ -15,7 +15,7 @@ class FlowNetwork {
   // Removes every node and arc but keeps the memory, so a network rebuilt for another horizon
   // does not allocate again.
   void reset(int node_count);
-  // Adds an arc u -> v with the capacity and cost given (|cost| < 2^31), and its residual
+  // Adds an arc u -> v with the capacity and cost given (0 <= cost < 2^31), and its residual
   // v -> u. Returns the arc's index (even); its residual is index + 1.
   int add_arc(int u, int v, int capacity, Cost cost);
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "react/assignment/flow_network.hpp"
@@ -39,6 +40,9 @@ class TimeExpandedNetwork {
   // Rebuilds the network for `horizon` steps, reusing the memory of previous builds.
   void build(const GridProblem& problem, int horizon,
              EdgeExpansion expansion = EdgeExpansion::kPaperGadget);
+
+  // The number of nodes build() allocates for this problem and horizon.
+  static std::int64_t node_count(const GridProblem& problem, int horizon, EdgeExpansion expansion);
 
   FlowNetwork& flow_network() { return network_; }
   const FlowNetwork& flow_network() const { return network_; }
