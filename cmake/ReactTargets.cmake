@@ -29,10 +29,11 @@ function(react_executable name)
   target_link_libraries(${name} PRIVATE react_warnings ${ARG_DEPS})
 endfunction()
 
-# react_test(NAME SOURCES... [DEPS ...] [LABELS ...])
-# A GoogleTest binary whose tests are discovered into CTest.
+# react_test(NAME SOURCES... [DEPS ...] [LABELS ...] [RESOURCE_LOCK name])
+# A GoogleTest binary whose tests are discovered into CTest. Tests sharing a RESOURCE_LOCK never
+# run at the same time (e.g. DDS tests: no two see each other's traffic whatever their ids).
 function(react_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "RESOURCE_LOCK" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE react_warnings GTest::gtest GTest::gtest_main ${ARG_DEPS})
   target_compile_definitions(${name} PRIVATE REACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -40,7 +41,11 @@ function(react_test name)
   # Test names are prefixed with the first label ("dds.", "config.", ...) so that
   # `ctest -R config` selects a library's tests as `ctest -L config` does.
   list(GET ARG_LABELS 0 prefix)
+  set(lock)
+  if(ARG_RESOURCE_LOCK)
+    set(lock RESOURCE_LOCK ${ARG_RESOURCE_LOCK})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${prefix}."
-                       PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 300)
+                       PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 300 ${lock})
 endfunction()
 include(GoogleTest)

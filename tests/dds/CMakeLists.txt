@@ -8,12 +8,14 @@ react_executable(react_dds_peer SOURCES dds_peer.cpp DEPS react_dds_test_support
 react_test(react_dds_tests
   SOURCES conversion_test.cpp validation_test.cpp participant_test.cpp
   DEPS react_dds react_config react_test_support
-  LABELS dds)
+  LABELS dds
+  RESOURCE_LOCK dds_domain)
 
 react_test(react_dds_multiprocess_tests
   SOURCES multiprocess_test.cpp
   DEPS react_dds_test_support
-  LABELS "dds;multiprocess")
+  LABELS "dds;multiprocess"
+  RESOURCE_LOCK dds_domain)
 target_compile_definitions(react_dds_multiprocess_tests
                            PRIVATE REACT_DDS_PEER="$<TARGET_FILE:react_dds_peer>")
 add_dependencies(react_dds_multiprocess_tests react_dds_peer)

@@ -149,6 +149,15 @@ TEST(TrajectoryRules, RejectMorePiecesThanTheBound) {
                   RejectReason::kInconsistentSize, "more than 64");
 }
 
+TEST(TrajectoryRules, RejectTimesOutOfRange) {
+  expect_rejected(check_mutated(test::make_trajectory(1, 1),
+                                [](msg::Trajectory& m) { m.durations()[0] = 4000.0; }),
+                  RejectReason::kOutOfRange, "sum of durations");
+  expect_rejected(
+      check_mutated(test::make_trajectory(1, 1), [](msg::Trajectory& m) { m.start_time_ns(-5); }),
+      RejectReason::kOutOfRange, "start_time_ns");
+}
+
 TEST(TrajectoryRules, AnyRosterAcceptsEveryRobot) {
   EXPECT_FALSE(check_mutated(
                    test::make_trajectory(1, 1), [](msg::Trajectory& m) { m.robot_id(4000); },
@@ -188,6 +197,14 @@ TEST(FormationRules, RejectInconsistentSeeds) {
   expect_rejected(
       check_mutated(test::make_formation(1), [](msg::Formation& m) { m.seed_step_s(0.0); }),
       RejectReason::kNonPositiveDuration, "seed_step_s");
+}
+
+TEST(FormationRules, ColumnCountsThatDoNotFitAreNotWrappedToValidOnes) {
+  Formation formation = test::make_formation(1);
+  formation.columns = 65537;  // would wrap to 1 in 16 bits
+  msg::Formation m;
+  to_msg(formation, m);
+  expect_rejected(check(m, kFleet), RejectReason::kOutOfRange, "columns");
 }
 
 TEST(FormationRules, RejectBadStructure) {

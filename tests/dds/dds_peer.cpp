@@ -28,7 +28,9 @@ namespace {
 using namespace std::chrono_literals;
 
 volatile std::sig_atomic_t g_stop = 0;
+volatile std::sig_atomic_t g_silence = 0;  // SIGUSR1: stop publishing, stay alive
 void on_signal(int) { g_stop = 1; }
+void on_silence(int) { g_silence = 1; }
 
 void say(const char* line) {
   std::cout << line << std::endl;  // flush: the test reads it through a pipe
@@ -46,7 +48,8 @@ int usage() {
                "                         1 on a differing sample, 2 after 60 s\n"
                "  publish-formations     formations 1..N, then idle\n"
                "  publish-states         robot_state of robots 1..3, round after round\n"
-               "  publish-trajectories   N trajectories of robots 1 and 2 at 20 Hz, then idle\n"
+               "  publish-trajectories   trajectories of robots 1 and 2 at 20 Hz until SIGUSR1,\n"
+               "                         then \"silent\" and idle\n"
                "  publish-large-map      one map of the largest size the IDL allows, then idle\n"
                "  print-profile          print the participant profile used, then exit\n"
                "  publish-invalid        invalid trajectories (raw Fast DDS writer), then a valid "
@@ -104,6 +107,7 @@ int publish_invalid() {
 int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  std::signal(SIGUSR1, on_silence);
   if (argc < 2) return usage();
   const std::string mode = argv[1];
   react::dds::ParticipantOptions options;
@@ -195,15 +199,13 @@ int main(int argc, char** argv) {
     if (mode == "publish-trajectories") {
       react::dds::Publisher<react::dds::TrajectoryTopic> publisher(participant);
       say("ready");
-      publisher.wait_for_readers(1, 30s);
-      for (int seq = 1; seq <= count && !g_stop; ++seq) {
+      for (std::uint64_t seq = 1; !g_stop && !g_silence; ++seq) {
         for (react::RobotId robot : {1U, 2U}) {
-          (void)publisher.publish(
-              react::test::make_trajectory(robot, static_cast<std::uint64_t>(seq)));
+          (void)publisher.publish(react::test::make_trajectory(robot, seq));
         }
         std::this_thread::sleep_for(50ms);
       }
-      say("published");
+      say("silent");
       idle();  // alive but silent: deadlines are missed, liveliness holds until killed
       return 0;
     }

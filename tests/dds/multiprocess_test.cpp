@@ -185,7 +185,7 @@ TEST(RobotState, KeyedCacheKeepsOneLatestSamplePerRobot) {
 // Trajectories stop (the writer stays alive): the subscriber is told which robots missed the
 // deadline. The writer's process dies: the subscriber is told liveliness changed for them.
 TEST(Trajectory, DeadlineMissedAndLivelinessLostReachTheCaller) {
-  ChildProcess peer({kPeer, "publish-trajectories", "--count", "5"}, peer_env());
+  ChildProcess peer({kPeer, "publish-trajectories"}, peer_env());
   ASSERT_TRUE(peer.wait_for_line("ready", kGenerous));
 
   dds::Participant participant(options());
@@ -211,13 +211,18 @@ TEST(Trajectory, DeadlineMissedAndLivelinessLostReachTheCaller) {
     }
   };
   dds::Subscriber<dds::TrajectoryTopic> subscriber(participant, sub_options);
-  ASSERT_TRUE(peer.wait_for_line("published", kGenerous));
+  // The peer publishes until both robots' trajectories have arrived, then falls silent.
+  ASSERT_TRUE(eventually([&] { return subscriber.latest(1) && subscriber.latest(2); }));
+  {
+    std::lock_guard lock(mutex);
+    deadline_missed.clear();  // a loaded machine may have delayed a sample already
+  }
+  peer.signal(SIGUSR1);
+  ASSERT_TRUE(peer.wait_for_line("silent", kGenerous));
   EXPECT_TRUE(eventually([&] {
     std::lock_guard lock(mutex);
     return deadline_missed == std::set<RobotId>{1, 2};
   }));
-  EXPECT_TRUE(subscriber.latest(1).has_value());
-  EXPECT_TRUE(subscriber.latest(2).has_value());
 
   peer.signal(SIGKILL);
   EXPECT_TRUE(eventually([&] {

@@ -29,6 +29,18 @@ TEST(SequenceGate, ARestartedWriterStartsAfresh) {
   EXPECT_FALSE(gate.accept(1, after_restart, 2));
 }
 
+TEST(SequenceGate, KeepsASequencePerWriterWhileWritersOverlap) {
+  SequenceGate gate;
+  const WriterId old_process{1};
+  const WriterId new_process{2};
+  EXPECT_TRUE(gate.accept(1, old_process, 5));
+  EXPECT_TRUE(gate.accept(1, new_process, 3));
+  EXPECT_FALSE(gate.accept(1, old_process, 4)) << "older than the old writer's last";
+  EXPECT_TRUE(gate.accept(1, old_process, 6));
+  EXPECT_FALSE(gate.accept(1, new_process, 3));
+  EXPECT_EQ(gate.last(1), 6U);
+}
+
 TEST(RobotRoster, KnowsItsRobots) {
   const RobotRoster fleet{1, 2, 3};
   EXPECT_TRUE(fleet.contains(2));

@@ -211,6 +211,7 @@ int run_assignment_bench(const AssignmentBenchOptions& options, std::ostream& ou
     failed = failed || !row["tcf"]["valid"].get<bool>() ||
              !row["tcf_paper_gadget"]["valid"].get<bool>() ||
              row["tcf"]["cost"] != row["tcf_paper_gadget"]["cost"] ||
+             !row["mcmf_comparison"]["costs_agree"].get<bool>() ||
              (baseline->found && !row["hungarian"]["valid"].get<bool>());
     results.push_back(row);
 
@@ -294,7 +295,7 @@ int run_assignment_bench(const AssignmentBenchOptions& options, std::ostream& ou
   out << "\n";
   out << "cap: the baseline tried " << options.hungarian_cap
       << " assignments (--hungarian-cap) without finding a conflict-free one\n";
-  if (failed) out << "a solution failed the conflict checker or the costs disagree\n";
+  if (failed) out << "a solution failed the conflict checker, or two solvers' costs disagree\n";
   return failed ? 1 : 0;
 }
 

@@ -6,7 +6,7 @@
 namespace react::assignment {
 namespace {
 
-std::string at(GridPoint p) { return "(" + std::to_string(p.x) + ", " + std::to_string(p.y) + ")"; }
+std::string at(GridPoint p) { return to_string(p); }
 
 }  // namespace
 

@@ -133,9 +133,10 @@ bool MinCostFlow::dijkstra(const FlowNetwork& network, int source, int sink) {
 }
 
 bool MinCostFlow::augment(FlowNetwork& network, int source, int sink) {
-  // Iterative depth-first search over admissible arcs (residual > 0, reduced cost 0). A node
-  // it leaves without reaching the sink is a dead end for the rest of the phase: augmenting
-  // along a path cannot open a way from it to the sink.
+  // Iterative depth-first search over admissible arcs (residual > 0, reduced cost 0). A node it
+  // leaves without reaching the sink is not searched again in this phase. That may miss a path
+  // (through a node that was on the stack, or over a reverse arc opened later) but never
+  // optimality: a path missed now is found by the next phase's Dijkstra at the same distance.
   stack_arcs_.clear();
   int node = source;
   mark_[static_cast<std::size_t>(source)] = phase_mark_;

@@ -22,11 +22,8 @@ std::int64_t GridAStar::heuristic(int vertex, GridPoint goal) const {
 }
 
 Result<GridPath> GridAStar::find_path(GridPoint start, GridPoint goal) {
-  auto text = [](GridPoint p) {
-    return "(" + std::to_string(p.x) + ", " + std::to_string(p.y) + ")";
-  };
-  if (!grid_.contains(start)) return Error{"start " + text(start) + " is outside the grid"};
-  if (!grid_.contains(goal)) return Error{"goal " + text(goal) + " is outside the grid"};
+  if (!grid_.contains(start)) return Error{"start " + to_string(start) + " is outside the grid"};
+  if (!grid_.contains(goal)) return Error{"goal " + to_string(goal) + " is outside the grid"};
   std::vector<int> indices;
   GridPath path;
   path.cost = find_index_path(grid_.index(start), grid_.index(goal), indices);

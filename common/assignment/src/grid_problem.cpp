@@ -10,11 +10,11 @@ namespace {
 
 constexpr long kMaxGridVertices = 1L << 22;
 
-std::string point_text(GridPoint p) {
+}  // namespace
+
+std::string to_string(GridPoint p) {
   return "(" + std::to_string(p.x) + ", " + std::to_string(p.y) + ")";
 }
-
-}  // namespace
 
 void summarize(const GridProblem& problem, GridSolution& solution) {
   solution.cost = 0;
@@ -120,17 +120,17 @@ Result<bool> validate(const GridProblem& problem) {
     const GridPoint r = problem.robots[i];
     const GridPoint g = problem.targets[i];
     if (!problem.grid.contains(r)) {
-      return Error{"robot " + std::to_string(i) + " at " + point_text(r) + " is outside the grid"};
+      return Error{"robot " + std::to_string(i) + " at " + to_string(r) + " is outside the grid"};
     }
     if (!problem.grid.contains(g)) {
-      return Error{"target " + std::to_string(i) + " at " + point_text(g) + " is outside the grid"};
+      return Error{"target " + std::to_string(i) + " at " + to_string(g) + " is outside the grid"};
     }
     if (!starts.insert(r).second) {
-      return Error{"robot " + std::to_string(i) + " shares cell " + point_text(r) +
+      return Error{"robot " + std::to_string(i) + " shares cell " + to_string(r) +
                    " with another robot after rounding"};
     }
     if (!goals.insert(g).second) {
-      return Error{"target " + std::to_string(i) + " shares cell " + point_text(g) +
+      return Error{"target " + std::to_string(i) + " shares cell " + to_string(g) +
                    " with another target after rounding"};
     }
   }

@@ -137,7 +137,8 @@ void from_msg_points(const std::vector<msg::Vector2>& in, std::vector<Eigen::Vec
 void to_msg(const Formation& in, msg::Formation& out) {
   out.formation_id(in.id);
   out.stamp_ns(in.stamp);
-  out.columns(static_cast<std::uint16_t>(in.columns));
+  // Out-of-range counts become 0, which check() rejects, instead of wrapping to a valid one.
+  out.columns(in.columns >= 0 && in.columns <= 0xFFFF ? static_cast<std::uint16_t>(in.columns) : 0);
   out.slots().resize(in.slots.size());
   for (std::size_t i = 0; i < in.slots.size(); ++i) {
     out.slots()[i].robot_id(in.slots[i].robot_id);
@@ -267,9 +268,15 @@ std::optional<Rejection> check(const msg::Trajectory& in, const RobotRoster& ros
                    std::to_string(in.durations().size()) + " pieces need " +
                    std::to_string(in.durations().size() * msg::COEFFICIENTS_PER_PIECE));
   }
+  double total = 0.0;
   for (std::size_t i = 0; i < in.durations().size() && !rules.failed(); ++i) {
     rules.positive_duration(in.durations()[i], "durations", i);
+    total += in.durations()[i];
   }
+  rules.in_range(total <= PlannedTrajectory::kMaxTotalDuration, "sum of durations", total,
+                 "<= 3600 s");
+  rules.in_range(in.start_time_ns() >= 0, "start_time_ns", static_cast<double>(in.start_time_ns()),
+                 ">= 0");
   for (std::size_t i = 0; i < in.coefficients().size() && !rules.failed(); ++i) {
     rules.finite(in.coefficients()[i], "coefficients", i);
   }
@@ -437,6 +444,7 @@ void to_msg(const OccupancyGrid& in, msg::OccupancyGrid& out) {
 
 std::optional<Rejection> check(const msg::OccupancyGrid& in, const RobotRoster& roster) {
   Rules rules(roster);
+  rules.in_range(in.stamp_ns() >= 0, "stamp_ns", static_cast<double>(in.stamp_ns()), ">= 0");
   rules.finite(in.resolution(), "resolution");
   rules.in_range(in.resolution() > 0.0, "resolution", in.resolution(), "> 0");
   rules.finite(in.origin(), "origin");

@@ -88,6 +88,15 @@ void Participant::Impl::release_topic(const std::string& topic_name) {
 
 Participant::Impl::~Impl() {
   if (participant == nullptr) return;
+  if (!topics_.empty()) {
+    // A publisher or subscriber still refers to this participant: going on would leave it
+    // with dangling Fast DDS entities (use after free). This is a programming error.
+    spdlog::critical(
+        "dds: participant '{}' destroyed while {} topic(s) still have publishers "
+        "or subscribers; destroy those first",
+        name, topics_.size());
+    std::abort();
+  }
   participant->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
 }

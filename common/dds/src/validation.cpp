@@ -1,5 +1,7 @@
 #include "react/dds/validation.hpp"
 
+#include <algorithm>
+
 namespace react::dds {
 
 std::string_view to_string(RejectReason reason) {
@@ -31,22 +33,31 @@ std::uint64_t RejectionCounts::total() const {
 }
 
 bool SequenceGate::accept(RobotId key, const WriterId& writer, std::uint64_t seq) {
-  auto it = last_.find(key);
-  if (it == last_.end()) {
-    last_.emplace(key, Last{writer, seq});
+  std::vector<Entry>& entries = writers_[key];
+  ++clock_;
+  for (Entry& entry : entries) {
+    if (entry.writer != writer) continue;
+    if (seq <= entry.seq) return false;
+    entry.seq = seq;
+    entry.used = clock_;
     return true;
   }
-  if (it->second.writer != writer || seq > it->second.seq) {
-    it->second = Last{writer, seq};
+  if (entries.size() < kWritersPerKey) {
+    entries.push_back(Entry{writer, seq, clock_});
     return true;
   }
-  return false;
+  Entry& oldest = *std::min_element(entries.begin(), entries.end(),
+                                    [](const Entry& a, const Entry& b) { return a.used < b.used; });
+  oldest = Entry{writer, seq, clock_};
+  return true;
 }
 
 std::optional<std::uint64_t> SequenceGate::last(RobotId key) const {
-  auto it = last_.find(key);
-  if (it == last_.end()) return std::nullopt;
-  return it->second.seq;
+  auto it = writers_.find(key);
+  if (it == writers_.end() || it->second.empty()) return std::nullopt;
+  return std::max_element(it->second.begin(), it->second.end(),
+                          [](const Entry& a, const Entry& b) { return a.used < b.used; })
+      ->seq;
 }
 
 }  // namespace react::dds

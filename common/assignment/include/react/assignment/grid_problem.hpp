@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <compare>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "react/core/result.hpp"
@@ -19,6 +20,9 @@ struct GridPoint {
 
   auto operator<=>(const GridPoint&) const = default;
 };
+
+// "(x, y)", for messages.
+std::string to_string(GridPoint p);
 
 // The full width x height 4-neighbour rectangle. Vertex index = x + y * width, which is the
 // paper's linear indexing index = x + y (max(x) + 1); point() is its inverse.

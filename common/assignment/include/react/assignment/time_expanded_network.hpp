@@ -34,7 +34,8 @@ enum class EdgeExpansion {
 //   - Source -> "0 out" of every robot's start, "T out" of every target -> Sink.
 // All capacities are 1 and all other costs 0. Vertex copies that cannot lie on any robot's
 // route within the horizon (farther from every start than t, or from every target than T - t)
-// get no arcs: this prunes the network without changing its flows.
+// get no arcs (their nodes are still numbered): this prunes the arcs without changing the
+// network's flows.
 class TimeExpandedNetwork {
  public:
   // Rebuilds the network for `horizon` steps, reusing the memory of previous builds.

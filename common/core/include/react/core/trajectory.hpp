@@ -23,6 +23,8 @@ struct QuinticPiece {
 // (paper Sec. IV-C).
 struct PlannedTrajectory {
   static constexpr std::size_t kMaxPieces = 64;
+  // Longest total duration a valid trajectory may have [s] (a planning horizon is seconds).
+  static constexpr double kMaxTotalDuration = 3600.0;
 
   RobotId robot_id = 0;
   std::uint64_t seq = 0;

@@ -14,7 +14,7 @@ enum class EventKind : std::uint8_t {
   kDeadlineMissed,     // a reader got no sample of an instance within the topic's deadline,
                        // or a writer did not write one (robot_ids: the instance, when known)
   kLivelinessChanged,  // reader side: writers became alive or not alive (count: alive writers;
-                       // robot_ids: keys last written by the writer concerned)
+                       // robot_ids: every key the writer concerned has written)
   kLivelinessLost,     // writer side: this writer failed to assert its liveliness in time
   kIncompatibleQos,    // a remote endpoint's QoS does not match the topic's
   kSampleLost,         // a reader lost samples (best-effort gaps or deserialisation failures)

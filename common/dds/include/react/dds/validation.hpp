@@ -72,20 +72,25 @@ class RobotRoster {
 using WriterId = std::array<std::uint8_t, 16>;
 
 // Accepts a sample only if its sequence number is above the last one accepted for the same key
-// from the same writer. A sample from a different writer (a restarted process) starts afresh,
-// so restarts never lock a robot out.
+// from the same writer. Each writer has its own sequence, so a restarted process (a new writer)
+// starts afresh and never locks its robot out, even while the old writer is still matched. The
+// last kWritersPerKey writers are remembered per key; an older one counts as new again.
 class SequenceGate {
  public:
+  static constexpr std::size_t kWritersPerKey = 4;
+
   bool accept(RobotId key, const WriterId& writer, std::uint64_t seq);
-  // The last accepted sequence number for `key`, if any.
+  // The sequence number accepted last for `key` (from whichever writer), if any.
   std::optional<std::uint64_t> last(RobotId key) const;
 
  private:
-  struct Last {
+  struct Entry {
     WriterId writer;
     std::uint64_t seq;
+    std::uint64_t used;  // when this writer last had a sample accepted (gate-local clock)
   };
-  std::map<RobotId, Last> last_;
+  std::map<RobotId, std::vector<Entry>> writers_;
+  std::uint64_t clock_ = 0;
 };
 
 }  // namespace react::dds
