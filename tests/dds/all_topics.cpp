@@ -1,5 +1,7 @@
 #include "all_topics.hpp"
 
+#include <stdexcept>
+
 #include "samples.hpp"
 
 namespace react::test {
@@ -33,15 +35,19 @@ AllTopicsPublisher::AllTopicsPublisher(dds::Participant& participant)
       agent_status_(participant, {peer_roster(), {}}) {}
 
 void AllTopicsPublisher::publish_round(std::uint64_t round) {
-  formation_.publish(make_formation(static_cast<std::uint32_t>(round)));
+  // The samples are valid by construction; a refusal is a bug in the test itself.
+  const auto expect_written = [](const std::optional<dds::Rejection>& rejection) {
+    if (rejection) throw std::logic_error("test sample refused: " + rejection->detail);
+  };
+  expect_written(formation_.publish(make_formation(static_cast<std::uint32_t>(round))));
   for (RobotId robot : kPeerRobots) {
-    trajectory_.publish(make_trajectory(robot, round));
-    robot_state_.publish(make_robot_state(robot, round));
-    scan_.publish(make_scan(robot, round));
-    agent_status_.publish(make_agent_status(robot, round));
+    expect_written(trajectory_.publish(make_trajectory(robot, round)));
+    expect_written(robot_state_.publish(make_robot_state(robot, round)));
+    expect_written(scan_.publish(make_scan(robot, round)));
+    expect_written(agent_status_.publish(make_agent_status(robot, round)));
   }
-  obstacles_.publish(make_obstacles(round));
-  map_.publish(make_map(static_cast<TimeNs>(round)));
+  expect_written(obstacles_.publish(make_obstacles(round)));
+  expect_written(map_.publish(make_map(static_cast<TimeNs>(round))));
 }
 
 template <class Topic>
