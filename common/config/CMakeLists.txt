@@ -10,5 +10,5 @@ react_library(react_config
     src/map.cpp
     src/scenario.cpp
     src/system.cpp
-  DEPS react_core
+  DEPS react_core react_formation
   PRIVATE_DEPS yaml-cpp)

@@ -76,16 +76,6 @@ PlannerConfig read_planner(const detail::Document& document) {
 
 }  // namespace
 
-std::string_view to_string(LaplacianKind kind) {
-  switch (kind) {
-    case LaplacianKind::kNormalized:
-      return "normalized";
-    case LaplacianKind::kPlain:
-      return "plain";
-  }
-  return "unknown";
-}
-
 PlannerConfig load_planner(const std::filesystem::path& file) {
   return read_planner(detail::read_document(file));
 }

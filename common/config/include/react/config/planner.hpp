@@ -4,6 +4,8 @@
 #include <string>
 #include <string_view>
 
+#include "react/formation/laplacian.hpp"
+
 // Parameters of JSTP, the per-robot joint spatio-temporal trajectory planner (paper Sec. IV,
 // eq. equ-optimization), from config/planner.yaml (reference in docs/configuration.md). Every key
 // is optional; the defaults follow the paper.
@@ -41,14 +43,9 @@ struct CollisionCost {
   bool operator==(const CollisionCost&) const = default;
 };
 
-// How the formation error f_e = ||L - L*||_F^2 builds its Laplacians.
-enum class LaplacianKind {
-  kNormalized,  // "normalized": symmetrically normalised, scale-free (paper Sec. V-B)
-  kPlain,       // "plain": L = D - A
-};
-
-// "normalized" or "plain".
-std::string_view to_string(LaplacianKind kind);
+// How the formation error f_e = ||L - L*||_F^2 builds its Laplacians: the formation library's
+// own enum, so the planner takes the loaded value as it is.
+using formation::LaplacianKind;
 
 // The formation term (planner.yaml formation).
 struct FormationCost {
