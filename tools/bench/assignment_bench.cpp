@@ -292,6 +292,14 @@ int run_assignment_bench(const AssignmentBenchOptions& options, std::ostream& ou
         << (std::to_string(row["tcf"]["makespan"].get<int>()) + "/" +
             std::to_string(row["tcf"]["cost"].get<long>()));
   }
+  out << "\n" << std::left << std::setw(22) << "Hungarian makespan/cost";
+  for (const json& row : results) {
+    const json& h = row["hungarian"];
+    out << std::right << std::setw(11)
+        << (h["found"].get<bool>() ? std::to_string(h["makespan"].get<int>()) + "/" +
+                                         std::to_string(h["cost"].get<long>())
+                                   : std::string("-"));
+  }
   out << "\n";
   out << "cap: the baseline tried " << options.hungarian_cap
       << " assignments (--hungarian-cap) without finding a conflict-free one\n";
