@@ -2,6 +2,7 @@
 add_subdirectory(core)
 add_subdirectory(log)
 add_subdirectory(formation)
+add_subdirectory(trajectory)
 add_subdirectory(assignment)
 add_subdirectory(config)
 add_subdirectory(dds)
