@@ -32,6 +32,16 @@ TEST(PlannedTrajectory, EvaluatesEachPieceInItsLocalTime) {
   EXPECT_TRUE(trajectory.velocity_at(from_seconds(11.25)).isApprox(Eigen::Vector2d(2.0, 0.0)));
 }
 
+TEST(PlannedTrajectory, AccelerationOfAQuadratic) {
+  PlannedTrajectory t;
+  QuinticPiece piece;
+  piece.duration = 2.0;
+  piece.coefficients(1, 2) = 1.5;  // y(t) = 1.5 t^2
+  t.pieces = {piece};
+  EXPECT_TRUE(t.acceleration_at(from_seconds(1.0)).isApprox(Eigen::Vector2d(0.0, 3.0)));
+  EXPECT_TRUE(t.acceleration_at(from_seconds(3.0)).isZero());
+}
+
 TEST(PlannedTrajectory, HoldsFirstAndLastPointOutsideItsSpan) {
   const PlannedTrajectory trajectory = two_piece_line();
   EXPECT_TRUE(trajectory.position_at(from_seconds(5.0)).isApprox(Eigen::Vector2d(0.0, 3.0)));

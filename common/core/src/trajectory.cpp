@@ -53,4 +53,13 @@ Eigen::Vector2d PlannedTrajectory::velocity_at(TimeNs t) const {
   return pieces[at.index].coefficients * dbeta;
 }
 
+Eigen::Vector2d PlannedTrajectory::acceleration_at(TimeNs t) const {
+  if (t < start_time || t > end_time()) return Eigen::Vector2d::Zero();
+  const PieceTime at = locate(*this, t);
+  const double s = at.local;
+  Eigen::Matrix<double, 6, 1> ddbeta;
+  ddbeta << 0.0, 0.0, 2.0, 6.0 * s, 12.0 * s * s, 20.0 * s * s * s;
+  return pieces[at.index].coefficients * ddbeta;
+}
+
 }  // namespace react

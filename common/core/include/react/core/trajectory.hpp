@@ -41,6 +41,7 @@ struct PlannedTrajectory {
   // after the end the last point (velocity zero outside). Requires at least one piece.
   Eigen::Vector2d position_at(TimeNs t) const;
   Eigen::Vector2d velocity_at(TimeNs t) const;
+  Eigen::Vector2d acceleration_at(TimeNs t) const;
 
   bool operator==(const PlannedTrajectory&) const = default;
 };

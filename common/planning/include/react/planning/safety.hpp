@@ -1,0 +1,89 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "react/core/obstacles.hpp"
+#include "react/core/result.hpp"
+#include "react/core/time.hpp"
+#include "react/core/trajectory.hpp"
+
+// Explicit safety verification of a planned trajectory (paper Sec. IV-D (4)): the optimiser's
+// penalties are soft, so its result is sampled densely against the other robots' trajectories,
+// the obstacles and the limits before it is used. If it fails, the previous trajectory is kept
+// while it is still safe, else a braking trajectory is returned; the caller learns which.
+namespace react::planning {
+
+struct SafetyLimits {
+  double max_speed = 1.0;            // [m/s]
+  double max_acceleration = 2.0;     // [m/s^2]
+  double max_curvature = 3.64;       // [1/m], tan(delta_max) / L
+  double tolerance = 0.05;           // relative slack on the three limits (the penalties are soft)
+  double min_robot_distance = 0.25;  // [m] between robot reference points
+  double min_obstacle_clearance = 0.15;  // [m] from an obstacle point or an obstacle's disc
+  double check_step_s = 0.02;            // [s] sampling step, > 0
+  double curvature_min_speed = 0.05;     // [m/s]; below it curvature is not checked (undefined)
+};
+
+// What the trajectory is checked against. Pointers are not owned and may be null (= none).
+struct SafetyEnvironment {
+  const std::vector<PlannedTrajectory>* others = nullptr;       // other robots' latest plans
+  const std::vector<Eigen::Vector2d>* static_points = nullptr;  // local obstacle points
+  const std::vector<TrackedObstacle>* obstacles = nullptr;      // dynamic, constant velocity
+  TimeNs obstacles_stamp = 0;                                   // time of the obstacles' positions
+};
+
+enum class Violation {
+  kNone,
+  kNonFinite,
+  kRobotDistance,
+  kObstacleClearance,
+  kSpeed,
+  kAcceleration,
+  kCurvature,
+};
+
+std::string_view to_string(Violation violation);
+
+struct SafetyReport {
+  Violation violation = Violation::kNone;
+  TimeNs time = 0;     // absolute time of the first violation
+  double value = 0.0;  // the offending distance, speed, acceleration or curvature
+  double limit = 0.0;  // what it had to respect
+  bool ok() const { return violation == Violation::kNone; }
+};
+
+// Samples `trajectory` from max(from, its start) to its end every check_step_s and reports the
+// first violation. An empty trajectory is kNonFinite at `from`.
+SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
+                              const SafetyEnvironment& environment, const SafetyLimits& limits);
+
+// A single quintic from the current state (p, v, a) to rest, straight along the current
+// velocity, decelerating within max_deceleration: the fallback when nothing else is safe.
+PlannedTrajectory braking_trajectory(const Eigen::Vector2d& position,
+                                     const Eigen::Vector2d& velocity,
+                                     const Eigen::Vector2d& acceleration, TimeNs now,
+                                     double max_deceleration);
+
+enum class PlanOutcome {
+  kOptimized,     // the new trajectory passed the check
+  kKeptPrevious,  // it failed; the previous trajectory is still safe from now on
+  kBraking,       // both failed (or there was no previous one): braking
+};
+
+struct SafePlan {
+  PlannedTrajectory trajectory;
+  PlanOutcome outcome = PlanOutcome::kOptimized;
+  SafetyReport candidate_report;  // why the candidate was rejected, if it was
+};
+
+// The safety decision of one planning cycle.
+SafePlan choose_safe_trajectory(const PlannedTrajectory& candidate,
+                                const std::optional<PlannedTrajectory>& previous,
+                                const Eigen::Vector2d& position, const Eigen::Vector2d& velocity,
+                                const Eigen::Vector2d& acceleration, TimeNs now,
+                                const SafetyEnvironment& environment, const SafetyLimits& limits);
+
+}  // namespace react::planning

@@ -1,0 +1,167 @@
+#include "react/planning/safety.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace react::planning {
+
+std::string_view to_string(Violation violation) {
+  switch (violation) {
+    case Violation::kNone:
+      return "none";
+    case Violation::kNonFinite:
+      return "non-finite trajectory";
+    case Violation::kRobotDistance:
+      return "too close to another robot";
+    case Violation::kObstacleClearance:
+      return "too close to an obstacle";
+    case Violation::kSpeed:
+      return "speed limit";
+    case Violation::kAcceleration:
+      return "acceleration limit";
+    case Violation::kCurvature:
+      return "curvature limit";
+  }
+  return "unknown";
+}
+
+SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
+                              const SafetyEnvironment& environment, const SafetyLimits& limits) {
+  SafetyReport report;
+  if (trajectory.pieces.empty()) {
+    report.violation = Violation::kNonFinite;
+    report.time = from;
+    return report;
+  }
+  const TimeNs begin = std::max(from, trajectory.start_time);
+  const TimeNs end = trajectory.end_time();
+  const TimeNs step = std::max<TimeNs>(1, from_seconds(limits.check_step_s));
+  const double slack = 1.0 + limits.tolerance;
+  const auto fail = [&report](Violation v, TimeNs t, double value, double limit) {
+    report = SafetyReport{v, t, value, limit};
+  };
+  for (TimeNs t = begin; t <= end; t = (t == end) ? end + 1 : std::min(end, t + step)) {
+    const Eigen::Vector2d p = trajectory.position_at(t);
+    const Eigen::Vector2d v = trajectory.velocity_at(t);
+    const Eigen::Vector2d a = trajectory.acceleration_at(t);
+    if (!p.allFinite() || !v.allFinite() || !a.allFinite()) {
+      fail(Violation::kNonFinite, t, 0.0, 0.0);
+      return report;
+    }
+    const double speed = v.norm();
+    if (speed > limits.max_speed * slack) {
+      fail(Violation::kSpeed, t, speed, limits.max_speed);
+      return report;
+    }
+    if (a.norm() > limits.max_acceleration * slack) {
+      fail(Violation::kAcceleration, t, a.norm(), limits.max_acceleration);
+      return report;
+    }
+    if (speed >= limits.curvature_min_speed) {
+      const double kappa = std::abs(v.x() * a.y() - v.y() * a.x()) / (speed * speed * speed);
+      if (kappa > limits.max_curvature * slack) {
+        fail(Violation::kCurvature, t, kappa, limits.max_curvature);
+        return report;
+      }
+    }
+    if (environment.others != nullptr) {
+      for (const PlannedTrajectory& other : *environment.others) {
+        if (other.pieces.empty()) continue;
+        const double d = (other.position_at(t) - p).norm();
+        if (d < limits.min_robot_distance) {
+          fail(Violation::kRobotDistance, t, d, limits.min_robot_distance);
+          return report;
+        }
+      }
+    }
+    if (environment.static_points != nullptr) {
+      for (const Eigen::Vector2d& point : *environment.static_points) {
+        const double d = (point - p).norm();
+        if (d < limits.min_obstacle_clearance) {
+          fail(Violation::kObstacleClearance, t, d, limits.min_obstacle_clearance);
+          return report;
+        }
+      }
+    }
+    if (environment.obstacles != nullptr) {
+      const double dt = to_seconds(t - environment.obstacles_stamp);
+      for (const TrackedObstacle& obstacle : *environment.obstacles) {
+        const Eigen::Vector2d at = obstacle.position + obstacle.velocity * dt;
+        const double d = (at - p).norm() - obstacle.radius;
+        if (d < limits.min_obstacle_clearance) {
+          fail(Violation::kObstacleClearance, t, d, limits.min_obstacle_clearance);
+          return report;
+        }
+      }
+    }
+  }
+  return report;
+}
+
+PlannedTrajectory braking_trajectory(const Eigen::Vector2d& position,
+                                     const Eigen::Vector2d& velocity,
+                                     const Eigen::Vector2d& acceleration, TimeNs now,
+                                     double max_deceleration) {
+  // A rest-to-rest-like quintic from (p, v, a) to (p + d u, 0, 0): with duration T and stop
+  // distance d = v T / 2 the mean deceleration is v / T; T = 1.875 v / a_max keeps the peak of
+  // the quintic's deceleration profile near a_max. A standing robot gets a short hold.
+  const double speed = velocity.norm();
+  const double deceleration = max_deceleration > 0.0 ? max_deceleration : 1.0;
+  const double duration = std::max(0.1, 1.875 * speed / deceleration);
+  const Eigen::Vector2d end = position + velocity * (duration / 2.0);
+  // Quintic coefficients for p(0) = p0, p'(0) = v0, p''(0) = a0, p(T) = p1, p'(T) = 0,
+  // p''(T) = 0, per dimension (closed form of the boundary-value problem).
+  QuinticPiece piece;
+  piece.duration = duration;
+  const double T = duration;
+  const double T2 = T * T;
+  const double T3 = T2 * T;
+  const double T4 = T3 * T;
+  const double T5 = T4 * T;
+  for (int d = 0; d < 2; ++d) {
+    const double p0 = position(d);
+    const double v0 = velocity(d);
+    const double a0 = acceleration.allFinite() ? acceleration(d) : 0.0;
+    const double p1 = end(d);
+    const double h = p1 - p0;
+    piece.coefficients(d, 0) = p0;
+    piece.coefficients(d, 1) = v0;
+    piece.coefficients(d, 2) = a0 / 2.0;
+    piece.coefficients(d, 3) = (20.0 * h - 12.0 * v0 * T - 3.0 * a0 * T2) / (2.0 * T3);
+    piece.coefficients(d, 4) = (-30.0 * h + 16.0 * v0 * T + 3.0 * a0 * T2) / (2.0 * T4);
+    piece.coefficients(d, 5) = (12.0 * h - 6.0 * v0 * T - a0 * T2) / (2.0 * T5);
+  }
+  PlannedTrajectory braking;
+  braking.start_time = now;
+  braking.stamp = now;
+  braking.pieces = {piece};
+  return braking;
+}
+
+SafePlan choose_safe_trajectory(const PlannedTrajectory& candidate,
+                                const std::optional<PlannedTrajectory>& previous,
+                                const Eigen::Vector2d& position, const Eigen::Vector2d& velocity,
+                                const Eigen::Vector2d& acceleration, TimeNs now,
+                                const SafetyEnvironment& environment, const SafetyLimits& limits) {
+  SafePlan plan;
+  plan.candidate_report = check_trajectory(candidate, now, environment, limits);
+  if (plan.candidate_report.ok()) {
+    plan.trajectory = candidate;
+    plan.outcome = PlanOutcome::kOptimized;
+    return plan;
+  }
+  if (previous && !previous->pieces.empty() && previous->end_time() > now &&
+      check_trajectory(*previous, now, environment, limits).ok()) {
+    plan.trajectory = *previous;
+    plan.outcome = PlanOutcome::kKeptPrevious;
+    return plan;
+  }
+  plan.trajectory =
+      braking_trajectory(position, velocity, acceleration, now, limits.max_acceleration);
+  plan.trajectory.robot_id = candidate.robot_id;
+  plan.trajectory.formation_id = candidate.formation_id;
+  plan.outcome = PlanOutcome::kBraking;
+  return plan;
+}
+
+}  // namespace react::planning

@@ -1,0 +1,8 @@
+# react_planning_tests: the sampled JSTP penalty terms P_obs, P_inter, P_dyn, P_form (paper
+# Sec. IV-C: analytic partials against central differences, inactive and empty cases, ended
+# trajectories, low-speed curvature, non-finite input, no allocation), the JSTP objective's
+# total gradient and solver, and the safety verification.
+react_test(react_planning_tests
+  SOURCES terms_test.cpp jstp_test.cpp safety_test.cpp
+  DEPS react_planning
+  LABELS planning)

@@ -1,0 +1,101 @@
+#include "react/planning/safety.hpp"
+
+#include <gtest/gtest.h>
+
+namespace react::planning {
+namespace {
+
+// A straight line from `from` to `to` in `seconds`, one linear piece (constant velocity).
+PlannedTrajectory line(Eigen::Vector2d from, Eigen::Vector2d to, double seconds, TimeNs start = 0) {
+  QuinticPiece piece;
+  piece.duration = seconds;
+  piece.coefficients.col(0) = from;
+  piece.coefficients.col(1) = (to - from) / seconds;
+  PlannedTrajectory t;
+  t.start_time = start;
+  t.pieces = {piece};
+  return t;
+}
+
+TEST(SafetyCheck, AcceptsAClearTrajectory) {
+  const std::vector<Eigen::Vector2d> points = {{5.0, 5.0}};
+  SafetyEnvironment environment;
+  environment.static_points = &points;
+  EXPECT_TRUE(check_trajectory(line({0, 0}, {2, 0}, 4.0), 0, environment, {}).ok());
+}
+
+TEST(SafetyCheck, RejectsATrajectoryThroughAnObstacle) {
+  const std::vector<Eigen::Vector2d> points = {{1.0, 0.05}};
+  SafetyEnvironment environment;
+  environment.static_points = &points;
+  const SafetyReport report = check_trajectory(line({0, 0}, {2, 0}, 4.0), 0, environment, {});
+  EXPECT_EQ(report.violation, Violation::kObstacleClearance);
+  EXPECT_LT(report.value, 0.15);
+  EXPECT_GT(report.time, 0);
+}
+
+TEST(SafetyCheck, RejectsAMovingObstacleOnTheWay) {
+  // The obstacle crosses the robot's line at x = 1 when the robot gets there (t = 2 s).
+  const std::vector<TrackedObstacle> obstacles = {{1, {1.0, -1.0}, {0.0, 0.5}, 0.1}};
+  SafetyEnvironment environment;
+  environment.obstacles = &obstacles;
+  EXPECT_EQ(check_trajectory(line({0, 0}, {2, 0}, 4.0), 0, environment, {}).violation,
+            Violation::kObstacleClearance);
+}
+
+TEST(SafetyCheck, RejectsCrossingRobots) {
+  const std::vector<PlannedTrajectory> others = {line({1, -1}, {1, 1}, 4.0)};
+  SafetyEnvironment environment;
+  environment.others = &others;
+  EXPECT_EQ(check_trajectory(line({0, 0}, {2, 0}, 4.0), 0, environment, {}).violation,
+            Violation::kRobotDistance);
+}
+
+TEST(SafetyCheck, RejectsLimitViolations) {
+  SafetyLimits limits;
+  limits.max_speed = 0.4;
+  EXPECT_EQ(check_trajectory(line({0, 0}, {2, 0}, 4.0), 0, {}, limits).violation,
+            Violation::kSpeed);  // 0.5 m/s
+  EXPECT_EQ(check_trajectory(PlannedTrajectory{}, 0, {}, limits).violation, Violation::kNonFinite);
+}
+
+TEST(BrakingTrajectory, StopsFromTheCurrentStateWithinTheDeceleration) {
+  const Eigen::Vector2d p(1.0, 2.0);
+  const Eigen::Vector2d v(0.6, 0.0);
+  const TimeNs now = from_seconds(3.0);
+  const PlannedTrajectory braking = braking_trajectory(p, v, Eigen::Vector2d::Zero(), now, 2.0);
+  EXPECT_TRUE(braking.position_at(now).isApprox(p));
+  EXPECT_TRUE(braking.velocity_at(now).isApprox(v));
+  const TimeNs end = braking.end_time();
+  EXPECT_LT(braking.velocity_at(end).norm(), 1e-9);
+  for (TimeNs t = now; t <= end; t += from_seconds(0.01)) {
+    EXPECT_LE(braking.acceleration_at(t).norm(), 2.0 + 1e-9);
+    EXPECT_GE(braking.velocity_at(t).x(), -1e-9) << "never reverses";
+  }
+}
+
+TEST(ChooseSafeTrajectory, KeepsThePreviousOneOrBrakes) {
+  const std::vector<Eigen::Vector2d> wall = {{1.0, 0.0}};
+  SafetyEnvironment environment;
+  environment.static_points = &wall;
+  const PlannedTrajectory into_wall = line({0, 0}, {2, 0}, 4.0);
+  const PlannedTrajectory aside = line({0, 0}, {0, 2}, 4.0);
+
+  const SafePlan kept =
+      choose_safe_trajectory(into_wall, aside, {0, 0}, {0, 0.5}, {0, 0}, 0, environment, {});
+  EXPECT_EQ(kept.outcome, PlanOutcome::kKeptPrevious);
+  EXPECT_EQ(kept.candidate_report.violation, Violation::kObstacleClearance);
+  EXPECT_EQ(kept.trajectory, aside);
+
+  const SafePlan braking =
+      choose_safe_trajectory(into_wall, into_wall, {0, 0}, {0.5, 0}, {0, 0}, 0, environment, {});
+  EXPECT_EQ(braking.outcome, PlanOutcome::kBraking);
+  EXPECT_LT(braking.trajectory.velocity_at(braking.trajectory.end_time()).norm(), 1e-9);
+
+  const SafePlan fine =
+      choose_safe_trajectory(aside, std::nullopt, {0, 0}, {0, 0.5}, {0, 0}, 0, environment, {});
+  EXPECT_EQ(fine.outcome, PlanOutcome::kOptimized);
+}
+
+}  // namespace
+}  // namespace react::planning
