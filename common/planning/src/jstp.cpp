@@ -26,16 +26,28 @@ Eigen::Matrix<double, 6, 5> bases(double t) {
   return b;
 }
 
+// Ceres works on y = k x. L-BFGS is scale-invariant after its first iteration, but its first
+// step is a unit step along -gradient: with the cubic penalties that lands where the cost is
+// astronomically large, and the Wolfe search then settles for a step so small that the
+// tolerances end the solve. k is chosen so that the first step moves x by `first_step`.
 class CeresObjective final : public ceres::FirstOrderFunction {
  public:
-  explicit CeresObjective(const JstpObjective& objective) : objective_(objective) {}
-  bool Evaluate(const double* parameters, double* cost, double* gradient) const override {
-    return objective_.evaluate(parameters, cost, gradient);
+  CeresObjective(const JstpObjective& objective, double scale)
+      : objective_(objective), scale_(scale), x_(objective.num_parameters()) {}
+  bool Evaluate(const double* y, double* cost, double* gradient) const override {
+    for (int k = 0; k < x_.size(); ++k) x_(k) = y[k] / scale_;
+    if (!objective_.evaluate(x_.data(), cost, gradient)) return false;
+    if (gradient != nullptr) {
+      for (int k = 0; k < x_.size(); ++k) gradient[k] /= scale_;
+    }
+    return true;
   }
   int NumParameters() const override { return objective_.num_parameters(); }
 
  private:
   const JstpObjective& objective_;
+  double scale_;
+  mutable Eigen::VectorXd x_;
 };
 
 }  // namespace
@@ -205,7 +217,15 @@ Result<JstpResult> JstpSolver::solve(const JstpProblem& problem) {
   if (!objective.evaluate(x.data(), &result.initial_cost, nullptr)) {
     return Error{"JSTP: the initial guess gives no valid trajectory"};
   }
-  ceres::GradientProblem gradient_problem(new CeresObjective(objective));
+  Eigen::VectorXd initial_gradient(x.size());
+  double unused = 0.0;
+  (void)objective.evaluate(x.data(), &unused, initial_gradient.data());
+  const double gradient_norm = initial_gradient.norm();
+  const double scale = gradient_norm > options_.first_step && std::isfinite(gradient_norm)
+                           ? std::sqrt(gradient_norm / options_.first_step)
+                           : 1.0;
+  Eigen::VectorXd y = scale * x;
+  ceres::GradientProblem gradient_problem(new CeresObjective(objective, scale));
   ceres::GradientProblemSolver::Options solver_options;
   solver_options.line_search_direction_type = ceres::LBFGS;
   solver_options.line_search_type = ceres::WOLFE;  // the only one Ceres' L-BFGS accepts
@@ -215,9 +235,14 @@ Result<JstpResult> JstpSolver::solve(const JstpProblem& problem) {
   solver_options.max_solver_time_in_seconds = options_.time_cap_s;
   solver_options.function_tolerance = options_.function_tolerance;
   solver_options.gradient_tolerance = options_.gradient_tolerance;
+  // The first L-BFGS step (unit length along -gradient) can land where the cubic penalties
+  // are astronomically large; the Wolfe search then takes a tiny step, which must not end the
+  // solve through the parameter tolerance. The BFGS scaling fixes the step length afterwards.
+  solver_options.parameter_tolerance = options_.parameter_tolerance;
   solver_options.logging_type = ceres::SILENT;
   ceres::GradientProblemSolver::Summary summary;
-  ceres::Solve(solver_options, gradient_problem, x.data(), &summary);
+  ceres::Solve(solver_options, gradient_problem, y.data(), &summary);
+  x = y / scale;
 
   objective.unpack(x.data(), result.points, result.durations);
   if (!objective.evaluate(x.data(), &result.cost, nullptr)) {

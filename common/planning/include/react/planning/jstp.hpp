@@ -27,6 +27,10 @@ struct JstpOptions {
   double time_cap_s = 0.02;        // solver time cap [s]; the 20 Hz loop must never overrun
   double function_tolerance = 1e-6;
   double gradient_tolerance = 1e-6;
+  double parameter_tolerance = 1e-14;  // relative step size that ends the solve
+  // Length of L-BFGS's first step in x = [q, tau] (Ceres starts with a unit step along the
+  // gradient; the parameters are scaled so that it has this length), > 0.
+  double first_step = 0.05;
   int lbfgs_memory = 8;  // L-BFGS history (Ceres max_lbfgs_rank), >= 1
 };
 
