@@ -7,5 +7,5 @@ react_test(react_formation_tests
     no_allocation_test.cpp
     interlaced_test.cpp
     column_selector_test.cpp
-  DEPS react_formation
+  DEPS react_formation react_allocation_counter
   LABELS formation)

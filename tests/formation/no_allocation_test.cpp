@@ -1,8 +1,9 @@
 // FormationError's evaluation must not allocate (JSTP calls it thousands of times per second).
-// This binary counts heap allocations by interposing malloc (glibc: a program may define
-// malloc and forward to __libc_malloc; Eigen allocates through malloc, operator new does too).
+// Heap allocations are counted by react_allocation_counter (tests/support).
 
 #include <gtest/gtest.h>
+
+#include "allocation_counter.hpp"
 
 #include <atomic>
 #include <cstddef>
@@ -10,23 +11,10 @@
 
 #include "react/formation/formation_error.hpp"
 
-extern "C" {
-void* __libc_malloc(std::size_t size) noexcept;  // NOLINT(bugprone-reserved-identifier)
-}
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-extern "C" void* malloc(std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-
 namespace react::formation {
 namespace {
 
-long allocations() { return g_allocations.load(std::memory_order_relaxed); }
+long allocations() { return test::heap_allocations(); }
 
 TEST(FormationErrorAllocation, CountingWorks) {
   const long before = allocations();

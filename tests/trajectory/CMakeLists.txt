@@ -7,5 +7,5 @@ react_test(react_trajectory_tests
     minco_test.cpp
     time_map_test.cpp
     no_allocation_test.cpp
-  DEPS react_trajectory
+  DEPS react_trajectory react_allocation_counter
   LABELS trajectory)

@@ -1,9 +1,10 @@
 // MincoS3's hot path (generate, evaluate, energy, gradients, propagation) must not allocate once
 // reset() has sized it and the output arguments have their sizes: JSTP calls it every
-// iteration. Heap allocations are counted by interposing malloc (glibc: a program may define
-// malloc and forward to __libc_malloc; Eigen and operator new both allocate through malloc).
+// iteration. Heap allocations are counted by react_allocation_counter (tests/support).
 
 #include <gtest/gtest.h>
+
+#include "allocation_counter.hpp"
 
 #include <atomic>
 #include <cmath>
@@ -13,23 +14,10 @@
 #include "react/trajectory/minco.hpp"
 #include "react/trajectory/time_map.hpp"
 
-extern "C" {
-void* __libc_malloc(std::size_t size) noexcept;  // NOLINT(bugprone-reserved-identifier)
-}
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-extern "C" void* malloc(std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-
 namespace react::trajectory {
 namespace {
 
-long allocations() { return g_allocations.load(std::memory_order_relaxed); }
+long allocations() { return test::heap_allocations(); }
 
 TEST(MincoS3Allocation, HotPathDoesNotAllocate) {
   std::mt19937 rng(11);
