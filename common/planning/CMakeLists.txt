@@ -6,6 +6,7 @@
 react_library(react_planning
   SOURCES
     src/jstp.cpp
+    src/planner.cpp
     src/safety.cpp
     src/terms_trajectory.cpp
     src/terms.cpp

@@ -3,6 +3,6 @@
 # trajectories, low-speed curvature, non-finite input, no allocation), the JSTP objective's
 # total gradient and solver, and the safety verification.
 react_test(react_planning_tests
-  SOURCES terms_test.cpp jstp_test.cpp jstp_behaviour_test.cpp safety_test.cpp
-  DEPS react_planning
+  SOURCES terms_test.cpp jstp_test.cpp jstp_behaviour_test.cpp safety_test.cpp planner_test.cpp
+  DEPS react_planning react_allocation_counter
   LABELS planning)

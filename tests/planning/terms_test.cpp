@@ -1,6 +1,5 @@
-// The sampled penalty terms (terms.hpp). The binary counts heap allocations by interposing
-// malloc (glibc: a program may define malloc and forward to __libc_malloc), to check that
-// evaluate() does not allocate.
+// The sampled penalty terms (terms.hpp). Heap allocations are counted by
+// react_allocation_counter (tests/support), to check that evaluate() does not allocate.
 
 #include "react/planning/terms.hpp"
 
@@ -8,25 +7,13 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <limits>
 #include <stdexcept>
 #include <vector>
 
-extern "C" {
-void* __libc_malloc(std::size_t size) noexcept;  // NOLINT(bugprone-reserved-identifier)
-}
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-extern "C" void* malloc(std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
+#include "allocation_counter.hpp"
 
 namespace react::planning {
 namespace {
@@ -35,7 +22,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr TimeNs kEgoStart = 1'700'000'000'000'000'000;  // an absolute time in ns
 
-long allocations() { return g_allocations.load(std::memory_order_relaxed); }
+long allocations() { return test::heap_allocations(); }
 
 // Component k of the state / gradient: 0-1 p, 2-3 v, 4-5 a, 6-7 j, 8 tau.
 constexpr int kComponents = 9;

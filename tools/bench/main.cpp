@@ -1,11 +1,13 @@
 // react_bench: benchmarks of the REACT fleet algorithms. Prints tables, or JSON with --json.
 //
 //   react_bench assignment [--sizes 8,16,...] [--repeat 20] [--json] [--dump FILE]
+//   react_bench jstp [--robots 7] [--cycles 200] [--spatial] [--json]
 
 #include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "assignment_bench.hpp"
+#include "jstp_bench.hpp"
 #include "react/core/version.hpp"
 #include "react/log/logging.hpp"
 
@@ -38,8 +40,22 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000000))
       ->capture_default_str();
 
+  react::bench::JstpBenchOptions jstp;
+  CLI::App* jstp_cmd = app.add_subcommand(
+      "jstp",
+      "20 Hz JSTP replanning of an interlaced formation past two obstacles (paper Sec. V-B)");
+  jstp_cmd->add_option("--robots", jstp.robots, "formation size N (1..64)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  jstp_cmd->add_option("--cycles", jstp.cycles, "20 Hz planning cycles")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  jstp_cmd->add_flag("--spatial", jstp.spatial, "JSTP-Spatial: durations fixed");
+  jstp_cmd->add_flag("--json", jstp.json, "print JSON instead of the table");
+
   CLI11_PARSE(app, argc, argv);
   if (!react::log::configure(log_level, "react_bench")) return 2;
   if (*assignment_cmd) return react::bench::run_assignment_bench(assignment, std::cout);
+  if (*jstp_cmd) return react::bench::run_jstp_bench(jstp, std::cout);
   return 2;
 }

@@ -35,6 +35,7 @@ class CeresObjective final : public ceres::FirstOrderFunction {
   CeresObjective(const JstpObjective& objective, double scale)
       : objective_(objective), scale_(scale), x_(objective.num_parameters()) {}
   bool Evaluate(const double* y, double* cost, double* gradient) const override {
+    ++evaluations_;
     for (int k = 0; k < x_.size(); ++k) x_(k) = y[k] / scale_;
     if (!objective_.evaluate(x_.data(), cost, gradient)) return false;
     if (gradient != nullptr) {
@@ -43,11 +44,13 @@ class CeresObjective final : public ceres::FirstOrderFunction {
     return true;
   }
   int NumParameters() const override { return objective_.num_parameters(); }
+  int evaluations() const { return evaluations_; }
 
  private:
   const JstpObjective& objective_;
   double scale_;
   mutable Eigen::VectorXd x_;
+  mutable int evaluations_ = 0;  // Ceres' summary does not count line-search evaluations
 };
 
 }  // namespace
@@ -225,7 +228,8 @@ Result<JstpResult> JstpSolver::solve(const JstpProblem& problem) {
                            ? std::sqrt(gradient_norm / options_.first_step)
                            : 1.0;
   Eigen::VectorXd y = scale * x;
-  ceres::GradientProblem gradient_problem(new CeresObjective(objective, scale));
+  auto* function = new CeresObjective(objective, scale);  // owned by gradient_problem
+  ceres::GradientProblem gradient_problem(function);
   ceres::GradientProblemSolver::Options solver_options;
   solver_options.line_search_direction_type = ceres::LBFGS;
   solver_options.line_search_type = ceres::WOLFE;  // the only one Ceres' L-BFGS accepts
@@ -249,7 +253,7 @@ Result<JstpResult> JstpSolver::solve(const JstpProblem& problem) {
     return Error{"JSTP: the solver ended on an invalid trajectory"};
   }
   result.iterations = static_cast<int>(summary.iterations.size());
-  result.evaluations = summary.num_cost_evaluations;
+  result.evaluations = function->evaluations();
   result.time_capped = summary.termination_type == ceres::NO_CONVERGENCE &&
                        summary.message.find("time") != std::string::npos;
   result.termination = summary.message;

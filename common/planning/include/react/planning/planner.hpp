@@ -1,0 +1,175 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "react/core/ids.hpp"
+#include "react/core/obstacles.hpp"
+#include "react/core/result.hpp"
+#include "react/core/time.hpp"
+#include "react/core/trajectory.hpp"
+#include "react/formation/formation_error.hpp"
+#include "react/planning/jstp.hpp"
+#include "react/planning/safety.hpp"
+#include "react/planning/terms.hpp"
+#include "react/trajectory/minco.hpp"
+
+// One robot's planning step (paper Sec. IV, the 20 Hz loop of formation maintenance): build the
+// JSTP problem from the robot's state, its formation slot at the horizon, the other robots'
+// latest trajectories and the obstacles; warm-start from the previous trajectory; solve; verify
+// the result (Sec. IV-D (4)) and fall back to the previous or a braking trajectory if needed.
+//
+// Pure with respect to time: the caller gives `now` (no clock is read). Not thread-safe (one
+// planner per robot). Members are reused from cycle to cycle; the per-cycle allocations left are
+// the solver's own and the returned trajectory.
+namespace react::planning {
+
+// lambda of paper eq. equ-optimization (planner.yaml weights.*).
+struct PlannerWeights {
+  double inter = 10000.0;
+  double obs = 10000.0;
+  double dyn = 1000.0;
+  double form = 100.0;
+  double ctrl = 1.0;
+  double time = 10.0;
+};
+
+// SafetyLimits with min_robot_distance = d_thr_wmr (0.35 m), min_obstacle_clearance = d_thr_obs
+// (0.30 m) and the vehicle limits below (1.0 m/s, 2.0 m/s^2, 3.64 1/m).
+SafetyLimits default_planner_safety_limits();
+
+struct RobotPlannerOptions {
+  RobotId robot_id = 0;            // written into the planned trajectories
+  std::uint32_t formation_id = 0;  // likewise
+  int pieces = 8;                  // M, in [2, PlannedTrajectory::kMaxPieces]
+  double horizon_s = 4.0;          // planning horizon [s]; initial durations horizon / M
+  int samples_per_piece = 16;      // K_i, >= 1
+  PlannerWeights weights;
+  double d_thr_wmr = 0.35;                // collision.d_thr_wmr [m]
+  double d_thr_obs = 0.30;                // collision.d_thr_obs [m]
+  double penalty_margin = 0.08;           // the penalties start at d_thr + margin (they are soft)
+  double inter_robot_b = 0.5;             // b of E = diag(1, b)
+  double max_speed = 1.0;                 // vehicle limits [m/s]
+  double max_acceleration = 2.0;          // [m/s^2]
+  double max_curvature = 3.64;            // [1/m]
+  double curvature_speed_epsilon = 0.02;  // see DynamicsTermOptions (smaller than its default:
+                                          //   less underestimated curvature at low speed)
+  // P_dyn penalises beyond (1 - dynamics_margin) * limit, in [0, 1): like penalty_margin, so
+  // that the soft penalty keeps the limits the safety check enforces.
+  double dynamics_margin = 0.15;
+  formation::FormationErrorOptions formation{};  // Laplacian kind and a
+  double formation_f_max = 1.0;                  // see FormationTermOptions
+  bool optimize_durations = true;                // false: JSTP-Spatial
+  // Move a goal that lies within d_thr_obs + penalty_margin of an obstacle (static point, or a
+  // dynamic obstacle predicted to the horizon) radially out of it: a goal inside an obstacle
+  // makes every trajectory ending there unsafe, and the safety check would reject them all.
+  bool adjust_goal = true;
+  // Solver caps (max_iterations, time_cap_s, tolerances, first_step, lbfgs_memory).
+  // samples_per_piece, weight_ctrl, weight_time and optimize_durations are taken from the
+  // fields above.
+  JstpOptions solver{};
+  // The explicit check. Keep min_robot_distance / min_obstacle_clearance equal to d_thr_wmr /
+  // d_thr_obs when changing those.
+  SafetyLimits safety = default_planner_safety_limits();
+};
+
+// One cycle's input. Pointers are not owned and may be null (= none).
+struct PlannerInput {
+  TimeNs now = 0;
+  // Own state at `now` (world frame).
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+  Eigen::Vector2d acceleration = Eigen::Vector2d::Zero();
+  // The robot's formation slot at now + horizon and its velocity there (the caller computes it).
+  Eigen::Vector2d goal_position = Eigen::Vector2d::Zero();
+  Eigen::Vector2d goal_velocity = Eigen::Vector2d::Zero();
+
+  const std::vector<PlannedTrajectory>* others = nullptr;  // the other robots' latest plans
+  const std::vector<Eigen::Vector2d>* static_points = nullptr;
+  const std::vector<TrackedObstacle>* obstacles = nullptr;  // constant-velocity prediction
+  TimeNs obstacles_stamp = 0;
+
+  // P_form (optional): the desired formation (one column per robot, e.g. slot offsets), this
+  // robot's column, and per column the robot's latest trajectory (size cols or empty; the
+  // ego's entry and unknown ones null). P_form is inactive until every other column is given.
+  const Eigen::Matrix2Xd* formation_offsets = nullptr;
+  int formation_index = -1;
+  std::span<const PlannedTrajectory* const> formation_trajectories;
+
+  // Optional seed path for the initial guess (used instead of the warm start when given):
+  // seed_path[k] at now + k * seed_step_s, then straight on to the goal at the horizon.
+  const std::vector<Eigen::Vector2d>* seed_path = nullptr;
+  double seed_step_s = 0.0;
+};
+
+// The weighted terms of the objective at the solution (the sampled ones recomputed with the
+// solver's trapezoidal rule); total() equals JstpResult::cost up to rounding.
+struct PlannerTermValues {
+  double inter = 0.0;
+  double obs = 0.0;
+  double dyn = 0.0;
+  double form = 0.0;
+  double ctrl = 0.0;
+  double time = 0.0;
+  double total() const { return inter + obs + dyn + form + ctrl + time; }
+};
+
+enum class InitialGuess { kWarmStart, kSeedPath, kStraightLine };
+
+struct PlannerOutput {
+  SafePlan plan;  // what the robot executes (start_time = now for kOptimized)
+  InitialGuess initial_guess = InitialGuess::kStraightLine;
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();  // the tail position used (after adjust_goal)
+  bool goal_adjusted = false;
+  bool solver_ok = false;       // false: JSTP failed (solver_error); the plan is a fallback
+  std::string solver_error;     // empty when solver_ok
+  JstpResult solver;            // stats of the solve (iterations, evaluations, cost, time_capped)
+  PlannerTermValues terms;      // at the solution (zero when !solver_ok)
+  PlannedTrajectory candidate;  // the optimised trajectory before the safety check
+};
+
+class RobotPlanner {
+ public:
+  // Throws std::invalid_argument on bad options (also those the terms reject).
+  explicit RobotPlanner(const RobotPlannerOptions& options = {});
+
+  // One planning cycle. Errors (nothing changes): non-finite state or goal, bad formation input
+  // (index out of range, trajectory count != columns, non-finite offsets). A failed solve is not
+  // an error: the safety fallback is returned with solver_ok = false.
+  Result<PlannerOutput> plan(const PlannerInput& input);
+
+  // The trajectory chosen in the last cycle (warm start and kKeptPrevious source).
+  const std::optional<PlannedTrajectory>& previous() const { return previous_; }
+  void set_previous(std::optional<PlannedTrajectory> previous) { previous_ = std::move(previous); }
+  void reset() { previous_.reset(); }
+
+  const RobotPlannerOptions& options() const { return options_; }
+
+ private:
+  void initial_guess(const PlannerInput& input, PlannerOutput& output);
+  Result<bool> prepare_formation(const PlannerInput& input);
+  Eigen::Vector2d adjusted_goal(const PlannerInput& input) const;
+  PlannerTermValues term_values(const JstpResult& result);
+
+  RobotPlannerOptions options_;
+  JstpSolver solver_;
+  ObstacleTerm obstacle_term_;
+  InterRobotTerm inter_term_;
+  DynamicsTerm dynamics_term_;
+  std::optional<FormationTerm> formation_term_;
+  Eigen::Matrix2Xd formation_offsets_;  // what formation_term_ was built from
+  int formation_index_ = -1;
+  bool formation_active_ = false;
+
+  JstpProblem problem_;
+  trajectory::MincoS3 minco_;
+  std::vector<Eigen::Vector2d> guess_path_;  // seed / straight-line polyline
+  std::optional<PlannedTrajectory> previous_;
+  std::uint64_t seq_ = 0;
+};
+
+}  // namespace react::planning

@@ -1,0 +1,343 @@
+#include "react/planning/planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace react::planning {
+namespace {
+
+ObstacleTermOptions obstacle_options(const RobotPlannerOptions& o) {
+  ObstacleTermOptions out;
+  out.weight = o.weights.obs;
+  out.d_thr_obs = o.d_thr_obs + o.penalty_margin;
+  return out;
+}
+
+InterRobotTermOptions inter_options(const RobotPlannerOptions& o) {
+  InterRobotTermOptions out;
+  out.weight = o.weights.inter;
+  out.d_thr_wmr = o.d_thr_wmr + o.penalty_margin;
+  out.inter_robot_b = o.inter_robot_b;
+  return out;
+}
+
+DynamicsTermOptions dynamics_options(const RobotPlannerOptions& o) {
+  DynamicsTermOptions out;
+  out.weight = o.weights.dyn;
+  const double scale = 1.0 - o.dynamics_margin;
+  out.max_speed = scale * o.max_speed;
+  out.max_acceleration = scale * o.max_acceleration;
+  out.max_curvature = scale * o.max_curvature;
+  out.curvature_speed_epsilon = o.curvature_speed_epsilon;
+  return out;
+}
+
+JstpOptions solver_options(const RobotPlannerOptions& o) {
+  JstpOptions out = o.solver;
+  out.samples_per_piece = o.samples_per_piece;
+  out.weight_ctrl = o.weights.ctrl;
+  out.weight_time = o.weights.time;
+  out.optimize_durations = o.optimize_durations;
+  return out;
+}
+
+const RobotPlannerOptions& validated(const RobotPlannerOptions& o) {
+  if (o.pieces < 2 || o.pieces > static_cast<int>(PlannedTrajectory::kMaxPieces)) {
+    throw std::invalid_argument("RobotPlanner: pieces must be in [2, 64]");
+  }
+  if (!std::isfinite(o.horizon_s) || o.horizon_s <= 0.0) {
+    throw std::invalid_argument("RobotPlanner: horizon_s must be finite and > 0");
+  }
+  if (o.samples_per_piece < 1) {
+    throw std::invalid_argument("RobotPlanner: samples_per_piece must be >= 1");
+  }
+  if (!std::isfinite(o.penalty_margin) || o.penalty_margin < 0.0) {
+    throw std::invalid_argument("RobotPlanner: penalty_margin must be finite and >= 0");
+  }
+  if (!(o.dynamics_margin >= 0.0 && o.dynamics_margin < 1.0)) {
+    throw std::invalid_argument("RobotPlanner: dynamics_margin must be in [0, 1)");
+  }
+  const PlannerWeights& w = o.weights;
+  for (const double v : {w.inter, w.obs, w.dyn, w.form, w.ctrl, w.time}) {
+    if (!std::isfinite(v) || v < 0.0) {
+      throw std::invalid_argument("RobotPlanner: weights must be finite and >= 0");
+    }
+  }
+  return o;
+}
+
+// Linear interpolation of a polyline whose vertex k is at time k * step.
+Eigen::Vector2d interpolate(const std::vector<Eigen::Vector2d>& path, double step, double t) {
+  if (path.size() == 1 || t <= 0.0) return path.front();
+  const double s = t / step;
+  const auto last = static_cast<double>(path.size() - 1);
+  if (s >= last) return path.back();
+  const auto k = static_cast<std::size_t>(std::floor(s));
+  const double f = s - static_cast<double>(k);
+  return (1.0 - f) * path[k] + f * path[k + 1];
+}
+
+}  // namespace
+
+SafetyLimits default_planner_safety_limits() {
+  SafetyLimits limits;
+  limits.max_speed = 1.0;
+  limits.max_acceleration = 2.0;
+  limits.max_curvature = 3.64;
+  limits.min_robot_distance = 0.35;
+  limits.min_obstacle_clearance = 0.30;
+  return limits;
+}
+
+RobotPlanner::RobotPlanner(const RobotPlannerOptions& options)
+    : options_(validated(options)),
+      solver_(solver_options(options_)),
+      obstacle_term_(obstacle_options(options_)),
+      inter_term_(inter_options(options_)),
+      dynamics_term_(dynamics_options(options_)) {
+  problem_.initial_points.resize(2, options_.pieces - 1);
+  problem_.initial_durations.resize(options_.pieces);
+  problem_.terms.reserve(4);
+}
+
+Result<bool> RobotPlanner::prepare_formation(const PlannerInput& input) {
+  formation_active_ = false;
+  if (input.formation_offsets == nullptr) return true;
+  const Eigen::Matrix2Xd& offsets = *input.formation_offsets;
+  const auto columns = static_cast<int>(offsets.cols());
+  if (columns < 1 || !offsets.allFinite()) {
+    return Error{"RobotPlanner: formation offsets must be non-empty and finite"};
+  }
+  if (input.formation_index < 0 || input.formation_index >= columns) {
+    return Error{"RobotPlanner: formation_index " + std::to_string(input.formation_index) +
+                 " out of range for " + std::to_string(columns) + " robots"};
+  }
+  if (!input.formation_trajectories.empty() &&
+      input.formation_trajectories.size() != static_cast<std::size_t>(columns)) {
+    return Error{"RobotPlanner: " + std::to_string(input.formation_trajectories.size()) +
+                 " formation trajectories for " + std::to_string(columns) + " robots"};
+  }
+  if (!formation_term_ || formation_index_ != input.formation_index ||
+      formation_offsets_.cols() != offsets.cols() || formation_offsets_ != offsets) {
+    FormationTermOptions term;
+    term.weight = options_.weights.form;
+    term.formation = options_.formation;
+    term.f_max = options_.formation_f_max;
+    formation_term_.emplace(offsets, input.formation_index, term);
+    formation_offsets_ = offsets;
+    formation_index_ = input.formation_index;
+  }
+  formation_term_->reset(input.now);
+  for (int u = 0; u < static_cast<int>(input.formation_trajectories.size()); ++u) {
+    const PlannedTrajectory* t = input.formation_trajectories[static_cast<std::size_t>(u)];
+    if (u == input.formation_index || t == nullptr) continue;
+    formation_term_->set_robot(u, *t);
+  }
+  formation_active_ = formation_term_->ready();
+  return true;
+}
+
+Eigen::Vector2d RobotPlanner::adjusted_goal(const PlannerInput& input) const {
+  Eigen::Vector2d goal = input.goal_position;
+  if (!options_.adjust_goal) return goal;
+  const double r = options_.d_thr_obs + options_.penalty_margin;
+  const double t_obs =
+      to_seconds(input.now) - to_seconds(input.obstacles_stamp) + options_.horizon_s;
+  // Sideways (left of the goal velocity) when the goal sits exactly on an obstacle.
+  const Eigen::Vector2d side =
+      input.goal_velocity.norm() > 1e-9
+          ? Eigen::Vector2d(-input.goal_velocity.y(), input.goal_velocity.x()).normalized()
+          : Eigen::Vector2d(0.0, 1.0);
+  const auto push = [&](const Eigen::Vector2d& centre, double radius) {
+    const Eigen::Vector2d d = goal - centre;
+    const double n = d.norm();
+    if (n >= radius) return false;
+    goal = centre + radius * (n > 1e-9 ? Eigen::Vector2d(d / n) : side);
+    return true;
+  };
+  for (int round = 0; round < 4; ++round) {
+    bool moved = false;
+    if (input.static_points != nullptr) {
+      for (const Eigen::Vector2d& q : *input.static_points) {
+        if (q.allFinite()) moved = push(q, r) || moved;
+      }
+    }
+    if (input.obstacles != nullptr) {
+      for (const TrackedObstacle& o : *input.obstacles) {
+        const Eigen::Vector2d centre = o.position + o.velocity * t_obs;
+        if (centre.allFinite() && std::isfinite(o.radius) && o.radius >= 0.0) {
+          moved = push(centre, r + o.radius) || moved;
+        }
+      }
+    }
+    if (!moved) break;
+  }
+  return goal;
+}
+
+void RobotPlanner::initial_guess(const PlannerInput& input, PlannerOutput& output) {
+  const int m = options_.pieces;
+  const double dt = options_.horizon_s / m;
+  problem_.initial_durations.setConstant(dt);
+  if (input.seed_path == nullptr && previous_ && !previous_->pieces.empty() &&
+      previous_->start_time <= input.now && input.now < previous_->end_time()) {
+    // Warm start: the previous trajectory shifted to now (its last point held beyond its end).
+    for (int k = 1; k < m; ++k) {
+      problem_.initial_points.col(k - 1) = previous_->position_at(input.now + from_seconds(k * dt));
+    }
+    output.initial_guess = InitialGuess::kWarmStart;
+    return;
+  }
+  // The seed (or just the current position), then straight on to the goal at the horizon.
+  guess_path_.clear();
+  double step = options_.horizon_s;
+  if (input.seed_path != nullptr && !input.seed_path->empty() && input.seed_step_s > 0.0 &&
+      std::isfinite(input.seed_step_s)) {
+    step = input.seed_step_s;
+    for (const Eigen::Vector2d& p : *input.seed_path) {
+      if (static_cast<double>(guess_path_.size()) * step >= options_.horizon_s) break;
+      if (p.allFinite()) guess_path_.push_back(p);
+    }
+    output.initial_guess = InitialGuess::kSeedPath;
+  }
+  if (guess_path_.empty()) {
+    guess_path_.push_back(input.position);
+    step = options_.horizon_s;
+    output.initial_guess = InitialGuess::kStraightLine;
+  }
+  const double seed_end = static_cast<double>(guess_path_.size() - 1) * step;
+  for (int k = 1; k < m; ++k) {
+    const double t = k * dt;
+    if (t <= seed_end) {
+      problem_.initial_points.col(k - 1) = interpolate(guess_path_, step, t);
+    } else {
+      const double f = (t - seed_end) / (options_.horizon_s - seed_end);
+      problem_.initial_points.col(k - 1) =
+          (1.0 - f) * guess_path_.back() + f * problem_.tail.col(0);
+    }
+  }
+}
+
+PlannerTermValues RobotPlanner::term_values(const JstpResult& result) {
+  PlannerTermValues values;
+  if (!minco_.reset(problem_.head, problem_.tail, static_cast<int>(result.durations.size())).ok() ||
+      !minco_.generate(result.points, result.durations).ok()) {
+    return values;
+  }
+  const int k_samples = options_.samples_per_piece;
+  const SampledTerm* terms[4] = {&inter_term_, &obstacle_term_, &dynamics_term_,
+                                 formation_active_ ? &*formation_term_ : nullptr};
+  double* out[4] = {&values.inter, &values.obs, &values.dyn, &values.form};
+  const bool used[4] = {
+      inter_term_.num_robots() > 0,
+      obstacle_term_.num_static_points() + obstacle_term_.num_dynamic_obstacles() > 0, true,
+      formation_active_};
+  double start = 0.0;
+  for (int i = 0; i < minco_.pieces(); ++i) {
+    const double duration = result.durations(i);
+    for (int j = 0; j <= k_samples; ++j) {
+      const double omega = (j == 0 || j == k_samples) ? 0.5 : 1.0;
+      const double t = duration * j / k_samples;
+      SampleState state;
+      state.p = minco_.evaluate_piece(i, t, 0);
+      state.v = minco_.evaluate_piece(i, t, 1);
+      state.a = minco_.evaluate_piece(i, t, 2);
+      state.j = minco_.evaluate_piece(i, t, 3);
+      state.tau = start + t;
+      state.piece = i;
+      state.index = j;
+      const double w = omega * duration / k_samples;
+      for (int n = 0; n < 4; ++n) {
+        if (!used[n]) continue;
+        SampleGradient gradient;
+        *out[n] += w * terms[n]->evaluate(state, gradient);
+      }
+    }
+    start += duration;
+  }
+  values.ctrl = options_.weights.ctrl * minco_.energy();
+  values.time = options_.weights.time * result.durations.sum();
+  return values;
+}
+
+Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
+  if (!input.position.allFinite() || !input.velocity.allFinite() ||
+      !input.acceleration.allFinite()) {
+    return Error{"RobotPlanner: non-finite robot state"};
+  }
+  if (!input.goal_position.allFinite() || !input.goal_velocity.allFinite()) {
+    return Error{"RobotPlanner: non-finite goal"};
+  }
+  if (Result<bool> formation = prepare_formation(input); !formation.ok()) {
+    return formation.error();
+  }
+
+  PlannerOutput output;
+  problem_.head.col(0) = input.position;
+  problem_.head.col(1) = input.velocity;
+  problem_.head.col(2) = input.acceleration;
+  output.goal = adjusted_goal(input);
+  output.goal_adjusted = output.goal != input.goal_position;
+  problem_.tail.col(0) = output.goal;
+  problem_.tail.col(1) = input.goal_velocity;
+  problem_.tail.col(2).setZero();
+  initial_guess(input, output);
+
+  // The terms, with the penalty thresholds d_thr + margin (the safety check keeps d_thr).
+  if (input.static_points != nullptr) {
+    obstacle_term_.set_static_points(*input.static_points);
+  } else {
+    obstacle_term_.set_static_points({});
+  }
+  if (input.obstacles != nullptr) {
+    obstacle_term_.set_dynamic_obstacles(*input.obstacles,
+                                         to_seconds(input.now) - to_seconds(input.obstacles_stamp));
+  } else {
+    obstacle_term_.set_dynamic_obstacles(std::span<const TrackedObstacle>{}, 0.0);
+  }
+  if (input.others != nullptr) {
+    inter_term_.set_robots(input.now, *input.others);
+  } else {
+    inter_term_.reset(input.now);
+  }
+  problem_.terms.clear();
+  if (inter_term_.num_robots() > 0) problem_.terms.push_back(&inter_term_);
+  if (obstacle_term_.num_static_points() + obstacle_term_.num_dynamic_obstacles() > 0) {
+    problem_.terms.push_back(&obstacle_term_);
+  }
+  problem_.terms.push_back(&dynamics_term_);
+  if (formation_active_) problem_.terms.push_back(&*formation_term_);
+
+  Result<JstpResult> solved = solver_.solve(problem_);
+  output.candidate.robot_id = options_.robot_id;
+  output.candidate.formation_id = options_.formation_id;
+  output.candidate.seq = ++seq_;
+  output.candidate.stamp = input.now;
+  output.candidate.start_time = input.now;
+  if (solved.ok()) {
+    output.solver_ok = true;
+    output.solver = std::move(solved).value();
+    output.terms = term_values(output.solver);
+    if (minco_.has_trajectory()) minco_.to_pieces(output.candidate.pieces);
+  } else {
+    output.solver_error = solved.error().message;
+  }
+
+  SafetyEnvironment environment;
+  environment.others = input.others;
+  environment.static_points = input.static_points;
+  environment.obstacles = input.obstacles;
+  environment.obstacles_stamp = input.obstacles_stamp;
+  output.plan = choose_safe_trajectory(output.candidate, previous_, input.position, input.velocity,
+                                       input.acceleration, input.now, environment, options_.safety);
+  if (output.plan.outcome == PlanOutcome::kBraking) {
+    output.plan.trajectory.seq = output.candidate.seq;
+    output.plan.trajectory.stamp = input.now;
+  }
+  previous_ = output.plan.trajectory;
+  return output;
+}
+
+}  // namespace react::planning
