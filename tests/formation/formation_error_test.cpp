@@ -7,19 +7,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "random_positions.hpp"
+
 namespace react::formation {
 namespace {
 
 constexpr LaplacianKind kKinds[] = {LaplacianKind::kPlain, LaplacianKind::kNormalized};
 
 Positions random_positions(int n, std::mt19937& rng, double half_extent = 1.5) {
-  std::uniform_real_distribution<double> uniform(-half_extent, half_extent);
-  Positions p(2, n);
-  for (int u = 0; u < n; ++u) {
-    p(0, u) = uniform(rng);
-    p(1, u) = uniform(rng);
-  }
-  return p;
+  return testing::random_positions(n, rng, half_extent);
 }
 
 std::string describe(LaplacianKind kind, double a, int n) {

@@ -7,17 +7,13 @@
 #include <random>
 #include <stdexcept>
 
+#include "random_positions.hpp"
+
 namespace react::formation {
 namespace {
 
 Positions random_positions(int n, std::mt19937& rng, double half_extent = 2.0) {
-  std::uniform_real_distribution<double> uniform(-half_extent, half_extent);
-  Positions p(2, n);
-  for (int u = 0; u < n; ++u) {
-    p(0, u) = uniform(rng);
-    p(1, u) = uniform(rng);
-  }
-  return p;
+  return testing::random_positions(n, rng, half_extent);
 }
 
 // p1 = (0, 0), p2 = (1, 0), p3 = (0, 1), a = 2: w12 = 4, w13 = 1, w23 = 4 + 1 = 5.

@@ -3,12 +3,11 @@
 
 #include <gtest/gtest.h>
 
-#include "allocation_counter.hpp"
-
 #include <atomic>
 #include <cstddef>
 #include <random>
 
+#include "allocation_counter.hpp"
 #include "react/formation/formation_error.hpp"
 
 namespace react::formation {

@@ -19,6 +19,7 @@
 #include <mutex>
 #include <set>
 #include <string>
+#include <utility>
 
 #include "participant_impl.hpp"
 #include "react/dds/conversion.hpp"
@@ -249,19 +250,18 @@ struct Subscriber<Topic>::Impl final : public fdds::DataReaderListener {
   std::map<InstanceHandle, RobotId> instances;              // reader instance -> key
   std::map<InstanceHandle, std::set<RobotId>> writer_keys;  // writer -> keys it wrote
 
-  static std::array<log::RateLimiter, kRejectReasonCount> make_limiters(TimeNs interval) {
-    std::array<log::RateLimiter, kRejectReasonCount> limiters{
-        log::RateLimiter(interval), log::RateLimiter(interval), log::RateLimiter(interval),
-        log::RateLimiter(interval), log::RateLimiter(interval), log::RateLimiter(interval),
-        log::RateLimiter(interval), log::RateLimiter(interval)};
-    return limiters;
+  // One limiter per reason, all with the same interval (RateLimiter has no default state).
+  template <std::size_t... I>
+  static std::array<log::RateLimiter, sizeof...(I)> make_limiters(TimeNs interval,
+                                                                  std::index_sequence<I...>) {
+    return {((void)I, log::RateLimiter(interval))...};
   }
 
   Impl(Participant& owner, Options opts)
       : participant(owner.impl()),
         options(std::move(opts)),
-        rejection_logs(make_limiters(options.rejection_log_interval)) {
-    static_assert(kRejectReasonCount == 8, "update make_limiters");
+        rejection_logs(make_limiters(options.rejection_log_interval,
+                                     std::make_index_sequence<kRejectReasonCount>())) {
     topic = participant.acquire_topic(topic_name,
                                       fdds::TypeSupport(new typename PubSubTypeOf<Topic>::type()));
     reader = participant.subscriber->create_datareader(topic, reader_qos(Topic::qos()), this,

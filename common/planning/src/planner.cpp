@@ -82,10 +82,7 @@ Eigen::Vector2d interpolate(const std::vector<Eigen::Vector2d>& path, double ste
 }  // namespace
 
 SafetyLimits default_planner_safety_limits() {
-  SafetyLimits limits;
-  limits.max_speed = 1.0;
-  limits.max_acceleration = 2.0;
-  limits.max_curvature = 3.64;
+  SafetyLimits limits;  // the vehicle limits are SafetyLimits' own defaults
   limits.min_robot_distance = 0.35;
   limits.min_obstacle_clearance = 0.30;
   return limits;
