@@ -18,8 +18,8 @@ struct LemonCopy {
   explicit LemonCopy(const FlowNetwork& network) {
     for (int v = 0; v < network.node_count(); ++v) nodes.push_back(graph.addNode());
     for (int tail = 0; tail < network.node_count(); ++tail) {
-      for (int a = network.first_arc(tail); a >= 0; a = network.next_arc(a)) {
-        if ((a & 1) != 0) continue;  // residual arcs are not part of the network
+      for (int a = network.arcs_begin(tail); a < network.arcs_end(tail); ++a) {
+        if (!network.is_forward(a)) continue;  // residual arcs are not part of the network
         const lemon::ListDigraph::Arc arc =
             graph.addArc(nodes[static_cast<std::size_t>(tail)],
                          nodes[static_cast<std::size_t>(network.head(a))]);

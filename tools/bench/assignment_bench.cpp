@@ -95,8 +95,8 @@ double lemon_network_simplex_ms(const assignment::FlowNetwork& network, int sour
   lemon::ListDigraph::ArcMap<int> capacity(graph);
   lemon::ListDigraph::ArcMap<long long> arc_cost(graph);
   for (int tail = 0; tail < network.node_count(); ++tail) {
-    for (int a = network.first_arc(tail); a >= 0; a = network.next_arc(a)) {
-      if ((a & 1) != 0) continue;
+    for (int a = network.arcs_begin(tail); a < network.arcs_end(tail); ++a) {
+      if (!network.is_forward(a)) continue;
       const auto arc = graph.addArc(nodes[static_cast<std::size_t>(tail)],
                                     nodes[static_cast<std::size_t>(network.head(a))]);
       capacity[arc] = network.capacity(a);

@@ -120,6 +120,7 @@ void TimeExpandedNetwork::build(const GridProblem& problem, int horizon, EdgeExp
       network_.add_arc(out_node(horizon, grid.index(g)), sink(), 1, 0);
     }
   }
+  network_.finalize();
 }
 
 void TimeExpandedNetwork::decode(const GridProblem& problem, GridSolution& solution) const {
@@ -127,8 +128,8 @@ void TimeExpandedNetwork::decode(const GridProblem& problem, GridSolution& solut
   const std::size_t n = problem.robots.size();
   // The forward arc out of `node` that carries flow, or -1.
   const auto flowing_arc = [&](int node) {
-    for (int a = network_.first_arc(node); a >= 0; a = network_.next_arc(a)) {
-      if ((a & 1) == 0 && network_.flow(a) > 0) return a;
+    for (int a = network_.arcs_begin(node); a < network_.arcs_end(node); ++a) {
+      if (network_.is_forward(a) && network_.flow(a) > 0) return a;
     }
     return -1;
   };

@@ -3,9 +3,10 @@
 #include <cstdint>
 #include <vector>
 
-// A directed flow network in forward-star form, arcs stored in pairs (arc a and its residual
-// a ^ 1), with the two solvers TCF-R2T needs: a max-flow (feasibility of a horizon) and a
-// min-cost max-flow with an optimality guarantee.
+// A directed flow network with the two solvers TCF-R2T needs: a max-flow (feasibility of a
+// horizon) and a min-cost max-flow with an optimality guarantee. Arcs are added, then
+// `finalize()` stores them in compressed-sparse-row form: the arcs out of a node, its residual
+// arcs included, lie next to each other in memory, which is what the solvers' inner loops scan.
 namespace react::assignment {
 
 class FlowNetwork {
@@ -15,21 +16,28 @@ class FlowNetwork {
   // Removes every node and arc but keeps the memory, so a network rebuilt for another horizon
   // does not allocate again.
   void reset(int node_count);
-  // Adds an arc u -> v with the capacity and cost given (0 <= cost < 2^31), and its residual
-  // v -> u. Returns the arc's index (even); its residual is index + 1.
-  int add_arc(int u, int v, int capacity, Cost cost);
+  // Adds an arc u -> v with the capacity (>= 1) and cost (0 <= cost < 2^31) given; its
+  // residual v -> u is added with it. Only before finalize().
+  void add_arc(int u, int v, int capacity, Cost cost);
+  // Lays the arcs out by tail node. Arc indices below are valid from here until reset().
+  void finalize();
 
-  int node_count() const { return static_cast<int>(first_.size()); }
+  int node_count() const { return static_cast<int>(begin_.size()) - 1; }
+  // Arcs, residual ones included.
   int arc_count() const { return static_cast<int>(arcs_.size()); }
+  // The arcs out of `node` are [arcs_begin(node), arcs_end(node)).
+  int arcs_begin(int node) const { return begin_[static_cast<std::size_t>(node)]; }
+  int arcs_end(int node) const { return begin_[static_cast<std::size_t>(node) + 1]; }
 
+  bool is_forward(int arc) const { return capacity(arc) > 0; }
   int head(int arc) const { return at(arc).head; }
+  int reverse(int arc) const { return at(arc).reverse; }
   int residual(int arc) const { return at(arc).residual; }
-  // Flow on a forward arc (what its residual arc holds).
-  int flow(int arc) const { return at(arc ^ 1).residual; }
+  // Flow on a forward arc.
+  int flow(int arc) const { return capacity(arc) - residual(arc); }
   Cost cost(int arc) const { return at(arc).cost; }
+  // Original capacity; 0 for residual arcs.
   int capacity(int arc) const { return capacity_[static_cast<std::size_t>(arc)]; }
-  int first_arc(int node) const { return first_[static_cast<std::size_t>(node)]; }
-  int next_arc(int arc) const { return at(arc).next; }
   // Clears the flow on every arc.
   void clear_flow();
 
@@ -39,15 +47,22 @@ class FlowNetwork {
   // 16 bytes, so that the arcs of a network for 100 robots stay within the caches.
   struct Arc {
     int head;           // the arc's head node
-    int next;           // next arc out of the same tail, -1 at the end
+    int reverse;        // the index of its partner (residual of a forward arc, and back)
     int residual;       // residual capacity
     std::int32_t cost;  // cost per unit (residual arcs: negated)
   };
+  struct Added {
+    int tail, head, capacity;
+    std::int32_t cost;
+  };
   const Arc& at(int arc) const { return arcs_[static_cast<std::size_t>(arc)]; }
+  Arc& at(int arc) { return arcs_[static_cast<std::size_t>(arc)]; }
 
-  std::vector<int> first_;  // first arc out of each node, -1 if none
+  std::vector<Added> added_;  // arcs as added, until finalize()
+  std::vector<int> begin_;    // node_count + 1 offsets into arcs_
   std::vector<Arc> arcs_;
   std::vector<int> capacity_;  // original capacity per arc (0 for residual arcs)
+  std::vector<int> fill_;      // finalize()'s work array
 };
 
 // Dinic's max-flow. Keeps its work arrays between calls.
