@@ -255,27 +255,32 @@ int run_assignment_bench(const AssignmentBenchOptions& options, std::ostream& ou
   out << "\n" << std::left << std::setw(22) << "Hungarian-based";
   for (const json& row : results) {
     const bool found = row["hungarian"]["found"].get<bool>();
-    out << std::right << std::setw(11)
-        << (found ? cell(row["hungarian_ms"]["median"].get<double>()) : std::string("cap"));
+    const std::string ms = cell(row["hungarian_ms"]["median"].get<double>());
+    out << std::right << std::setw(11) << (found ? ms : ">" + ms);
   }
   out << "\n" << std::left << std::setw(22) << "TCF-R2T";
   for (const json& row : results) {
     out << std::right << std::setw(11) << cell(row["tcf_ms"]["median"].get<double>());
   }
-  out << "\n" << std::left << std::setw(22) << "Reduction [%]";
-  for (const json& row : results) {
-    const double h = row["hungarian_ms"]["median"].get<double>();
-    const double t = row["tcf_ms"]["median"].get<double>();
-    const bool found = row["hungarian"]["found"].get<bool>();
-    out << std::right << std::setw(11) << (found ? cell(100.0 * (h - t) / h) : std::string("-"));
-  }
+  // Reduction of TCF-R2T's runtime against a baseline's; ">=" when the baseline stopped at the
+  // cap without a conflict-free assignment, whose runtime then only bounds its own from below.
+  const auto reduction_row = [&](const char* label, const char* key, const char* ms_key) {
+    out << "\n" << std::left << std::setw(22) << label;
+    for (const json& row : results) {
+      const double h = row[ms_key]["median"].get<double>();
+      const double t = row["tcf_ms"]["median"].get<double>();
+      const bool found = row[key]["found"].get<bool>();
+      out << std::right << std::setw(11) << ((found ? "" : ">=") + cell(100.0 * (h - t) / h));
+    }
+  };
+  reduction_row("Reduction [%]", "hungarian", "hungarian_ms");
   out << "\n" << std::left << std::setw(22) << "Hungarian, lateral 1st";
   for (const json& row : results) {
     const bool found = row["hungarian_lateral_first"]["found"].get<bool>();
-    out << std::right << std::setw(11)
-        << (found ? cell(row["hungarian_lateral_first_ms"]["median"].get<double>())
-                  : std::string("cap"));
+    const std::string ms = cell(row["hungarian_lateral_first_ms"]["median"].get<double>());
+    out << std::right << std::setw(11) << (found ? ms : ">" + ms);
   }
+  reduction_row("Reduction, lat. 1st [%]", "hungarian_lateral_first", "hungarian_lateral_first_ms");
   out << "\n" << std::left << std::setw(22) << "TCF-R2T (paper gadget)";
   for (const json& row : results) {
     out << std::right << std::setw(11) << cell(row["tcf_paper_gadget_ms"]["median"].get<double>());
@@ -301,8 +306,10 @@ int run_assignment_bench(const AssignmentBenchOptions& options, std::ostream& ou
                                    : std::string("-"));
   }
   out << "\n";
-  out << "cap: the baseline tried " << options.hungarian_cap
-      << " assignments (--hungarian-cap) without finding a conflict-free one\n";
+  out << "Hungarian-based: A* paths that change column last; lateral 1st: plain A* tie-breaking\n"
+         ">T: the baseline tried "
+      << options.hungarian_cap
+      << " assignments (--hungarian-cap) in T ms without finding a conflict-free one\n";
   if (failed) out << "a solution failed the conflict checker, or two solvers' costs disagree\n";
   return failed ? 1 : 0;
 }
