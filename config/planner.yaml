@@ -7,7 +7,7 @@ rate_hz: 20                    # replanning rate [Hz], > 0 (paper Sec. IV-D)
 horizon:
   duration_s: 4.0              # initial total duration T_Sigma [s], > 0
   pieces: 8                    # M quintic pieces, 1..64
-  samples_per_piece: 16        # K samples per piece for the penalty terms, >= 1
+  samples_per_piece: 8         # K samples per piece for the penalty terms, >= 1
 
 # lambda: the collision terms an order of magnitude above the others (paper Sec. IV-D).
 weights:
@@ -21,16 +21,16 @@ weights:
 collision:
   d_thr_wmr: 0.35              # inter-robot safety threshold [m], > 0
   d_thr_obs: 0.30              # obstacle safety threshold [m], > 0
-  inter_robot_b: 0.5           # b of E = diag(1, b), in (0, 1): more lateral clearance
+  inter_robot_b: 0.7           # b of E = diag(1, b), in (0, 1): more lateral clearance
 
 formation:
   a: 1.0                       # a of W = diag(a, 1) in the edge weights, > 0
   laplacian: normalized        # normalized (scale-free) | plain
 
 solver:                        # Ceres line-search L-BFGS
-  max_iterations: 100          # >= 1
+  max_iterations: 30           # >= 1 (warm-started every cycle: 30 are enough)
   time_cap_ms: 20              # [ms], > 0 and < 1000 / rate_hz
-  function_tolerance: 1.0e-6   # >= 0
+  function_tolerance: 1.0e-10  # >= 0
   gradient_tolerance: 1.0e-6   # >= 0
   lbfgs_memory: 8              # L-BFGS rank, >= 1
 

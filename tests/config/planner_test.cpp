@@ -19,7 +19,7 @@ TEST(Planner, DefaultsFollowThePaper) {
   EXPECT_DOUBLE_EQ(planner.period_s(), 0.05);
   EXPECT_DOUBLE_EQ(planner.horizon.duration_s, 4.0);
   EXPECT_EQ(planner.horizon.pieces, 8);
-  EXPECT_EQ(planner.horizon.samples_per_piece, 16);
+  EXPECT_EQ(planner.horizon.samples_per_piece, 8);
   EXPECT_DOUBLE_EQ(planner.weights.inter, 10000.0);
   EXPECT_DOUBLE_EQ(planner.weights.obs, 10000.0);
   EXPECT_DOUBLE_EQ(planner.weights.dyn, 1000.0);
@@ -28,12 +28,12 @@ TEST(Planner, DefaultsFollowThePaper) {
   EXPECT_DOUBLE_EQ(planner.weights.time, 10.0);
   EXPECT_DOUBLE_EQ(planner.collision.d_thr_wmr, 0.35);
   EXPECT_DOUBLE_EQ(planner.collision.d_thr_obs, 0.30);
-  EXPECT_DOUBLE_EQ(planner.collision.inter_robot_b, 0.5);
+  EXPECT_DOUBLE_EQ(planner.collision.inter_robot_b, 0.7);
   EXPECT_DOUBLE_EQ(planner.formation.a, 1.0);
   EXPECT_EQ(planner.formation.laplacian, LaplacianKind::kNormalized);
-  EXPECT_EQ(planner.solver.max_iterations, 100);
+  EXPECT_EQ(planner.solver.max_iterations, 30);
   EXPECT_DOUBLE_EQ(planner.solver.time_cap_ms, 20.0);
-  EXPECT_DOUBLE_EQ(planner.solver.function_tolerance, 1e-6);
+  EXPECT_DOUBLE_EQ(planner.solver.function_tolerance, 1e-10);
   EXPECT_DOUBLE_EQ(planner.solver.gradient_tolerance, 1e-6);
   EXPECT_EQ(planner.solver.lbfgs_memory, 8);
   EXPECT_DOUBLE_EQ(planner.safety.check_step_s, 0.02);

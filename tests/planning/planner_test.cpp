@@ -68,8 +68,13 @@ TEST(RobotPlanner, StraightRoadWarmStartsAndStaysOptimized) {
     ASSERT_TRUE(out->solver_ok) << out->solver_error;
     EXPECT_EQ(out->plan.outcome, PlanOutcome::kOptimized)
         << "cycle " << cycle << ": " << to_string(out->plan.candidate_report.violation);
-    EXPECT_EQ(out->initial_guess,
-              cycle == 0 ? InitialGuess::kStraightLine : InitialGuess::kWarmStart);
+    // After the first cycle the warm start competes with the straight line (the cheaper one
+    // is used); on a straight road they are nearly the same.
+    if (cycle == 0) {
+      EXPECT_EQ(out->initial_guess, InitialGuess::kStraightLine);
+    } else {
+      EXPECT_NE(out->initial_guess, InitialGuess::kSeedPath);
+    }
     EXPECT_EQ(out->plan.trajectory.start_time, now);
     EXPECT_NEAR(out->terms.total(), out->solver.cost, 1e-6 * std::max(1.0, out->solver.cost));
     EXPECT_EQ(out->terms.obs, 0.0);
@@ -81,6 +86,19 @@ TEST(RobotPlanner, StraightRoadWarmStartsAndStaysOptimized) {
     EXPECT_NEAR(p.y(), 0.0, 1e-3);
   }
   EXPECT_GT(p.x(), 0.8 * kSpeed * 2.0);  // 40 cycles = 2 s
+}
+
+TEST(RobotPlanner, ABrakingPreviousTrajectoryGivesWayToTheStraightLine) {
+  // The previous plan braked to a stop within 0.15 s; shifted to now it holds its stop point for
+  // the rest of the horizon, a stop-and-go guess far costlier than the straight line.
+  RobotPlanner planner(test_options());
+  const Eigen::Vector2d p(0.0, 0.0), v(kSpeed, 0.0), a(0.0, 0.0);
+  planner.set_previous(braking_trajectory(p, v, a, 0, 2.0));
+  const Result<PlannerOutput> out =
+      planner.plan(road_input(kCycle / 5, p, v, a, planner.options().horizon_s));
+  ASSERT_TRUE(out.ok()) << out.error().message;
+  EXPECT_EQ(out->initial_guess, InitialGuess::kStraightLine);
+  EXPECT_EQ(out->plan.outcome, PlanOutcome::kOptimized);
 }
 
 TEST(RobotPlanner, PassesAnObstacleAheadWithClearance) {

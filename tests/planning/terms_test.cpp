@@ -195,7 +195,8 @@ TEST(ObstacleTerm, ValueFollowsTheFormula) {
                                                Eigen::Vector2d(0.0, 0.25)};
   term.set_static_points(points);
   SampleGradient gradient;
-  const double static_value = 2.0 * std::pow(0.09 - 0.04, 3);
+  // weight * ((d_thr^2 - d^2) / d_thr^2)^3: the paper's cubic penalty, relative to the threshold.
+  const double static_value = 2.0 * std::pow((0.09 - 0.04) / 0.09, 3);
   EXPECT_NEAR(term.evaluate(make_state(p, 0.0), gradient), static_value, 1e-15);
 
   // A dynamic obstacle of radius 0.1 at 0.35 (outside d_thr, inside d_thr + radius) at tau.
@@ -208,7 +209,7 @@ TEST(ObstacleTerm, ValueFollowsTheFormula) {
   tracked.obstacles = {obstacle};
   EXPECT_EQ(term.set_dynamic_obstacles(tracked, kEgoStart), 1U);
   term.set_static_points({});
-  const double dynamic_value = 2.0 * std::pow(0.4 * 0.4 - 0.35 * 0.35, 3);
+  const double dynamic_value = 2.0 * std::pow((0.4 * 0.4 - 0.35 * 0.35) / (0.4 * 0.4), 3);
   EXPECT_NEAR(term.evaluate(make_state(p, 1.0), gradient), dynamic_value, 1e-15);
 }
 
@@ -285,9 +286,9 @@ TEST(InterRobotTerm, WorldFrameAnisotropicDistance) {
   SampleGradient gradient;
   // 0.3 m along y counts as 0.15 m; 0.3 m along x as 0.3 m.
   EXPECT_NEAR(term.evaluate(make_state(Eigen::Vector2d(0.0, 0.3), 0.5), gradient),
-              std::pow(0.35 * 0.35 - 0.15 * 0.15, 3), 1e-12);
+              std::pow((0.35 * 0.35 - 0.15 * 0.15) / (0.35 * 0.35), 3), 1e-12);
   EXPECT_NEAR(term.evaluate(make_state(Eigen::Vector2d(0.3, 0.0), 0.5), gradient),
-              std::pow(0.35 * 0.35 - 0.3 * 0.3, 3), 1e-12);
+              std::pow((0.35 * 0.35 - 0.3 * 0.3) / (0.35 * 0.35), 3), 1e-12);
   // 0.5 m along y counts as 0.25 m: still active; 0.5 m along x is not.
   EXPECT_GT(term.evaluate(make_state(Eigen::Vector2d(0.0, 0.5), 0.5), gradient), 0.0);
   gradient.set_zero();
@@ -304,7 +305,8 @@ TEST(InterRobotTerm, EndedTrajectoryHoldsItsLastPoint) {
   const Eigen::Vector2d last = ended.position_at(ended.end_time() + 1);
   EXPECT_EQ(ended.velocity_at(ended.end_time() + 1), Eigen::Vector2d::Zero());
   const Eigen::Vector2d p = last + Eigen::Vector2d(0.1, -0.2);
-  const double expected = 5.0 * std::pow(0.35 * 0.35 - (0.01 + 0.25 * 0.04), 3);
+  const double expected =
+      5.0 * std::pow((0.35 * 0.35 - (0.01 + 0.25 * 0.04)) / (0.35 * 0.35), 3);
   for (const double tau : {0.0, 0.4, 3.0}) {
     SampleGradient gradient;
     EXPECT_NEAR(term.evaluate(make_state(p, tau), gradient), expected, 1e-12);
@@ -380,8 +382,30 @@ TEST(DynamicsTerm, PartialsMatchFiniteDifferences) {
   SampleGradient gradient;
   const SampleState s = dynamics_state({0.5, 0.1}, {-0.3, 0.9});
   const double kappa = (0.5 * 0.9 - 0.1 * -0.3) / std::pow(0.26, 1.5);
-  EXPECT_NEAR(exact_term.evaluate(s, gradient), 1000.0 * std::pow(kappa * kappa - 9.0, 3),
+  EXPECT_NEAR(exact_term.evaluate(s, gradient),
+              1000.0 * std::pow((kappa * kappa - 9.0) / 9.0, 3),
               1e-9 * exact_term.evaluate(s, gradient));
+}
+
+TEST(DynamicsTerm, LinearBeyondTwiceTheSquaredLimit) {
+  // Speed 2 m/s against 1 m/s: s = (4 - 1) / 1 = 3 > 1, where the penalty continues as 3 s - 2
+  // (C^1 at s = 1), so that a wild guess does not cost 1e15.
+  const DynamicsTermOptions options{.weight = 1000.0,
+                                    .max_speed = 1.0,
+                                    .max_acceleration = 2.0,
+                                    .max_curvature = 3.0,
+                                    .curvature_speed_epsilon = 0.05};
+  const DynamicsTerm term(options);
+  SampleGradient gradient;
+  EXPECT_NEAR(term.evaluate(dynamics_state({2.0, 0.0}, {0.0, 0.0}), gradient), 1000.0 * 7.0,
+              1e-9);
+  expect_partials(term, dynamics_state({2.0, 0.3}, {0.1, 0.0}));
+  // Continuous at s = 1 (speed sqrt(2)): both branches give 1.
+  SampleGradient unused;
+  const double below = term.evaluate(dynamics_state({std::sqrt(2.0) - 1e-9, 0.0}, {0, 0}), unused);
+  const double above = term.evaluate(dynamics_state({std::sqrt(2.0) + 1e-9, 0.0}, {0, 0}), unused);
+  EXPECT_NEAR(below, 1000.0, 1e-4);
+  EXPECT_NEAR(above, 1000.0, 1e-4);
 }
 
 TEST(DynamicsTerm, ZeroWithinLimits) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -106,6 +107,7 @@ int run_jstp_bench(const JstpBenchOptions& options, std::ostream& out) {
   std::vector<double> solve_ms, iterations, evaluations;
   std::vector<double> t_inter, t_obs, t_dyn, t_form, t_ctrl, t_time, t_total;
   int kept = 0, braking = 0, capped = 0, solver_failures = 0, failures = 0;
+  std::map<std::string, int> rejected;  // why candidates failed the safety check
   double min_robot = std::numeric_limits<double>::infinity();
   double min_obstacle = std::numeric_limits<double>::infinity();
   double fe_sum = 0.0, fe_max = 0.0;
@@ -157,6 +159,9 @@ int run_jstp_bench(const JstpBenchOptions& options, std::ostream& out) {
       if (o.solver.time_capped) ++capped;
       if (o.plan.outcome == PlanOutcome::kKeptPrevious) ++kept;
       if (o.plan.outcome == PlanOutcome::kBraking) ++braking;
+      if (o.plan.outcome != PlanOutcome::kOptimized) {
+        ++rejected[std::string(planning::to_string(o.plan.candidate_report.violation))];
+      }
       t_inter.push_back(o.terms.inter);
       t_obs.push_back(o.terms.obs);
       t_dyn.push_back(o.terms.dyn);
@@ -215,6 +220,7 @@ int run_jstp_bench(const JstpBenchOptions& options, std::ostream& out) {
         {"safety_fallbacks", kept + braking},
         {"kept_previous", kept},
         {"braking", braking},
+        {"rejected_by", rejected},
         {"time_capped", capped},
         {"solver_failures", solver_failures},
         {"failures", failures},
@@ -236,6 +242,7 @@ int run_jstp_bench(const JstpBenchOptions& options, std::ostream& out) {
     out << "  time capped          " << capped << " of " << solve_ms.size() << "\n";
     out << "  safety fallbacks     " << kept + braking << " (kept previous " << kept << ", braking "
         << braking << "), solver failures " << solver_failures << "\n";
+    out << "  rejected by          " << json(rejected).dump() << "\n";
     out << "  min robot distance   " << min_robot << " m\n";
     out << "  min obstacle clear.  " << min_obstacle << " m\n";
     out << "  formation error f_e  mean " << fe_sum / std::max(1, fe_count) << "  max " << fe_max

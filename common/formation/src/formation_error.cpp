@@ -111,7 +111,7 @@ void FormationError::compute_weights(const PositionsRef& positions, double scale
       const double dx = a * scale * (positions(0, u) - positions(0, v));
       const double dy = scale * (positions(1, u) - positions(1, v));
       const double w = dx * dx + dy * dy;  // w_uv = ||W (p_u - p_v)||^2
-      weights_(u, v) = w;
+      weights_(v, u) = w;
       degree_(u) += w;
       degree_(v) += w;
     }
@@ -133,7 +133,7 @@ double FormationError::evaluate_plain(const PositionsRef& positions, GradientRef
   for (Eigen::Index u = 0; u < n; ++u) {
     const double e_uu = degree_(u) - desired_(u, u);
     for (Eigen::Index v = u + 1; v < n; ++v) {
-      const double e_uv = -weights_(u, v) - desired_(u, v);
+      const double e_uv = -weights_(v, u) - desired_(v, u);
       f += 2.0 * e_uv * e_uv;
       if (gradient != nullptr) {
         const double e_vv = degree_(v) - desired_(v, v);
@@ -173,7 +173,7 @@ double FormationError::evaluate_normalized(const PositionsRef& positions,
     // (N >= 2) and the gradient is left at 0.
     for (Eigen::Index u = 0; u < n; ++u) {
       for (Eigen::Index v = u + 1; v < n; ++v) {
-        f += 2.0 * desired_(u, v) * desired_(u, v);
+        f += 2.0 * desired_(v, u) * desired_(v, u);
       }
     }
     return f;
@@ -185,8 +185,8 @@ double FormationError::evaluate_normalized(const PositionsRef& positions,
   c_.setZero();
   for (Eigen::Index u = 0; u < n; ++u) {
     for (Eigen::Index v = u + 1; v < n; ++v) {
-      const double s_uv = weights_(u, v) * (inv_sqrt_degree_(u) * inv_sqrt_degree_(v));
-      const double e_uv = -s_uv - desired_(u, v);
+      const double s_uv = weights_(v, u) * (inv_sqrt_degree_(u) * inv_sqrt_degree_(v));
+      const double e_uv = -s_uv - desired_(v, u);
       f += 2.0 * e_uv * e_uv;
       const double m_uv_s_uv = -2.0 * e_uv * s_uv;
       c_(u) += m_uv_s_uv;
@@ -201,7 +201,7 @@ double FormationError::evaluate_normalized(const PositionsRef& positions,
   for (Eigen::Index u = 0; u < n; ++u) {
     for (Eigen::Index v = u + 1; v < n; ++v) {
       const double r_uv = inv_sqrt_degree_(u) * inv_sqrt_degree_(v);
-      const double m_uv = 2.0 * (weights_(u, v) * r_uv + desired_(u, v));  // -2 E_uv
+      const double m_uv = 2.0 * (weights_(v, u) * r_uv + desired_(v, u));  // -2 E_uv
       const double g_uv = 2.0 * m_uv * r_uv - c_(u) - c_(v);
       // d w~_uv / d p_u = 2 W^2 (p~_u - p~_v) / s, with p~ = p / s.
       const double gx = 2.0 * g_uv * a2 * (scale * (positions(0, u) - positions(0, v))) * scale;

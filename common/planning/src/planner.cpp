@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -174,6 +175,32 @@ Eigen::Vector2d RobotPlanner::adjusted_goal(const PlannerInput& input) const {
   return goal;
 }
 
+void RobotPlanner::guess_along_path(double step) {
+  // guess_path_ (vertex k at k * step), then straight on to the goal at the horizon.
+  const int m = options_.pieces;
+  const double dt = options_.horizon_s / m;
+  const double seed_end = static_cast<double>(guess_path_.size() - 1) * step;
+  for (int k = 1; k < m; ++k) {
+    const double t = k * dt;
+    if (t <= seed_end) {
+      problem_.initial_points.col(k - 1) = interpolate(guess_path_, step, t);
+    } else {
+      const double f = (t - seed_end) / (options_.horizon_s - seed_end);
+      problem_.initial_points.col(k - 1) =
+          (1.0 - f) * guess_path_.back() + f * problem_.tail.col(0);
+    }
+  }
+}
+
+double RobotPlanner::guess_cost() const {
+  const JstpObjective objective(problem_, solver_options(options_));
+  const Eigen::VectorXd x = objective.initial_parameters();
+  double cost = 0.0;
+  return objective.evaluate(x.data(), &cost, nullptr) && std::isfinite(cost)
+             ? cost
+             : std::numeric_limits<double>::infinity();
+}
+
 void RobotPlanner::initial_guess(const PlannerInput& input, PlannerOutput& output) {
   const int m = options_.pieces;
   const double dt = options_.horizon_s / m;
@@ -185,6 +212,17 @@ void RobotPlanner::initial_guess(const PlannerInput& input, PlannerOutput& outpu
       problem_.initial_points.col(k - 1) = previous_->position_at(input.now + from_seconds(k * dt));
     }
     output.initial_guess = InitialGuess::kWarmStart;
+    // A previous trajectory that was a braking one, or one that ends early, holds its last
+    // point and makes a stop-and-go guess far worse than a straight line: keep the cheaper.
+    const double warm_cost = guess_cost();
+    warm_points_ = problem_.initial_points;
+    guess_path_.assign(1, input.position);
+    guess_along_path(options_.horizon_s);
+    if (guess_cost() < warm_cost) {
+      output.initial_guess = InitialGuess::kStraightLine;
+    } else {
+      problem_.initial_points = warm_points_;
+    }
     return;
   }
   // The seed (or just the current position), then straight on to the goal at the horizon.
@@ -204,17 +242,7 @@ void RobotPlanner::initial_guess(const PlannerInput& input, PlannerOutput& outpu
     step = options_.horizon_s;
     output.initial_guess = InitialGuess::kStraightLine;
   }
-  const double seed_end = static_cast<double>(guess_path_.size() - 1) * step;
-  for (int k = 1; k < m; ++k) {
-    const double t = k * dt;
-    if (t <= seed_end) {
-      problem_.initial_points.col(k - 1) = interpolate(guess_path_, step, t);
-    } else {
-      const double f = (t - seed_end) / (options_.horizon_s - seed_end);
-      problem_.initial_points.col(k - 1) =
-          (1.0 - f) * guess_path_.back() + f * problem_.tail.col(0);
-    }
-  }
+  guess_along_path(step);
 }
 
 PlannerTermValues RobotPlanner::term_values(const JstpResult& result) {
@@ -280,7 +308,6 @@ Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
   problem_.tail.col(0) = output.goal;
   problem_.tail.col(1) = input.goal_velocity;
   problem_.tail.col(2).setZero();
-  initial_guess(input, output);
 
   // The terms, with the penalty thresholds d_thr + margin (the safety check keeps d_thr).
   if (input.static_points != nullptr) {
@@ -306,6 +333,7 @@ Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
   }
   problem_.terms.push_back(&dynamics_term_);
   if (formation_active_) problem_.terms.push_back(&*formation_term_);
+  initial_guess(input, output);  // after the terms: it compares guesses by their cost
 
   Result<JstpResult> solved = solver_.solve(problem_);
   output.candidate.robot_id = options_.robot_id;

@@ -16,15 +16,28 @@ void require(bool condition, const char* term, const char* what) {
 bool finite_weight(double weight) { return std::isfinite(weight) && weight >= 0.0; }
 bool finite_positive(double x) { return std::isfinite(x) && x > 0.0; }
 
-// s^3 for s = threshold_sq - distance_sq > 0, with ds/d(distance_sq) = -1: returns s^3 and sets
-// `slope` = d(s^3)/d(distance_sq) = -3 s^2. 0 (and slope 0) when inactive.
+// The paper's cubic penalty max(thr^2 - x^2, 0)^3 (eq. equ-p-obs) with the violation taken
+// relative to the threshold: s = (thr^2 - x^2) / |thr^2|. That is the paper's g^3 times the
+// constant |thr^2|^-3, which lambda absorbs; it makes a 10 % violation weigh the same whether
+// x is a distance in metres, a speed or a curvature in 1/m, so one set of weights suits all
+// terms and thresholds (with absolute g, an 8 cm penetration of a 0.4 m threshold costs 1e-4 of
+// what a 20 % curvature excess does). Beyond s = 1 (only limits can get there: a speed of
+// 1.41 times its maximum, or a curvature at a near stop) the penalty continues linearly, C^1 at
+// s = 1, so that a wild initial guess does not give the solver costs of 1e15 to climb down
+// from. Returns the penalty and sets `slope` = its derivative with respect to x^2; 0 (and
+// slope 0) when inactive. Speed-like limits pass negated squares (s = (x^2 - max^2) / max^2).
 double cubic_hinge(double threshold_sq, double distance_sq, double& slope) {
-  const double s = threshold_sq - distance_sq;
+  const double scale = 1.0 / std::abs(threshold_sq);
+  const double s = (threshold_sq - distance_sq) * scale;
   if (!(s > 0.0)) {
     slope = 0.0;
     return 0.0;
   }
-  slope = -3.0 * s * s;
+  if (s > 1.0) {
+    slope = -3.0 * scale;
+    return 3.0 * s - 2.0;
+  }
+  slope = -3.0 * s * s * scale;
   return s * s * s;
 }
 

@@ -16,7 +16,7 @@ namespace react::config {
 struct PlanningHorizon {
   double duration_s = 4.0;     // duration_s: initial total duration T_Sigma [s], > 0; default 4.0
   int pieces = 8;              // pieces M, 1..64; default 8
-  int samples_per_piece = 16;  // samples_per_piece K, >= 1; default 16
+  int samples_per_piece = 8;   // samples_per_piece K, >= 1; default 8
 
   bool operator==(const PlanningHorizon&) const = default;
 };
@@ -38,7 +38,7 @@ struct CostWeights {
 struct CollisionCost {
   double d_thr_wmr = 0.35;     // d_thr_wmr: inter-robot threshold [m], > 0; default 0.35
   double d_thr_obs = 0.30;     // d_thr_obs: obstacle threshold [m], > 0; default 0.30
-  double inter_robot_b = 0.5;  // inter_robot_b: b of E = diag(1, b), in (0, 1); default 0.5
+  double inter_robot_b = 0.7;  // inter_robot_b: b of E = diag(1, b), in (0, 1); default 0.7
 
   bool operator==(const CollisionCost&) const = default;
 };
@@ -58,9 +58,9 @@ struct FormationCost {
 
 // Ceres line-search L-BFGS (planner.yaml solver).
 struct SolverSettings {
-  int max_iterations = 100;          // max_iterations, >= 1; default 100
+  int max_iterations = 30;           // max_iterations, >= 1; default 30
   double time_cap_ms = 20.0;         // time_cap_ms [ms], > 0 and < 1000 / rate_hz; default 20
-  double function_tolerance = 1e-6;  // function_tolerance, >= 0; default 1e-6
+  double function_tolerance = 1e-10;  // function_tolerance, >= 0; default 1e-10
   double gradient_tolerance = 1e-6;  // gradient_tolerance, >= 0; default 1e-6
   int lbfgs_memory = 8;              // lbfgs_memory (L-BFGS rank), >= 1; default 8
 

@@ -77,7 +77,8 @@ class FormationError {
   using GradientRef = Eigen::Ref<Eigen::Matrix2Xd>;
 
   void check_size(Eigen::Index columns, const char* what) const;
-  // Fills weights_ (upper triangle) and degree_ from the positions multiplied by `scale`.
+  // Fills weights_ (lower triangle, so that the loops over v > u run down a column) and
+  // degree_ from the positions multiplied by `scale`.
   void compute_weights(const PositionsRef& positions, double scale) const;
   // f_e, and its gradient into *gradient unless it is null.
   double evaluate(const PositionsRef& positions, GradientRef* gradient) const;
@@ -88,7 +89,7 @@ class FormationError {
   FormationErrorOptions options_;
 
   // Workspace, sized N x N / N at construction.
-  mutable Eigen::MatrixXd weights_;          // w_uv for u < v
+  mutable Eigen::MatrixXd weights_;          // w_uv at (v, u) for u < v
   mutable Eigen::VectorXd degree_;           // d_u
   mutable Eigen::VectorXd inv_sqrt_degree_;  // r_u
   mutable Eigen::VectorXd c_;                // c_u (normalised gradient)

@@ -47,12 +47,14 @@ struct RobotPlannerOptions {
   std::uint32_t formation_id = 0;  // likewise
   int pieces = 8;                  // M, in [2, PlannedTrajectory::kMaxPieces]
   double horizon_s = 4.0;          // planning horizon [s]; initial durations horizon / M
-  int samples_per_piece = 16;      // K_i, >= 1
+  int samples_per_piece = 8;       // K_i, >= 1
   PlannerWeights weights;
   double d_thr_wmr = 0.35;                // collision.d_thr_wmr [m]
   double d_thr_obs = 0.30;                // collision.d_thr_obs [m]
   double penalty_margin = 0.08;           // the penalties start at d_thr + margin (they are soft)
-  double inter_robot_b = 0.5;             // b of E = diag(1, b)
+  double inter_robot_b = 0.7;             // b of E = diag(1, b); with 0.5 the interlaced
+                                          //   diagonal neighbours (0.6 x 0.3 m) sit inside
+                                          //   d_thr_wmr + penalty_margin
   double max_speed = 1.0;                 // vehicle limits [m/s]
   double max_acceleration = 2.0;          // [m/s^2]
   double max_curvature = 3.64;            // [1/m]
@@ -151,6 +153,8 @@ class RobotPlanner {
 
  private:
   void initial_guess(const PlannerInput& input, PlannerOutput& output);
+  void guess_along_path(double step);
+  double guess_cost() const;  // the objective at problem_'s initial guess
   Result<bool> prepare_formation(const PlannerInput& input);
   Eigen::Vector2d adjusted_goal(const PlannerInput& input) const;
   PlannerTermValues term_values(const JstpResult& result);
@@ -168,6 +172,7 @@ class RobotPlanner {
   JstpProblem problem_;
   trajectory::MincoS3 minco_;
   std::vector<Eigen::Vector2d> guess_path_;  // seed / straight-line polyline
+  Eigen::Matrix2Xd warm_points_;             // the warm start while the straight line is tried
   std::optional<PlannedTrajectory> previous_;
   std::uint64_t seq_ = 0;
 };
