@@ -28,7 +28,7 @@ formation:
   laplacian: normalized        # normalized (scale-free) | plain
 
 solver:                        # Ceres line-search L-BFGS
-  max_iterations: 30           # >= 1 (warm-started every cycle: 30 are enough)
+  max_iterations: 20           # >= 1 (warm-started every cycle: 20 are enough)
   time_cap_ms: 20              # [ms], > 0 and < 1000 / rate_hz
   function_tolerance: 1.0e-10  # >= 0
   gradient_tolerance: 1.0e-6   # >= 0

@@ -31,7 +31,7 @@ TEST(Planner, DefaultsFollowThePaper) {
   EXPECT_DOUBLE_EQ(planner.collision.inter_robot_b, 0.7);
   EXPECT_DOUBLE_EQ(planner.formation.a, 1.0);
   EXPECT_EQ(planner.formation.laplacian, LaplacianKind::kNormalized);
-  EXPECT_EQ(planner.solver.max_iterations, 30);
+  EXPECT_EQ(planner.solver.max_iterations, 20);
   EXPECT_DOUBLE_EQ(planner.solver.time_cap_ms, 20.0);
   EXPECT_DOUBLE_EQ(planner.solver.function_tolerance, 1e-10);
   EXPECT_DOUBLE_EQ(planner.solver.gradient_tolerance, 1e-6);

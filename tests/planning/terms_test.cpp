@@ -305,8 +305,7 @@ TEST(InterRobotTerm, EndedTrajectoryHoldsItsLastPoint) {
   const Eigen::Vector2d last = ended.position_at(ended.end_time() + 1);
   EXPECT_EQ(ended.velocity_at(ended.end_time() + 1), Eigen::Vector2d::Zero());
   const Eigen::Vector2d p = last + Eigen::Vector2d(0.1, -0.2);
-  const double expected =
-      5.0 * std::pow((0.35 * 0.35 - (0.01 + 0.25 * 0.04)) / (0.35 * 0.35), 3);
+  const double expected = 5.0 * std::pow((0.35 * 0.35 - (0.01 + 0.25 * 0.04)) / (0.35 * 0.35), 3);
   for (const double tau : {0.0, 0.4, 3.0}) {
     SampleGradient gradient;
     EXPECT_NEAR(term.evaluate(make_state(p, tau), gradient), expected, 1e-12);
@@ -382,8 +381,7 @@ TEST(DynamicsTerm, PartialsMatchFiniteDifferences) {
   SampleGradient gradient;
   const SampleState s = dynamics_state({0.5, 0.1}, {-0.3, 0.9});
   const double kappa = (0.5 * 0.9 - 0.1 * -0.3) / std::pow(0.26, 1.5);
-  EXPECT_NEAR(exact_term.evaluate(s, gradient),
-              1000.0 * std::pow((kappa * kappa - 9.0) / 9.0, 3),
+  EXPECT_NEAR(exact_term.evaluate(s, gradient), 1000.0 * std::pow((kappa * kappa - 9.0) / 9.0, 3),
               1e-9 * exact_term.evaluate(s, gradient));
 }
 
@@ -397,8 +395,7 @@ TEST(DynamicsTerm, LinearBeyondTwiceTheSquaredLimit) {
                                     .curvature_speed_epsilon = 0.05};
   const DynamicsTerm term(options);
   SampleGradient gradient;
-  EXPECT_NEAR(term.evaluate(dynamics_state({2.0, 0.0}, {0.0, 0.0}), gradient), 1000.0 * 7.0,
-              1e-9);
+  EXPECT_NEAR(term.evaluate(dynamics_state({2.0, 0.0}, {0.0, 0.0}), gradient), 1000.0 * 7.0, 1e-9);
   expect_partials(term, dynamics_state({2.0, 0.3}, {0.1, 0.0}));
   // Continuous at s = 1 (speed sqrt(2)): both branches give 1.
   SampleGradient unused;

@@ -58,7 +58,7 @@ struct FormationCost {
 
 // Ceres line-search L-BFGS (planner.yaml solver).
 struct SolverSettings {
-  int max_iterations = 30;           // max_iterations, >= 1; default 30
+  int max_iterations = 20;           // max_iterations, >= 1; default 20
   double time_cap_ms = 20.0;         // time_cap_ms [ms], > 0 and < 1000 / rate_hz; default 20
   double function_tolerance = 1e-10;  // function_tolerance, >= 0; default 1e-10
   double gradient_tolerance = 1e-6;  // gradient_tolerance, >= 0; default 1e-6
