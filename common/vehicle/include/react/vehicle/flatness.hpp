@@ -1,0 +1,65 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include "react/core/result.hpp"
+#include "react/core/time.hpp"
+#include "react/core/trajectory.hpp"
+
+// Differential flatness of the kinematic bicycle (paper Sec. IV-B): with the rear-axle position
+// p = (x, y) as flat output, every state and input follows from p and its derivatives:
+//   speed         v      = |p'|
+//   heading       theta  = atan2(p'_y, p'_x)
+//   acceleration  a_t    = p' . p'' / |p'|             (longitudinal)
+//   curvature     kappa  = p'' . M p' / |p'|^3 = (p' x p'') / |p'|^3   (paper Sec. IV-C, P_dyn)
+//   yaw rate      omega  = kappa v = (p' x p'') / |p'|^2
+//   steering      delta  = atan(kappa L)                               (paper Sec. IV-C, P_dyn)
+//   its rates     kappa' = (p' x p''') / |p'|^3 - 3 (p' x p'')(p' . p'') / |p'|^5,
+//                 delta' = L kappa' / (1 + (kappa L)^2)
+// where u x w = u_x w_y - u_y w_x. The robot drives forwards (v >= 0, heading along p'), as the
+// planner's trajectories do.
+//
+// Near-zero speed. Below FlatnessOptions::min_speed the heading of p' is not defined (and kappa
+// blows up as 1/|p'|^2 around a stop), so there: theta is the caller's fallback heading (the
+// robot's current heading, or the last defined reference heading), kappa, omega, delta and their
+// rates are 0 and a_t is p'' projected on that heading. The outputs are always finite.
+namespace react::vehicle {
+
+// The flat output and its first three derivatives at one instant.
+struct FlatOutputs {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();      // p [m]
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();      // p' [m/s]
+  Eigen::Vector2d acceleration = Eigen::Vector2d::Zero();  // p'' [m/s^2]
+  Eigen::Vector2d jerk = Eigen::Vector2d::Zero();          // p''' [m/s^3]
+};
+
+struct FlatnessOptions {
+  double wheelbase = 0.15;  // L [m], > 0; default vehicle.yaml's
+  double min_speed = 0.01;  // speed epsilon [m/s], > 0; below it see "Near-zero speed"
+};
+
+// States and inputs of the bicycle along the flat output.
+struct FlatState {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  // rear-axle centre [m]
+  double heading = 0.0;                                // theta [rad], in [-pi, pi]
+  double speed = 0.0;                                  // v [m/s], >= 0
+  double acceleration = 0.0;                           // a_t [m/s^2]
+  double curvature = 0.0;                              // kappa [1/m], positive left
+  double curvature_rate = 0.0;                         // kappa' [1/(m s)]
+  double yaw_rate = 0.0;                               // omega [rad/s]
+  double steering = 0.0;                               // delta [rad], in (-pi/2, pi/2)
+  double steering_rate = 0.0;                          // delta' [rad/s]
+  bool heading_defined = true;                         // false below min_speed (heading = fallback)
+};
+
+// The flat state of `outputs`. An error if an input or option is not finite, or wheelbase or
+// min_speed is not > 0; `fallback_heading` is only read below min_speed.
+react::Result<FlatState> flat_state(const FlatOutputs& outputs, double fallback_heading,
+                                    const FlatnessOptions& options = {});
+
+// p, p', p'' and p''' of a planned trajectory at absolute time t, with PlannedTrajectory's
+// conventions: before the start and after the end the end point is held and the derivatives
+// are zero. An error if it has no pieces or the result is not finite.
+react::Result<FlatOutputs> flat_outputs_at(const PlannedTrajectory& trajectory, TimeNs t);
+
+}  // namespace react::vehicle
