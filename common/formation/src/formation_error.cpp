@@ -66,6 +66,8 @@ FormationError::FormationError(DesiredLaplacian desired, const FormationErrorOpt
   degree_.setZero(n);
   inv_sqrt_degree_.setZero(n);
   c_.setZero(n);
+  x_.setZero(2, n);
+  h_.setZero(2, n);
 }
 
 void FormationError::check_size(Eigen::Index columns, const char* what) const {
@@ -157,8 +159,13 @@ double FormationError::evaluate_plain(const PositionsRef& positions, GradientRef
 //   dd_u = sum_v dw_uv,
 // which sums (over ordered pairs, M symmetric) to
 //   df_e = sum_{u<v} G_uv dw_uv,  G_uv = 2 M_uv r_u r_v - c_u - c_v,  c_u = r_u^2 sum_v M_uv S_uv.
-// Computed on positions scaled by 1/s (s = weighted_extent): f_e is scale-invariant, so
-// f_e(p) = f_e(p / s) and d f_e / d p = (1/s) (d f_e / d p~) at p~ = p / s.
+// Computed on x_u = W (p_u - mean) / s (s = weighted_extent): f_e is invariant to translation
+// and scale, so f_e(p) = f_e(x) and d f_e / d p_u = W / s (d f_e / d x_u).
+//
+// One pass over the pairs, O(N) around it. With w_uv = |x_u - x_v|^2, S = sum x, Q = sum |x|^2:
+//   d_u = sum_v w_uv = N |x_u|^2 - 2 x_u . S + Q                        (before the pass)
+//   sum_v (c_u + c_v) dw_uv / dx_u = 2 [c_u (N x_u - S) + C x_u - P],  C = sum c, P = sum c x
+// so only the 2 M_uv r_u r_v part of G_uv needs the pass, which also accumulates c.
 double FormationError::evaluate_normalized(const PositionsRef& positions,
                                            GradientRef* gradient) const {
   const Eigen::Index n = positions.cols();
@@ -179,38 +186,58 @@ double FormationError::evaluate_normalized(const PositionsRef& positions,
     return f;
   }
   const double scale = 1.0 / extent;
-  compute_weights(positions, scale);
-  // Every degree is >= 1/4 at unit extent (N >= 2 here).
-  inv_sqrt_degree_ = degree_.cwiseSqrt().cwiseInverse();
-  c_.setZero();
+  const Eigen::Vector2d w_scale(options_.a * scale, scale);
+  const Eigen::Vector2d mean = positions.rowwise().mean();
+  x_ = (positions.colwise() - mean).array().colwise() * w_scale.array();
+  const Eigen::Vector2d sum_x = x_.rowwise().sum();
+  const double sum_sq = x_.squaredNorm();
+  const auto nd = static_cast<double>(n);
   for (Eigen::Index u = 0; u < n; ++u) {
+    // Every degree is >= 1/4 at unit extent (N >= 2 here).
+    const double degree = nd * x_.col(u).squaredNorm() - 2.0 * x_.col(u).dot(sum_x) + sum_sq;
+    inv_sqrt_degree_(u) = 1.0 / std::sqrt(degree);
+  }
+  c_.setZero();
+  const bool with_gradient = gradient != nullptr;
+  if (with_gradient) h_.setZero(2, n);
+  for (Eigen::Index u = 0; u < n; ++u) {
+    const double r_u = inv_sqrt_degree_(u);
+    const double xu = x_(0, u);
+    const double yu = x_(1, u);
+    double c_u = 0.0, hx = 0.0, hy = 0.0;
     for (Eigen::Index v = u + 1; v < n; ++v) {
-      const double s_uv = weights_(v, u) * (inv_sqrt_degree_(u) * inv_sqrt_degree_(v));
+      const double dx = xu - x_(0, v);
+      const double dy = yu - x_(1, v);
+      const double r_uv = r_u * inv_sqrt_degree_(v);
+      const double s_uv = (dx * dx + dy * dy) * r_uv;
       const double e_uv = -s_uv - desired_(v, u);
       f += 2.0 * e_uv * e_uv;
-      const double m_uv_s_uv = -2.0 * e_uv * s_uv;
-      c_(u) += m_uv_s_uv;
-      c_(v) += m_uv_s_uv;
+      const double m_uv = -2.0 * e_uv;
+      c_u += m_uv * s_uv;
+      c_(v) += m_uv * s_uv;
+      if (with_gradient) {
+        const double t = 4.0 * m_uv * r_uv;  // 2 M_uv r_u r_v times dw/dx_u = 2 (x_u - x_v)
+        hx += t * dx;
+        hy += t * dy;
+        h_(0, v) -= t * dx;
+        h_(1, v) -= t * dy;
+      }
+    }
+    c_(u) += c_u;
+    if (with_gradient) {
+      h_(0, u) += hx;
+      h_(1, u) += hy;
     }
   }
-  if (gradient == nullptr) {
-    return f;
-  }
+  if (!with_gradient) return f;
   c_.array() *= inv_sqrt_degree_.array().square();
-  const double a2 = options_.a * options_.a;
+  const double sum_c = c_.sum();
+  const Eigen::Vector2d sum_cx = x_ * c_;
   for (Eigen::Index u = 0; u < n; ++u) {
-    for (Eigen::Index v = u + 1; v < n; ++v) {
-      const double r_uv = inv_sqrt_degree_(u) * inv_sqrt_degree_(v);
-      const double m_uv = 2.0 * (weights_(v, u) * r_uv + desired_(v, u));  // -2 E_uv
-      const double g_uv = 2.0 * m_uv * r_uv - c_(u) - c_(v);
-      // d w~_uv / d p_u = 2 W^2 (p~_u - p~_v) / s, with p~ = p / s.
-      const double gx = 2.0 * g_uv * a2 * (scale * (positions(0, u) - positions(0, v))) * scale;
-      const double gy = 2.0 * g_uv * (scale * (positions(1, u) - positions(1, v))) * scale;
-      (*gradient)(0, u) += gx;
-      (*gradient)(1, u) += gy;
-      (*gradient)(0, v) -= gx;
-      (*gradient)(1, v) -= gy;
-    }
+    const Eigen::Vector2d x_u = x_.col(u);
+    const Eigen::Vector2d grad_x =
+        h_.col(u) - 2.0 * (c_(u) * (nd * x_u - sum_x) + sum_c * x_u - sum_cx);
+    gradient->col(u) = grad_x.cwiseProduct(w_scale);
   }
   return f;
 }

@@ -88,11 +88,13 @@ class FormationError {
   Eigen::MatrixXd desired_;  // L*
   FormationErrorOptions options_;
 
-  // Workspace, sized N x N / N at construction.
+  // Workspace, sized at construction.
   mutable Eigen::MatrixXd weights_;          // w_uv at (v, u) for u < v
   mutable Eigen::VectorXd degree_;           // d_u
   mutable Eigen::VectorXd inv_sqrt_degree_;  // r_u
   mutable Eigen::VectorXd c_;                // c_u (normalised gradient)
+  mutable Eigen::Matrix2Xd x_;               // W (p - mean) / s (normalised)
+  mutable Eigen::Matrix2Xd h_;               // the pass's part of d f_e / d x (normalised)
 };
 
 }  // namespace react::formation
