@@ -6,7 +6,7 @@ rate_hz: 20                    # replanning rate [Hz], > 0 (paper Sec. IV-D)
 
 horizon:
   duration_s: 4.0              # initial total duration T_Sigma [s], > 0
-  pieces: 8                    # M quintic pieces, 1..64
+  pieces: 8                    # M quintic pieces, 2..64
   samples_per_piece: 8         # K samples per piece for the penalty terms, >= 1
 
 # lambda: the collision terms an order of magnitude above the others (paper Sec. IV-D).

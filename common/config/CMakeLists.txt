@@ -7,8 +7,9 @@ react_library(react_config
     src/fleet.cpp
     src/vehicle.cpp
     src/planner.cpp
+    src/planner_options.cpp
     src/map.cpp
     src/scenario.cpp
     src/system.cpp
-  DEPS react_core react_formation
+  DEPS react_core react_formation react_planning
   PRIVATE_DEPS yaml-cpp)

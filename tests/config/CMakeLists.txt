@@ -7,6 +7,7 @@ react_test(react_config_tests
     fleet_test.cpp
     vehicle_test.cpp
     planner_test.cpp
+    planner_options_test.cpp
     map_test.cpp
     scenario_test.cpp
     system_test.cpp

@@ -123,9 +123,9 @@ TEST(Planner, ThresholdsPositive) {
 
 TEST(Planner, Horizon) {
   EXPECT_EQ(planner_error("horizon: {pieces: 65}\n"),
-            "config/planner.yaml: horizon.pieces: must be in [1, 64], got 65 (line 1, column 19)");
+            "config/planner.yaml: horizon.pieces: must be in [2, 64], got 65 (line 1, column 19)");
   EXPECT_EQ(planner_error("horizon: {pieces: 0}\n"),
-            "config/planner.yaml: horizon.pieces: must be in [1, 64], got 0 (line 1, column 19)");
+            "config/planner.yaml: horizon.pieces: must be in [2, 64], got 0 (line 1, column 19)");
   EXPECT_EQ(planner_error("horizon: {pieces: 8.5}\n"),
             "config/planner.yaml: horizon.pieces: expected integer, got '8.5' "
             "(line 1, column 19)");

@@ -22,7 +22,7 @@ PlannerConfig read_planner(const detail::Document& document) {
   horizon.optional("duration_s", planner.horizon.duration_s, positive);
   horizon.optional(
       "pieces", planner.horizon.pieces,
-      detail::in_closed(std::int64_t{1}, static_cast<std::int64_t>(PlannedTrajectory::kMaxPieces)));
+      detail::in_closed(std::int64_t{2}, static_cast<std::int64_t>(PlannedTrajectory::kMaxPieces)));
   horizon.optional("samples_per_piece", planner.horizon.samples_per_piece, detail::at_least(1));
   horizon.finish();
 

@@ -15,7 +15,7 @@ namespace react::config {
 // (planner.yaml horizon).
 struct PlanningHorizon {
   double duration_s = 4.0;     // duration_s: initial total duration T_Sigma [s], > 0; default 4.0
-  int pieces = 8;              // pieces M, 1..64; default 8
+  int pieces = 8;              // pieces M, 2..64; default 8
   int samples_per_piece = 8;   // samples_per_piece K, >= 1; default 8
 
   bool operator==(const PlanningHorizon&) const = default;

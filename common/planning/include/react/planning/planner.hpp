@@ -57,7 +57,7 @@ struct RobotPlannerOptions {
                                           //   d_thr_wmr + penalty_margin
   double max_speed = 1.0;                 // vehicle limits [m/s]
   double max_acceleration = 2.0;          // [m/s^2]
-  double max_curvature = 3.64;            // [1/m]
+  double max_curvature = 3.642;           // [1/m], tan(0.5) / 0.15
   double curvature_speed_epsilon = 0.02;  // see DynamicsTermOptions (smaller than its default:
                                           //   less underestimated curvature at low speed)
   // P_dyn penalises beyond (1 - dynamics_margin) * limit, in [0, 1): like penalty_margin, so

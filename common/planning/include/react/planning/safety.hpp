@@ -19,7 +19,7 @@ namespace react::planning {
 struct SafetyLimits {
   double max_speed = 1.0;            // [m/s]
   double max_acceleration = 2.0;     // [m/s^2]
-  double max_curvature = 3.64;       // [1/m], tan(delta_max) / L
+  double max_curvature = 3.642;      // [1/m], tan(delta_max) / L = tan(0.5) / 0.15
   double tolerance = 0.05;           // relative slack on the three limits (the penalties are soft)
   double min_robot_distance = 0.25;  // [m] between robot reference points
   double min_obstacle_clearance = 0.15;  // [m] from an obstacle point or an obstacle's disc

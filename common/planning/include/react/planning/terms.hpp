@@ -32,12 +32,18 @@
 //   allocate only when a set grows beyond every earlier size).
 // - Set-up (setters) and evaluate() must not run concurrently; FormationTerm additionally uses a
 //   mutable workspace, so one FormationTerm must not be evaluated from two threads at once.
+//
+// Every penalty below is the paper's cubic hinge with the violation taken relative to its
+// threshold, h(x; R) = phi(max(R^2 - x^2, 0) / R^2) (for limits: max(x^2 - R^2, 0) / R^2), with
+// phi(s) = s^3 for s <= 1 and 3 s - 2 beyond (C^1; only limits get beyond 1). phi(g / R^2) is the
+// paper's g^3 times the constant R^-6, which lambda absorbs; it lets one set of weights suit
+// distances, speeds and curvatures, and keeps wild initial guesses from costing 1e15.
 namespace react::planning {
 
 // ---------------------------------------------------------------------------------------------
 // P_obs (eq. equ-p-obs). With Delta = p - p_obs(tau) and a threshold R,
 //
-//   g = weight * [ sum_{dynamic k} max(R_k^2 - |Delta_k|^2, 0)^3 + max(R_s^2 - |Delta_s|^2, 0)^3 ]
+//   g = weight * [ sum_{dynamic k} h(|Delta_k|; R_k) + h(|Delta_s|; R_s) ]
 //
 // where s is the static point nearest to p (only the nearest, as in the paper) with R_s =
 // d_thr_obs, and a dynamic obstacle k is predicted with constant velocity,
@@ -89,7 +95,7 @@ class ObstacleTerm final : public SampledTerm {
 // P_inter. With the other robots' planned trajectories p_l (absolute start times, evaluated at
 // the global time trajectory_start + tau), Delta_l = p - p_l(tau) and E = diag(1, b),
 //
-//   g = weight * sum_l max(d_thr_wmr^2 - |E Delta_l|^2, 0)^3.
+//   g = weight * sum_l h(|E Delta_l|; d_thr_wmr).
 //
 // E is applied in the world frame, as the paper writes it (its x/y are the world axes; it is not
 // rotated into either robot's heading). A trajectory that has ended holds its last point (and
@@ -131,9 +137,8 @@ class InterRobotTerm final : public SampledTerm {
 // ---------------------------------------------------------------------------------------------
 // P_dyn. With v = p', a = p'',
 //
-//   g = weight * (g_v^3 + g_a^3 + g_delta^3),
-//   g_v = max(|v|^2 - max_speed^2, 0),  g_a = max(|a|^2 - max_acceleration^2, 0),
-//   g_delta = max(kappa^2 - max_curvature^2, 0),
+//   g = weight * (h(|v|; max_speed) + h(|a|; max_acceleration) + h(|kappa|; max_curvature)),
+//   h for limits: phi(max(x^2 - R^2, 0) / R^2) (see the top of this file),
 //   kappa = a^T M v / (|v|^2 + eps^2)^{3/2} = (v x a) / (|v|^2 + eps^2)^{3/2},
 //
 // (each violation cubed as in eq. equ-p-obs). eps = curvature_speed_epsilon regularises the

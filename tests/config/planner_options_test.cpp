@@ -1,0 +1,105 @@
+// planner.yaml + vehicle.yaml -> RobotPlannerOptions: every key reaches the planner, and the
+// example files give the planner's own defaults.
+
+#include "react/config/planner_options.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace react::config {
+namespace {
+
+const std::filesystem::path kConfigDir = std::filesystem::path(REACT_SOURCE_DIR) / "config";
+
+void expect_same(const planning::RobotPlannerOptions& a, const planning::RobotPlannerOptions& b) {
+  EXPECT_EQ(a.robot_id, b.robot_id);
+  EXPECT_EQ(a.pieces, b.pieces);
+  EXPECT_DOUBLE_EQ(a.horizon_s, b.horizon_s);
+  EXPECT_EQ(a.samples_per_piece, b.samples_per_piece);
+  EXPECT_DOUBLE_EQ(a.weights.inter, b.weights.inter);
+  EXPECT_DOUBLE_EQ(a.weights.obs, b.weights.obs);
+  EXPECT_DOUBLE_EQ(a.weights.dyn, b.weights.dyn);
+  EXPECT_DOUBLE_EQ(a.weights.form, b.weights.form);
+  EXPECT_DOUBLE_EQ(a.weights.ctrl, b.weights.ctrl);
+  EXPECT_DOUBLE_EQ(a.weights.time, b.weights.time);
+  EXPECT_DOUBLE_EQ(a.d_thr_wmr, b.d_thr_wmr);
+  EXPECT_DOUBLE_EQ(a.d_thr_obs, b.d_thr_obs);
+  EXPECT_DOUBLE_EQ(a.inter_robot_b, b.inter_robot_b);
+  EXPECT_DOUBLE_EQ(a.formation.a, b.formation.a);
+  EXPECT_EQ(a.formation.kind, b.formation.kind);
+  EXPECT_DOUBLE_EQ(a.max_speed, b.max_speed);
+  EXPECT_DOUBLE_EQ(a.max_acceleration, b.max_acceleration);
+  EXPECT_NEAR(a.max_curvature, b.max_curvature, 1e-3);  // 3.64 against tan(0.5) / 0.15
+  EXPECT_EQ(a.solver.max_iterations, b.solver.max_iterations);
+  EXPECT_DOUBLE_EQ(a.solver.time_cap_s, b.solver.time_cap_s);
+  EXPECT_DOUBLE_EQ(a.solver.function_tolerance, b.solver.function_tolerance);
+  EXPECT_DOUBLE_EQ(a.solver.gradient_tolerance, b.solver.gradient_tolerance);
+  EXPECT_EQ(a.solver.lbfgs_memory, b.solver.lbfgs_memory);
+  EXPECT_DOUBLE_EQ(a.safety.max_speed, b.safety.max_speed);
+  EXPECT_DOUBLE_EQ(a.safety.max_acceleration, b.safety.max_acceleration);
+  EXPECT_NEAR(a.safety.max_curvature, b.safety.max_curvature, 1e-3);
+  EXPECT_DOUBLE_EQ(a.safety.min_robot_distance, b.safety.min_robot_distance);
+  EXPECT_DOUBLE_EQ(a.safety.min_obstacle_clearance, b.safety.min_obstacle_clearance);
+  EXPECT_DOUBLE_EQ(a.safety.check_step_s, b.safety.check_step_s);
+}
+
+TEST(PlannerOptions, TheExampleFilesGiveThePlannersDefaults) {
+  const PlannerConfig planner = load_planner(kConfigDir / "planner.yaml");
+  const VehicleConfig vehicle = load_vehicle(kConfigDir / "vehicle.yaml");
+  planning::RobotPlannerOptions expected;
+  expected.robot_id = 3;
+  expect_same(robot_planner_options(planner, vehicle, 3), expected);
+  // And the planner accepts them.
+  EXPECT_NO_THROW(planning::RobotPlanner{robot_planner_options(planner, vehicle, 3)});
+}
+
+TEST(PlannerOptions, EveryKeyReachesThePlanner) {
+  const PlannerConfig planner = parse_planner(R"(
+horizon: {duration_s: 6, pieces: 12, samples_per_piece: 4}
+weights: {inter: 1, obs: 2, dyn: 3, form: 4, ctrl: 5, time: 6}
+collision: {d_thr_wmr: 0.5, d_thr_obs: 0.4, inter_robot_b: 0.25}
+formation: {a: 2.0, laplacian: plain}
+solver: {max_iterations: 30, time_cap_ms: 15, function_tolerance: 1e-7, gradient_tolerance: 1e-8,
+         lbfgs_memory: 5}
+safety: {check_step_s: 0.05}
+)",
+                                              "p.yaml");
+  const VehicleConfig vehicle = parse_vehicle(R"(
+wheelbase: 0.2
+limits: {max_speed: 1.5, max_acceleration: 3.0, max_steering_angle: 0.4}
+)",
+                                              "v.yaml");
+  const planning::RobotPlannerOptions o = robot_planner_options(planner, vehicle, 7);
+  EXPECT_EQ(o.robot_id, 7U);
+  EXPECT_EQ(o.pieces, 12);
+  EXPECT_DOUBLE_EQ(o.horizon_s, 6.0);
+  EXPECT_EQ(o.samples_per_piece, 4);
+  EXPECT_DOUBLE_EQ(o.weights.inter, 1.0);
+  EXPECT_DOUBLE_EQ(o.weights.obs, 2.0);
+  EXPECT_DOUBLE_EQ(o.weights.dyn, 3.0);
+  EXPECT_DOUBLE_EQ(o.weights.form, 4.0);
+  EXPECT_DOUBLE_EQ(o.weights.ctrl, 5.0);
+  EXPECT_DOUBLE_EQ(o.weights.time, 6.0);
+  EXPECT_DOUBLE_EQ(o.d_thr_wmr, 0.5);
+  EXPECT_DOUBLE_EQ(o.d_thr_obs, 0.4);
+  EXPECT_DOUBLE_EQ(o.inter_robot_b, 0.25);
+  EXPECT_DOUBLE_EQ(o.formation.a, 2.0);
+  EXPECT_EQ(o.formation.kind, formation::LaplacianKind::kPlain);
+  EXPECT_DOUBLE_EQ(o.max_speed, 1.5);
+  EXPECT_DOUBLE_EQ(o.max_acceleration, 3.0);
+  EXPECT_DOUBLE_EQ(o.max_curvature, std::tan(0.4) / 0.2);
+  EXPECT_EQ(o.solver.max_iterations, 30);
+  EXPECT_DOUBLE_EQ(o.solver.time_cap_s, 0.015);
+  EXPECT_DOUBLE_EQ(o.solver.function_tolerance, 1e-7);
+  EXPECT_DOUBLE_EQ(o.solver.gradient_tolerance, 1e-8);
+  EXPECT_EQ(o.solver.lbfgs_memory, 5);
+  EXPECT_DOUBLE_EQ(o.safety.min_robot_distance, 0.5);
+  EXPECT_DOUBLE_EQ(o.safety.min_obstacle_clearance, 0.4);
+  EXPECT_DOUBLE_EQ(o.safety.max_speed, 1.5);
+  EXPECT_DOUBLE_EQ(o.safety.max_curvature, std::tan(0.4) / 0.2);
+  EXPECT_DOUBLE_EQ(o.safety.check_step_s, 0.05);
+}
+
+}  // namespace
+}  // namespace react::config
