@@ -1,0 +1,141 @@
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "react/can/error.hpp"
+#include "react/can/event.hpp"
+#include "react/can/filter.hpp"
+#include "react/can/frame.hpp"
+#include "react/core/time.hpp"
+
+// The CAN bus a driver talks to: one interface, two implementations chosen by configuration.
+//
+// - SocketCAN: a raw CAN socket on a kernel interface (can0, vcan0, ...). Filters run in the
+//   kernel, error frames are enabled and decoded into BusEvents, the interface going down or
+//   vanishing is reported and the bus reconnects when it is back.
+// - UDP: a user-space bus for hosts without kernel CAN. Each frame is one datagram sent to a
+//   broadcast (default 127.255.255.255) or multicast address on loopback, on a port derived from
+//   the bus name, so every bus object of that name, in any process on the host, receives it.
+//
+// Both give SocketCAN's default semantics: every other participant receives each frame sent,
+// the sender does not receive its own (no CAN_RAW_RECV_OWN_MSGS), frames from one sender
+// arrive in order, and filters select what receive() returns.
+namespace react::can {
+
+enum class BusKind : std::uint8_t {
+  kSocketCan,  // "socketcan"
+  kUdp,        // "udp"
+};
+
+std::string_view to_string(BusKind kind);
+
+// Where the UDP bus sends its datagrams.
+struct UdpOptions {
+  // IPv4 address the datagrams go to and the bus sockets bind to: a broadcast address (last
+  // byte 255) or a multicast group (224.0.0.0/4, joined on loopback). Default: loopback
+  // broadcast, which works without the MULTICAST flag on lo.
+  std::string address = "127.255.255.255";
+  // UDP port; 0 (default) derives it from the bus name: default_udp_port(name).
+  std::uint16_t port = 0;
+};
+
+// How to open a bus. Set fields one by one (GCC 12 warns about designated initialisers that
+// leave fields out).
+struct BusOptions {
+  BusKind kind = BusKind::kSocketCan;  // default socketcan
+  // Required. SocketCAN: the kernel interface, 1..15 characters, no '/', ':' or whitespace.
+  // UDP: the bus name, 1..64 characters, no whitespace; buses with one name form one bus.
+  std::string interface;
+  // Receive filters (see filter.hpp); default: one filter that accepts every frame.
+  std::vector<CanFilter> filters = {CanFilter::all()};
+  // SocketCAN: how often receive() looks for an interface that is down to come back; default
+  // 100 ms.
+  std::chrono::milliseconds reconnect_interval{100};
+  // If not empty, every frame sent and received (and every error frame) is appended to this
+  // file in candump's log format (candump.hpp); default empty (no log).
+  std::string log_file;
+  // Socket receive buffer in bytes (SO_RCVBUF, capped by net.core.rmem_max); 0 keeps the
+  // system default. Default 1 MiB: room for a few thousand frames if the reader stalls.
+  int receive_buffer_bytes = 1 << 20;
+  UdpOptions udp;  // only for kind == kUdp
+};
+
+// What one receive() yields: a frame, an event, or nothing before the timeout.
+struct Received {
+  TimeNs stamp = 0;  // reception time, system clock ns (the kernel's timestamp on SocketCAN)
+  std::variant<std::monostate, CanFrame, BusEvent> item;
+
+  bool timed_out() const { return item.index() == 0; }
+  const CanFrame* frame() const { return std::get_if<CanFrame>(&item); }
+  const BusEvent* event() const { return std::get_if<BusEvent>(&item); }
+};
+
+// Counters since the bus was opened.
+struct BusStats {
+  std::uint64_t frames_sent = 0;      // send() calls that succeeded
+  std::uint64_t frames_received = 0;  // frames receive() returned
+  std::uint64_t send_errors = 0;      // send() calls that failed (invalid frames included)
+  std::uint64_t error_frames = 0;     // SocketCAN error frames decoded into events
+  std::uint64_t dropped = 0;          // frames lost to a full receive queue (SO_RXQ_OVFL)
+  std::uint64_t malformed = 0;        // rejected input: UDP datagrams failing validation,
+                                      //   kernel frames with a DLC above 8
+  std::uint64_t foreign = 0;          // UDP: datagrams of another bus that shares the port
+  std::uint64_t filtered = 0;         // UDP: frames the user-space filters dropped
+};
+
+// One CAN bus. send() may be called from one thread while another is in receive();
+// set_filters(), state() and stats() from any thread. Only one thread may receive at a time.
+class CanBus {
+ public:
+  virtual ~CanBus() = default;
+  CanBus(const CanBus&) = delete;
+  CanBus& operator=(const CanBus&) = delete;
+
+  // Sends one frame without blocking. Errors: kInvalidArgument (validate() failed),
+  // kInterfaceDown (SocketCAN interface down or gone: the bus reconnects, retry later),
+  // kBufferFull (transmit queue full: retry later), kIo.
+  virtual Result<bool> send(const CanFrame& frame) = 0;
+
+  // Waits up to `timeout` (0: just look) for the next frame that passes the filters or the next
+  // event, and returns it; Received::timed_out() if neither came. Events queue up in order with
+  // the frames, so none is lost. On SocketCAN this is also where a down interface is noticed and
+  // a returning one reconnected: call it regularly.
+  virtual Received receive(std::chrono::nanoseconds timeout) = 0;
+
+  // Replaces the receive filters (validate_filters() rules); an empty list receives no frames.
+  // Frames already queued may still have passed the old filters.
+  virtual Result<bool> set_filters(std::span<const CanFilter> filters) = 0;
+
+  virtual BusState state() const = 0;
+  virtual BusStats stats() const = 0;
+  virtual BusKind kind() const = 0;
+  // The interface (SocketCAN) or bus name (UDP) it was opened with.
+  virtual const std::string& interface() const = 0;
+
+ protected:
+  CanBus() = default;
+};
+
+// Opens the bus `options` describe. Errors name the interface and what failed:
+// kInvalidArgument (bad name, filters, address), kUnsupported (SocketCAN on a kernel without
+// AF_CAN), kNoSuchInterface, kIo (e.g. the UDP port is taken, the log file cannot be opened).
+// A SocketCAN interface that exists but is down opens fine: the first receive() reports
+// kInterfaceDown.
+Result<std::unique_ptr<CanBus>> open_bus(const BusOptions& options);
+
+// The UDP port a bus name maps to when UdpOptions::port is 0: kUdpPortBase + (FNV-1a of the
+// name) % kUdpPortCount. The range lies above Linux's ephemeral ports (32768..60999) and the
+// ports of DDS domains 0..213, so it rarely meets another protocol; buses whose names map to
+// the same port still stay apart (each datagram carries a hash of its bus name).
+inline constexpr std::uint16_t kUdpPortBase = 61000;
+inline constexpr std::uint16_t kUdpPortCount = 4000;
+std::uint16_t default_udp_port(std::string_view bus_name);
+
+}  // namespace react::can

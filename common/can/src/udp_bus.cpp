@@ -1,0 +1,266 @@
+// The user-space CAN bus over UDP on loopback, for hosts without kernel CAN.
+//
+// Every bus object of one name binds a UDP socket to the same broadcast (or multicast) address
+// and port with SO_REUSEADDR, so the kernel hands each datagram sent there to all of them: the
+// broadcast medium of a CAN bus. Each object has a random sender id and skips datagrams that
+// carry its own, which gives SocketCAN's default "others see my frames, I do not". Filters are
+// the same rule as the kernel's (matches()), applied here. Everything received is validated
+// (udp_wire.hpp); what fails is counted and logged at a limited rate, never trusted.
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <spdlog/spdlog.h>
+
+#include <mutex>
+#include <random>
+#include <vector>
+
+#include "posix.hpp"
+#include "react/can/bus.hpp"
+#include "react/can/udp_wire.hpp"
+#include "react/log/logging.hpp"
+
+namespace react::can::detail {
+namespace {
+
+bool is_multicast(in_addr address) { return (ntohl(address.s_addr) >> 28) == 0xE; }
+
+std::uint64_t random_sender_id() {
+  std::random_device device;
+  return (std::uint64_t{device()} << 32) ^ device();
+}
+
+class UdpBus final : public CanBus {
+ public:
+  UdpBus(const BusOptions& options, std::unique_ptr<CandumpLogger> logger, UniqueFd fd,
+         sockaddr_in destination)
+      : name_(options.interface),
+        hash_(bus_hash(options.interface)),
+        sender_(random_sender_id()),
+        logger_(std::move(logger)),
+        fd_(std::move(fd)),
+        destination_(destination),
+        filters_(options.filters) {}
+
+  Result<bool> send(const CanFrame& frame) override {
+    if (auto valid = validate(frame); !valid) {
+      std::lock_guard lock(mutex_);
+      ++stats_.send_errors;
+      return valid.error();
+    }
+    Datagram datagram;
+    datagram.bus_hash = hash_;
+    datagram.sender = sender_;
+    datagram.frame = frame;
+    const auto bytes = encode_datagram(datagram);
+    const ssize_t sent =
+        ::sendto(fd_.get(), bytes.data(), bytes.size(), MSG_DONTWAIT,
+                 reinterpret_cast<const sockaddr*>(&destination_), sizeof destination_);
+    const int error =
+        sent == static_cast<ssize_t>(bytes.size()) ? 0 : (sent < 0 ? errno : EMSGSIZE);
+    {
+      std::lock_guard lock(mutex_);
+      if (error == 0) {
+        ++stats_.frames_sent;
+      } else {
+        ++stats_.send_errors;
+      }
+    }
+    if (error == 0) {
+      if (logger_) logger_->log(system_now_ns(), name_, frame);
+      return true;
+    }
+    if (error == EAGAIN || error == EWOULDBLOCK || error == ENOBUFS) {
+      return Error{ErrorCode::kBufferFull,
+                   "UDP CAN bus '" + name_ + "': send buffer full, retry later"};
+    }
+    return io_error("UDP CAN bus '" + name_ + "': sendto", error);
+  }
+
+  Received receive(std::chrono::nanoseconds timeout) override {
+    using Clock = std::chrono::steady_clock;
+    const auto deadline = Clock::now() + std::max(timeout, std::chrono::nanoseconds::zero());
+    for (bool first = true;; first = false) {
+      {
+        std::lock_guard lock(mutex_);
+        if (pending_event_) {
+          Received out;
+          out.stamp = pending_event_->stamp;
+          out.item = *pending_event_;
+          pending_event_.reset();
+          return out;
+        }
+        if (pending_frame_) {
+          Received out = std::move(*pending_frame_);
+          pending_frame_.reset();
+          return out;
+        }
+      }
+      const auto now = Clock::now();
+      if (!first && now >= deadline) return {};
+      if ((poll_one(fd_.get(), POLLIN, deadline - now) & POLLIN) != 0) read_one();
+    }
+  }
+
+  Result<bool> set_filters(std::span<const CanFilter> filters) override {
+    if (auto valid = validate_filters(filters); !valid) return valid.error();
+    std::lock_guard lock(mutex_);
+    filters_.assign(filters.begin(), filters.end());
+    return true;
+  }
+
+  BusState state() const override { return BusState::kErrorActive; }
+  BusStats stats() const override {
+    std::lock_guard lock(mutex_);
+    return stats_;
+  }
+  BusKind kind() const override { return BusKind::kUdp; }
+  const std::string& interface() const override { return name_; }
+
+ private:
+  void read_one() {
+    // One byte more than a datagram, so an oversized one shows up as too long.
+    std::array<std::uint8_t, kDatagramSize + 1> buffer{};
+    ControlInfo info;
+    bool truncated = false;
+    const ssize_t size = receive_one(fd_.get(), buffer.data(), buffer.size(), info, truncated);
+    if (size < 0) {
+      const int error = errno;
+      if (error != EAGAIN && error != EWOULDBLOCK && error != EINTR) {
+        warn_limited("recvmsg: " + errno_text(error));
+      }
+      return;
+    }
+    const TimeNs stamp = info.stamp.value_or(system_now_ns());
+    std::lock_guard lock(mutex_);
+    if (info.drop_count && *info.drop_count != last_drop_count_) {
+      const std::uint32_t lost = *info.drop_count - last_drop_count_;
+      last_drop_count_ = *info.drop_count;
+      stats_.dropped += lost;
+      BusEvent event;
+      event.kind = EventKind::kFramesDropped;
+      event.stamp = stamp;
+      event.dropped = lost;
+      pending_event_ = event;
+    }
+    if (truncated) {
+      ++stats_.malformed;
+      warn_limited_locked("datagram of " + std::to_string(size) + " bytes rejected, expected " +
+                          std::to_string(kDatagramSize));
+      return;
+    }
+    auto decoded = decode_datagram(
+        std::span<const std::uint8_t>(buffer.data(), static_cast<std::size_t>(size)));
+    if (!decoded) {
+      ++stats_.malformed;
+      warn_limited_locked(decoded.error().message);
+      return;
+    }
+    const Datagram& datagram = decoded.value();
+    if (datagram.bus_hash != hash_) {
+      ++stats_.foreign;
+      return;
+    }
+    if (datagram.sender == sender_) return;  // our own frame, looped back
+    if (!matches_any(filters_, datagram.frame)) {
+      ++stats_.filtered;
+      return;
+    }
+    ++stats_.frames_received;
+    if (logger_) logger_->log(stamp, name_, datagram.frame);
+    Received out;
+    out.stamp = stamp;
+    out.item = datagram.frame;
+    pending_frame_ = std::move(out);
+  }
+
+  void warn_limited(const std::string& message) {
+    std::lock_guard lock(mutex_);
+    warn_limited_locked(message);
+  }
+  void warn_limited_locked(const std::string& message) {
+    if (auto suppressed = log_limit_.allow(system_now_ns())) {
+      spdlog::warn("can {} (udp): {}{}", name_, message, suppressed_note(*suppressed));
+    }
+  }
+
+  const std::string name_;
+  const std::uint64_t hash_;
+  const std::uint64_t sender_;
+  const std::unique_ptr<CandumpLogger> logger_;
+  const UniqueFd fd_;
+  const sockaddr_in destination_;
+
+  mutable std::mutex mutex_;  // guards everything below
+  std::vector<CanFilter> filters_;
+  std::optional<BusEvent> pending_event_;
+  std::optional<Received> pending_frame_;  // behind pending_event_
+  BusStats stats_;
+  std::uint32_t last_drop_count_ = 0;
+  log::RateLimiter log_limit_{10 * kNanosecondsPerSecond};
+};
+
+}  // namespace
+
+Result<std::unique_ptr<CanBus>> open_udp(const BusOptions& options,
+                                         std::unique_ptr<CandumpLogger> logger) {
+  const std::string where = "UDP CAN bus '" + options.interface + "'";
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port =
+      htons(options.udp.port != 0 ? options.udp.port : default_udp_port(options.interface));
+  if (::inet_pton(AF_INET, options.udp.address.c_str(), &address.sin_addr) != 1) {
+    return Error{ErrorCode::kInvalidArgument,
+                 where + ": udp.address '" + options.udp.address + "' is not an IPv4 address"};
+  }
+  const bool multicast = is_multicast(address.sin_addr);
+  // A unicast address would give each datagram to one socket only: not a bus.
+  if (!multicast && (ntohl(address.sin_addr.s_addr) & 0xFF) != 0xFF) {
+    return Error{ErrorCode::kInvalidArgument,
+                 where + ": udp.address '" + options.udp.address +
+                     "' is neither a broadcast address (x.x.x.255) nor multicast (224.0.0.0/4)"};
+  }
+
+  UniqueFd fd(::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0));
+  if (!fd.valid()) return io_error(where + ": socket", errno);
+  const int s = fd.get();
+  // Every participant binds the same address and port; SO_REUSEADDR lets them, and for
+  // broadcast and multicast datagrams the kernel delivers to each of them.
+  if (const int error = set_option(s, SOL_SOCKET, SO_REUSEADDR, 1); error != 0) {
+    return io_error(where + ": SO_REUSEADDR", error);
+  }
+  if (const int error = set_option(s, SOL_SOCKET, SO_BROADCAST, 1); error != 0) {
+    return io_error(where + ": SO_BROADCAST", error);
+  }
+  set_option(s, SOL_SOCKET, SO_TIMESTAMPNS, 1);
+  set_option(s, SOL_SOCKET, SO_RXQ_OVFL, 1);
+  if (options.receive_buffer_bytes > 0) {
+    set_option(s, SOL_SOCKET, SO_RCVBUF, options.receive_buffer_bytes);
+  }
+  // Binding to the group/broadcast address itself (not INADDR_ANY) keeps unicast traffic that
+  // happens to hit the port out of this socket.
+  if (::bind(s, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
+    return io_error(
+        where + ": bind " + options.udp.address + ":" + std::to_string(ntohs(address.sin_port)),
+        errno);
+  }
+  if (multicast) {
+    in_addr loopback{};
+    loopback.s_addr = htonl(INADDR_LOOPBACK);
+    ip_mreq membership{};
+    membership.imr_multiaddr = address.sin_addr;
+    membership.imr_interface = loopback;
+    if (const int error = set_option(s, IPPROTO_IP, IP_ADD_MEMBERSHIP, membership); error != 0) {
+      return io_error(where + ": joining " + options.udp.address + " on loopback", error);
+    }
+    if (const int error = set_option(s, IPPROTO_IP, IP_MULTICAST_IF, loopback); error != 0) {
+      return io_error(where + ": IP_MULTICAST_IF loopback", error);
+    }
+    // Delivered locally by the multicast loop; TTL 0 keeps it from going out on any wire.
+    set_option(s, IPPROTO_IP, IP_MULTICAST_LOOP, static_cast<unsigned char>(1));
+    set_option(s, IPPROTO_IP, IP_MULTICAST_TTL, static_cast<unsigned char>(0));
+  }
+  return std::unique_ptr<CanBus>(new UdpBus(options, std::move(logger), std::move(fd), address));
+}
+
+}  // namespace react::can::detail
