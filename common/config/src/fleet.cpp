@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <numbers>
 
 #include "reader.hpp"
 
@@ -72,11 +73,64 @@ CanConfig read_can(MapReader& can, const std::vector<RobotConfig>& earlier) {
   return config;
 }
 
+// Every key of a drives map over `base`; the rules between keys are checked on the result.
+DriveConfig read_drives(MapReader& map, DriveConfig base) {
+  const auto positive = detail::greater_than(0.0);
+  map.optional("master_node", base.master_node, detail::in_closed(kMinCanNodeId, kMaxCanNodeId));
+  map.optional("wheel_radius", base.wheel_radius, positive);
+  map.optional("gear_ratio", base.gear_ratio, positive);
+  map.optional("traction_counts_per_radian", base.traction_counts_per_radian, positive);
+  map.optional("steering_counts_per_radian", base.steering_counts_per_radian, positive);
+  map.optional("max_speed", base.max_speed, positive);
+  map.optional("max_acceleration", base.max_acceleration, positive);
+  map.optional("quick_stop_deceleration", base.quick_stop_deceleration, positive);
+  map.optional("max_steering_angle", base.max_steering_angle,
+               [](double angle) -> std::optional<std::string> {
+                 if (angle > 0.0 && angle < std::numbers::pi / 2.0) return std::nullopt;
+                 return "must be in (0, pi/2), got " + detail::format_number(angle);
+               });
+  map.optional("max_steering_rate", base.max_steering_rate, positive);
+  map.optional("max_steering_acceleration", base.max_steering_acceleration, positive);
+  const auto u16_ms = detail::in_closed<std::int64_t>(1, 65535);
+  map.optional("heartbeat_period_ms", base.heartbeat_period_ms, u16_ms);
+  map.optional("heartbeat_timeout_ms", base.heartbeat_timeout_ms, u16_ms);
+  map.optional("pdo_period_ms", base.pdo_period_ms, detail::in_closed<std::int64_t>(1, 1000));
+  map.optional("sdo_timeout_ms", base.sdo_timeout_ms, detail::in_closed<std::int64_t>(1, 60000));
+  map.optional("command_timeout_ms", base.command_timeout_ms,
+               detail::in_closed<std::int64_t>(1, 60000));
+  if (base.heartbeat_timeout_ms <= base.heartbeat_period_ms) {
+    // CiA 301: a consumer's heartbeat time must exceed the producer's.
+    map.fail_at("heartbeat_timeout_ms", "must be > heartbeat_period_ms (" +
+                                            std::to_string(base.heartbeat_period_ms) + "), got " +
+                                            std::to_string(base.heartbeat_timeout_ms));
+  }
+  map.finish();
+  return base;
+}
+
+// The robot's drives: the fleet's defaults with its own keys; the master node must not be one
+// of its drives.
+DriveConfig read_robot_drives(MapReader& entry, const DriveConfig& defaults, const CanConfig& can) {
+  MapReader map = entry.optional_map("drives");
+  DriveConfig drives = read_drives(map, defaults);
+  for (const auto& [key, node] :
+       {std::pair<const char*, int>{"traction_node", can.traction_node},
+        std::pair<const char*, int>{"steering_node", can.steering_node}}) {
+    if (drives.master_node == node) {
+      map.fail_at("master_node",
+                  "must differ from can." + std::string(key) + " (" + std::to_string(node) + ")");
+    }
+  }
+  return drives;
+}
+
 FleetConfig read_fleet(const detail::Document& document) {
   FleetConfig fleet;
   fleet.source = document.source.name;
   MapReader root = detail::root_map(document);
   root.required("name", fleet.name, detail::not_empty());
+  MapReader drives = root.optional_map("drives");
+  fleet.drives = read_drives(drives, DriveConfig{});
   const std::vector<ValueReader> robots = root.required_sequence("robots", 1, kMaxRobots);
   root.finish();
 
@@ -101,6 +155,7 @@ FleetConfig read_fleet(const detail::Document& document) {
     }
     MapReader can = entry.required_map("can");
     robot.can = read_can(can, fleet.robots);
+    robot.drives = read_robot_drives(entry, fleet.drives, robot.can);
     entry.finish();
     fleet.robots.push_back(std::move(robot));
   }
