@@ -33,5 +33,6 @@ enable_testing()
 
 add_subdirectory(idl)
 add_subdirectory(common)
+add_subdirectory(robot_agent)
 add_subdirectory(tools)
 add_subdirectory(tests)
