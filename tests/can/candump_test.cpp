@@ -1,12 +1,18 @@
-// candump log format: exact lines, parsing back, the file logger.
+// candump log format: exact lines, parsing back, the file logger (its queue, its writer thread,
+// a file that blocks).
 
 #include "react/can/candump.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+
+#include "test_util.hpp"
 
 namespace react::can {
 namespace {
@@ -117,6 +123,117 @@ TEST(CandumpLogger, WritesOneLinePerFrame) {
   EXPECT_FALSE(std::getline(in, third));
   EXPECT_EQ(first, "(1699999999.123456) can0 181#3706");
   EXPECT_EQ(second, "(1699999999.123457) can0 20000040#0000000000000000");
+  std::filesystem::remove(path);
+}
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(CandumpLogger, FlushWritesEverythingQueuedInOrder) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("react_candump_flush_" + std::to_string(::getpid()) + ".log");
+  CandumpLoggerOptions options;
+  options.flush_interval = std::chrono::hours(1);  // only flush() (or closing) writes
+  auto opened = CandumpLogger::open(path.string(), options);
+  ASSERT_TRUE(opened.ok()) << opened.error().message;
+  CandumpLogger& logger = *opened.value();
+  std::vector<std::string> expected;
+  for (int i = 0; i < 1000; ++i) {
+    const CanFrame frame =
+        make_frame(0x180 + static_cast<std::uint32_t>(i % 64), {static_cast<std::uint8_t>(i)})
+            .value();
+    logger.log(kStamp + i * 1000, "can0", frame);
+    expected.push_back(format_candump(kStamp + i * 1000, "can0", frame));
+  }
+  ASSERT_TRUE(logger.flush());
+  EXPECT_EQ(test::complete_lines(read_file(path)), expected);
+  EXPECT_EQ(logger.queued(), 1000U);
+  EXPECT_EQ(logger.dropped(), 0U);
+  EXPECT_TRUE(logger.flush(std::chrono::seconds(0)));  // nothing new: done at once
+  opened.value().reset();
+  std::filesystem::remove(path);
+}
+
+// An interval flush needs nobody to ask: the lines reach the file by themselves.
+TEST(CandumpLogger, FlushesPeriodicallyOnItsOwn) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("react_candump_periodic_" + std::to_string(::getpid()) + ".log");
+  CandumpLoggerOptions options;
+  options.flush_interval = std::chrono::milliseconds(5);
+  auto opened = CandumpLogger::open(path.string(), options);
+  ASSERT_TRUE(opened.ok()) << opened.error().message;
+  opened.value()->log(kStamp, "can0", make_frame(0x181, {0x37}).value());
+  const std::string want = "(1699999999.123456) can0 181#37\n";
+  const auto deadline = std::chrono::steady_clock::now() + test::kGenerous;
+  while (read_file(path) != want && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(read_file(path), want);
+  opened.value().reset();
+  std::filesystem::remove(path);
+}
+
+// The writer is stuck (a FIFO nobody reads): log() still returns at once, lines past the
+// queue are dropped and counted, and once the file takes data again the rest is written.
+TEST(CandumpLogger, ABlockedFileDropsAndCountsInsteadOfBlocking) {
+  test::StuckFifo fifo((std::filesystem::temp_directory_path() /
+                        ("react_candump_fifo_" + std::to_string(::getpid())))
+                           .string());
+  ASSERT_TRUE(fifo.ok()) << "mkfifo: " << std::strerror(errno);
+  CandumpLoggerOptions options;
+  options.queue_capacity = 16;
+  auto opened = CandumpLogger::open(fifo.path(), options);
+  ASSERT_TRUE(opened.ok()) << opened.error().message;
+  CandumpLogger& logger = *opened.value();
+  constexpr int kLines = 200;  // more than the writer's batch and the queue (16 each) hold
+  {
+    test::Watchdog watchdog("CandumpLogger::log() with a blocked file");
+    for (int i = 0; i < kLines; ++i) {
+      logger.log(kStamp, "can0", make_frame(0x100, {static_cast<std::uint8_t>(i)}).value());
+    }
+    logger.log_error(kStamp, "can0", 0x040, {});
+    // The file is stuck, so a flush cannot complete (no time is measured: it never can).
+    // Nor can the writer have taken more than a queue's worth before it blocked.
+    EXPECT_FALSE(logger.flush(std::chrono::milliseconds(1)));
+  }
+  const std::uint64_t dropped = logger.dropped();
+  EXPECT_GE(dropped, static_cast<std::uint64_t>(kLines) + 1 - 2 * options.queue_capacity);
+  EXPECT_EQ(logger.queued() + dropped, static_cast<std::uint64_t>(kLines) + 1);
+
+  std::string data;
+  std::thread reader([&] { data = fifo.drain(); });
+  EXPECT_TRUE(logger.flush());
+  opened.value().reset();  // closes: the reader sees EOF
+  reader.join();
+  const auto lines = test::complete_lines(data);
+  EXPECT_EQ(lines.size() + dropped, static_cast<std::uint64_t>(kLines) + 1);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.front(), "(1699999999.123456) can0 100#00");
+  for (const std::string& line : lines) {
+    EXPECT_TRUE(line.rfind("(1699999999.123456) can0 ", 0) == 0) << line;
+  }
+}
+
+TEST(CandumpLogger, FileIsCloseOnExec) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("react_candump_cloexec_" + std::to_string(::getpid()) + ".log");
+  auto opened = CandumpLogger::open(path.string());
+  ASSERT_TRUE(opened.ok()) << opened.error().message;
+  int found = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) {
+    std::error_code error;
+    const auto target = std::filesystem::read_symlink(entry.path(), error);
+    if (error || target != path) continue;
+    const int fd = std::stoi(entry.path().filename().string());
+    EXPECT_NE(::fcntl(fd, F_GETFD) & FD_CLOEXEC, 0) << "fd " << fd;
+    ++found;
+  }
+  EXPECT_EQ(found, 1);
+  opened.value().reset();
   std::filesystem::remove(path);
 }
 

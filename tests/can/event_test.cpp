@@ -140,5 +140,43 @@ TEST(BusEvent, NamesEveryStateAndKind) {
   EXPECT_EQ(describe(dropped), "frames dropped (17)");
 }
 
+// The error frames simulators inject (CanBus::inject_error) decode into what their names say.
+TEST(ErrorFrameFactories, DecodeIntoTheirEvents) {
+  struct Case {
+    ErrorFrame frame;
+    EventKind kind;
+    BusState state;
+  };
+  const std::vector<Case> cases = {
+      {error_warning_frame(), EventKind::kErrorWarning, BusState::kErrorWarning},
+      {error_passive_frame(), EventKind::kErrorPassive, BusState::kErrorPassive},
+      {error_active_frame(), EventKind::kErrorActive, BusState::kErrorActive},
+      {bus_off_frame(), EventKind::kBusOff, BusState::kBusOff},
+      {restarted_frame(), EventKind::kRestarted, BusState::kErrorActive},
+  };
+  for (const Case& c : cases) {
+    const auto events = decode_error_frame(c.frame, BusState::kErrorPassive, 7);
+    ASSERT_EQ(events.size(), 1U) << to_string(c.kind);
+    EXPECT_EQ(events[0].kind, c.kind);
+    EXPECT_EQ(events[0].state, c.state);
+    EXPECT_EQ(events[0].stamp, 7);
+    EXPECT_EQ(events[0].tx_error_count, -1);
+  }
+  // As the kernel builds them.
+  EXPECT_EQ(bus_off_frame().classes, CAN_ERR_BUSOFF);
+  EXPECT_EQ(restarted_frame().classes, CAN_ERR_RESTARTED);
+  EXPECT_EQ(error_passive_frame().classes, CAN_ERR_CRTL);
+  EXPECT_EQ(error_passive_frame().data[1], CAN_ERR_CRTL_TX_PASSIVE);
+  EXPECT_EQ(error_warning_frame().data[1], CAN_ERR_CRTL_TX_WARNING);
+  EXPECT_EQ(error_active_frame().data[1], CAN_ERR_CRTL_ACTIVE);
+
+  const ErrorFrame counted = error_passive_frame(300, 12);  // clamped to a byte
+  EXPECT_EQ(counted.classes, static_cast<std::uint32_t>(CAN_ERR_CRTL | CAN_ERR_CNT));
+  const auto events = decode_error_frame(counted, BusState::kErrorActive, 0);
+  ASSERT_EQ(events.size(), 1U);
+  EXPECT_EQ(events[0].tx_error_count, 255);
+  EXPECT_EQ(events[0].rx_error_count, 12);
+}
+
 }  // namespace
 }  // namespace react::can

@@ -26,6 +26,43 @@ TEST(BusOptions, FromFleetConfig) {
   EXPECT_EQ(options.kind, BusKind::kUdp);
   EXPECT_EQ(options.interface, "robot3");
   EXPECT_EQ(to_string(options.kind), "udp");
+  EXPECT_FALSE(options.udp.allow_non_loopback);
+}
+
+// The fleet file has no log setting; the process passes one from its command line.
+TEST(BusOptions, FromFleetConfigWithALogFile) {
+  config::CanConfig udp;
+  udp.bus = config::CanBusKind::kUdp;
+  udp.interface = "robot3";
+  const BusOptions options = bus_options(udp, "/var/log/react/robot3.can.log");
+  EXPECT_EQ(options.kind, BusKind::kUdp);
+  EXPECT_EQ(options.interface, "robot3");
+  EXPECT_EQ(options.log_file, "/var/log/react/robot3.can.log");
+  EXPECT_TRUE(bus_options(udp, "").log_file.empty());
+}
+
+// Buses that do not wait in receive() (test doubles) need not implement wake() and
+// inject_error(): the defaults do nothing and refuse.
+TEST(CanBusDefaults, WakeAndInjectErrorHaveDefaults) {
+  class Minimal final : public CanBus {
+   public:
+    Result<bool> send(const CanFrame&) override { return true; }
+    Received receive(std::chrono::nanoseconds) override { return {}; }
+    Result<bool> set_filters(std::span<const CanFilter>) override { return true; }
+    BusState state() const override { return BusState::kErrorActive; }
+    BusStats stats() const override { return {}; }
+    BusKind kind() const override { return BusKind::kUdp; }
+    const std::string& interface() const override { return name_; }
+
+   private:
+    std::string name_ = "minimal";
+  };
+  Minimal bus;
+  bus.wake();
+  auto injected = bus.inject_error(bus_off_frame());
+  ASSERT_FALSE(injected.ok());
+  EXPECT_EQ(injected.error().code, ErrorCode::kUnsupported);
+  EXPECT_NE(injected.error().message.find("minimal"), std::string::npos);
 }
 
 TEST(SocketCanOptions, InterfaceNameLongerThan15IsRejected) {

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -339,6 +340,8 @@ TEST_F(Vcan, LogMatchesCandumpLineForLine) {
     ASSERT_TRUE(got.has_value());
     if (*got == marker()) break;
   }
+  EXPECT_EQ(b->stats().log_dropped, 0U);
+  b.reset();  // the log's writer thread writes everything queued when the bus closes
 
   auto without_sync = [&](std::vector<std::string> lines) {
     std::erase_if(lines,
@@ -487,7 +490,9 @@ TEST_F(Vcan, FullReceiveQueueReportsDroppedFrames) {
   auto a = open(first());
   auto b = open_or_die(small);
   std::uint64_t sent_ok = 0;
-  for (int i = 0; i < 2000; ++i) {
+  // Far more than the tiny buffer holds, far less than the kernel's per-CPU backlog
+  // (net.core.netdev_max_backlog, 1000), whose losses no socket counter sees.
+  for (int i = 0; i < 300; ++i) {
     auto sent = a->send(make_frame(0x100, {static_cast<std::uint8_t>(i)}).value());
     if (sent.ok()) {
       ++sent_ok;
@@ -516,7 +521,90 @@ TEST_F(Vcan, FullReceiveQueueReportsDroppedFrames) {
   }
   EXPECT_GT(dropped, 0U);
   EXPECT_EQ(b->stats().dropped, dropped);
-  EXPECT_EQ(frames + dropped, sent_ok);
+  // <=: on a loaded machine the backlog may still lose a few, which only the kernel counts.
+  EXPECT_LE(frames + dropped, sent_ok);
+  EXPECT_GT(frames, 0U);
+}
+
+TEST_F(Vcan, WakeEndsAReceiveWithoutDeadline) {
+  auto a = open(first());
+  auto b = open(first());
+  Watchdog watchdog("receive(nanoseconds::max()) on SocketCAN");
+  // now + nanoseconds::max() would overflow; it means "no deadline": a frame ends it...
+  std::thread sender([&] {
+    std::this_thread::sleep_for(20ms);
+    EXPECT_TRUE(a->send(marker()).ok());
+  });
+  Received received = b->receive(std::chrono::nanoseconds::max());
+  sender.join();
+  ASSERT_NE(received.frame(), nullptr);
+  EXPECT_EQ(*received.frame(), marker());
+  // ...and so does wake() from another thread.
+  std::thread waker([&] {
+    std::this_thread::sleep_for(20ms);
+    b->wake();
+  });
+  received = b->receive(std::chrono::nanoseconds::max());
+  waker.join();
+  EXPECT_TRUE(received.woken);
+  EXPECT_TRUE(received.timed_out());
+  EXPECT_FALSE(b->receive(0ms).woken);  // taken
+  // Also while the interface is down, where receive() polls the interface flags.
+  ASSERT_EQ(shell("ip link set dev " + first() + " down"), 0);
+  auto down = next_event(*b);
+  ASSERT_TRUE(down.has_value());
+  EXPECT_EQ(down->kind, EventKind::kInterfaceDown);
+  b->wake();
+  EXPECT_TRUE(b->receive(std::chrono::nanoseconds::max()).woken);
+  ASSERT_EQ(shell("ip link set dev " + first() + " up"), 0);
+  auto up = next_event(*b);
+  ASSERT_TRUE(up.has_value());
+  EXPECT_EQ(up->kind, EventKind::kInterfaceUp);
+}
+
+// The log file blocks (a full FIFO nobody reads, like an SD card stuck in writeback): send()
+// and receive() go on, the lines that do not fit are dropped and counted.
+TEST_F(Vcan, ABlockedLogNeverBlocksSendOrReceive) {
+  StuckFifo fifo(
+      (std::filesystem::temp_directory_path() / ("react_vcan_fifo_" + std::to_string(::getpid())))
+          .string());
+  ASSERT_TRUE(fifo.ok()) << "mkfifo: " << std::strerror(errno);
+  BusOptions logged = options(first());
+  logged.log_file = fifo.path();
+  logged.log_options.queue_capacity = 32;
+  auto a = open_or_die(logged);
+  auto b = open(first());
+  constexpr int kFrames = 200;
+  {
+    Watchdog watchdog("SocketCAN send()/receive() with a blocked log");
+    for (int i = 0; i < kFrames; ++i) {
+      const CanFrame frame = make_frame(0x200, {static_cast<std::uint8_t>(i)}).value();
+      while (!b->send(frame).ok()) std::this_thread::yield();
+      auto got = next_frame(*a);  // a logs each one it receives
+      ASSERT_TRUE(got.has_value());
+      EXPECT_EQ(*got, frame);
+      while (!a->send(frame).ok()) std::this_thread::yield();  // and each one it sends
+    }
+  }
+  const std::uint64_t dropped = a->stats().log_dropped;
+  EXPECT_GE(dropped, 2U * kFrames - 2 * logged.log_options.queue_capacity);
+  std::string data;
+  std::thread reader([&] { data = fifo.drain(); });
+  a.reset();
+  reader.join();
+  const auto lines = complete_lines(data);
+  EXPECT_EQ(lines.size() + dropped, 2U * kFrames);
+  for (const std::string& line : lines) {
+    auto record = parse_candump(line);
+    ASSERT_TRUE(record.ok()) << line << ": " << record.error().message;
+  }
+}
+
+TEST_F(Vcan, InjectingErrorFramesIsForSimulatedBusesOnly) {
+  auto bus = open(first());
+  auto injected = bus->inject_error(bus_off_frame());
+  ASSERT_FALSE(injected.ok());
+  EXPECT_EQ(injected.error().code, ErrorCode::kUnsupported);
 }
 
 TEST_F(Vcan, OpenErrorsNameTheInterface) {

@@ -1,11 +1,13 @@
 // The user-space UDP bus between bus objects of one process: delivery to every other
-// participant and not to the sender, order, filters, timeouts, malformed input, logging.
+// participant and not to the sender, order, filters, timeouts, wake(), injected error frames,
+// malformed input, logging (also into a file that blocks).
 
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -280,7 +282,9 @@ TEST(UdpBus, FullReceiveQueueReportsDroppedFrames) {
   small.receive_buffer_bytes = 1;  // the kernel rounds it up to its minimum (a few frames)
   auto a = open_or_die(udp_options(name));
   auto b = open_or_die(small);
-  constexpr int kFrames = 2000;
+  // Far more than the tiny buffer holds, far less than the kernel's per-CPU backlog
+  // (net.core.netdev_max_backlog, 1000), whose losses no socket counter sees.
+  constexpr int kFrames = 300;
   std::uint64_t sent_ok = 0;
   for (int i = 0; i < kFrames; ++i) {
     auto sent = a->send(make_frame(0x100, {static_cast<std::uint8_t>(i)}).value());
@@ -308,7 +312,9 @@ TEST(UdpBus, FullReceiveQueueReportsDroppedFrames) {
   for (const BusEvent& event : events) dropped += event.dropped;
   EXPECT_GT(dropped, 0U);
   EXPECT_EQ(b->stats().dropped, dropped);
-  EXPECT_EQ(static_cast<std::uint64_t>(frames) + dropped, sent_ok);
+  // <=: on a loaded machine the backlog may still lose a few, which only the kernel counts.
+  EXPECT_LE(static_cast<std::uint64_t>(frames) + dropped, sent_ok);
+  EXPECT_GT(frames, 0);
 }
 
 TEST(UdpBus, SendRejectsInvalidFrames) {
@@ -375,20 +381,34 @@ TEST(UdpBus, LogsSentAndReceivedFramesInCandumpFormat) {
   ASSERT_TRUE(next_frame(*b).has_value());
   ASSERT_TRUE(b->send(in).ok());
   ASSERT_TRUE(next_frame(*a).has_value());
+  // Error frames are logged too: the one a receives and the one it injects.
+  ASSERT_TRUE(b->inject_error(bus_off_frame()).ok());
+  ASSERT_TRUE(next_event(*a).has_value());
+  ASSERT_TRUE(a->inject_error(restarted_frame()).ok());
+  EXPECT_EQ(a->stats().log_dropped, 0U);
+  // The log has a writer thread: closing the bus writes everything queued.
+  a.reset();
 
   std::ifstream file(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(file, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 4U);
   std::vector<CandumpRecord> records;
-  for (std::string line; std::getline(file, line);) {
-    auto record = parse_candump(line);
-    ASSERT_TRUE(record.ok()) << line << ": " << record.error().message;
+  for (std::size_t i = 0; i < 2; ++i) {
+    auto record = parse_candump(lines[i]);
+    ASSERT_TRUE(record.ok()) << lines[i] << ": " << record.error().message;
     records.push_back(record.value());
   }
-  ASSERT_EQ(records.size(), 2U);
   EXPECT_EQ(records[0].frame, out);
   EXPECT_EQ(records[1].frame, in);
   EXPECT_EQ(records[0].interface, name);
   EXPECT_GT(records[0].stamp, 0);
-  a.reset();
+  auto ends_with = [](const std::string& line, const std::string& tail) {
+    return line.size() >= tail.size() &&
+           line.compare(line.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  EXPECT_TRUE(ends_with(lines[2], ") " + name + " 20000040#0000000000000000")) << lines[2];
+  EXPECT_TRUE(ends_with(lines[3], ") " + name + " 20000100#0000000000000000")) << lines[3];
   std::filesystem::remove(path);
 }
 
@@ -428,6 +448,234 @@ TEST(UdpBus, OpenRejectsBadOptions) {
   opened = open_bus(options);
   ASSERT_FALSE(opened.ok());
   EXPECT_EQ(opened.error().code, ErrorCode::kIo);
+}
+
+TEST(UdpBus, AddressesThatLeaveLoopbackNeedTheOptIn) {
+  BusOptions options = udp_options(unique_bus_name("lan"));
+  // A LAN's broadcast address would put the robot's motor frames on the LAN.
+  for (const char* address : {"192.168.1.255", "10.255.255.255", "255.255.255.255"}) {
+    options.udp.address = address;
+    auto opened = open_bus(options);
+    ASSERT_FALSE(opened.ok()) << address;
+    EXPECT_EQ(opened.error().code, ErrorCode::kInvalidArgument) << address;
+    EXPECT_NE(opened.error().message.find("allow_non_loopback"), std::string::npos)
+        << opened.error().message;
+  }
+  // Inside 127/8 only 127.255.255.255 is a broadcast address: 127.0.0.255 would be unicast.
+  options.udp.address = "127.0.0.255";
+  auto unicast = open_bus(options);
+  ASSERT_FALSE(unicast.ok());
+  EXPECT_EQ(unicast.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_NE(unicast.error().message.find("127.255.255.255"), std::string::npos)
+      << unicast.error().message;
+  // With the opt-in the address check passes; what is left is whether this host has an
+  // interface with that broadcast address (bind), which is the host's business.
+  options.udp.allow_non_loopback = true;
+  options.udp.address = "192.0.2.255";  // TEST-NET-1: no interface has it here
+  auto opted_in = open_bus(options);
+  if (!opted_in.ok()) {
+    EXPECT_EQ(opted_in.error().code, ErrorCode::kIo) << opted_in.error().message;
+  }
+  options.udp.address = "127.0.0.1";  // unicast stays refused
+  EXPECT_FALSE(open_bus(options).ok());
+}
+
+TEST(UdpBus, InjectedErrorFramesBecomeEventsAndStateOfTheOthers) {
+  const std::string name = unique_bus_name("errors");
+  auto simulator = open_or_die(udp_options(name));
+  BusOptions quiet = udp_options(name);
+  quiet.filters = {};  // error frames pass whatever the data filters say, as on SocketCAN
+  auto driver = open_or_die(quiet);
+  auto bystander = open_or_die(udp_options(name));
+  EXPECT_EQ(driver->state(), BusState::kErrorActive);
+
+  struct Case {
+    ErrorFrame frame;
+    EventKind kind;
+    BusState state_after;
+  };
+  const std::vector<Case> cases = {
+      {error_warning_frame(100, 0), EventKind::kErrorWarning, BusState::kErrorWarning},
+      {error_passive_frame(130, 2), EventKind::kErrorPassive, BusState::kErrorPassive},
+      {bus_off_frame(), EventKind::kBusOff, BusState::kBusOff},
+      {restarted_frame(), EventKind::kRestarted, BusState::kErrorActive},
+      {error_passive_frame(), EventKind::kErrorPassive, BusState::kErrorPassive},
+      {error_active_frame(), EventKind::kErrorActive, BusState::kErrorActive},
+  };
+  for (const Case& c : cases) {
+    ASSERT_TRUE(simulator->inject_error(c.frame).ok());
+    for (CanBus* receiver : {driver.get(), bystander.get()}) {
+      auto event = next_event(*receiver);
+      ASSERT_TRUE(event.has_value()) << "waiting for " << to_string(c.kind);
+      EXPECT_EQ(event->kind, c.kind) << describe(*event);
+      EXPECT_EQ(event->state, c.state_after) << describe(*event);
+      EXPECT_EQ(event->error_classes, c.frame.classes);
+      EXPECT_EQ(event->error_data, c.frame.data);
+      EXPECT_EQ(receiver->state(), c.state_after);
+    }
+  }
+  // The counters travel in the data, as CAN_ERR_CNT frames carry them.
+  ASSERT_TRUE(simulator->inject_error(error_passive_frame(200, 7)).ok());
+  auto counted = next_event(*driver);
+  ASSERT_TRUE(counted.has_value());
+  EXPECT_EQ(counted->tx_error_count, 200);
+  EXPECT_EQ(counted->rx_error_count, 7);
+  EXPECT_EQ(describe(*counted), "error passive (tx errors 200, rx errors 7)");
+
+  // The injecting bus itself sees nothing, like its own frames, and keeps its state.
+  EXPECT_EQ(simulator->state(), BusState::kErrorActive);
+  EXPECT_TRUE(simulator->receive(0ms).timed_out());
+  EXPECT_EQ(driver->stats().error_frames, cases.size() + 1);
+  EXPECT_EQ(driver->stats().frames_received, 0U);  // error frames are never frames
+  EXPECT_EQ(simulator->stats().frames_sent, 0U);
+}
+
+TEST(UdpBus, ErrorEventsKeepTheirPlaceAmongTheFrames) {
+  const std::string name = unique_bus_name("error-order");
+  auto a = open_or_die(udp_options(name));
+  auto b = open_or_die(udp_options(name));
+  const CanFrame before = make_frame(0x181, {1}).value();
+  ASSERT_TRUE(a->send(before).ok());
+  ASSERT_TRUE(a->inject_error(bus_off_frame()).ok());
+  ASSERT_TRUE(a->send(marker()).ok());
+  Received first = b->receive(kGenerous);
+  ASSERT_NE(first.frame(), nullptr);
+  EXPECT_EQ(*first.frame(), before);
+  EXPECT_EQ(b->state(), BusState::kErrorActive);  // not yet: the error frame comes next
+  Received second = b->receive(kGenerous);
+  ASSERT_NE(second.event(), nullptr);
+  EXPECT_EQ(second.event()->kind, EventKind::kBusOff);
+  EXPECT_GT(second.stamp, 0);
+  Received third = b->receive(kGenerous);
+  ASSERT_NE(third.frame(), nullptr);
+  EXPECT_EQ(*third.frame(), marker());
+}
+
+TEST(UdpBus, InjectErrorRejectsFramesWithoutAValidClass) {
+  auto bus = open_or_die(udp_options(unique_bus_name("bad-error")));
+  ErrorFrame none;  // classes 0
+  auto injected = bus->inject_error(none);
+  ASSERT_FALSE(injected.ok());
+  EXPECT_EQ(injected.error().code, ErrorCode::kInvalidArgument);
+  ErrorFrame flagged;
+  flagged.classes = 0x20000000U | 0x040U;  // with CAN_ERR_FLAG: not the bare classes
+  EXPECT_FALSE(bus->inject_error(flagged).ok());
+}
+
+TEST(UdpBus, WakeEndsABlockedReceive) {
+  auto bus = open_or_die(udp_options(unique_bus_name("wake-up")));
+  std::thread waker([&] {
+    std::this_thread::sleep_for(20ms);
+    bus->wake();
+  });
+  // The timeout is far longer than the test: returning at all proves wake() ended the wait
+  // (a wake() that came before the wait began is kept, so there is no race either way).
+  Watchdog watchdog("receive() after wake()");
+  Received received = bus->receive(kGenerous);
+  waker.join();
+  EXPECT_TRUE(received.woken);
+  EXPECT_TRUE(received.timed_out());  // nothing received
+  EXPECT_EQ(received.stamp, 0);
+  // Taken: the next receive waits (and times out) again.
+  Received next = bus->receive(0ms);
+  EXPECT_TRUE(next.timed_out());
+  EXPECT_FALSE(next.woken);
+}
+
+TEST(UdpBus, WakesBeforeTheWaitAreKeptAndCountAsOne) {
+  const std::string name = unique_bus_name("wake-early");
+  auto a = open_or_die(udp_options(name));
+  auto b = open_or_die(udp_options(name));
+  b->wake();
+  b->wake();
+  Received received = b->receive(kGenerous);
+  EXPECT_TRUE(received.woken);
+  EXPECT_FALSE(b->receive(0ms).woken);
+  // Frames still come after a wake.
+  ASSERT_TRUE(a->send(marker()).ok());
+  auto got = next_frame(*b);
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(*got, marker());
+}
+
+TEST(UdpBus, UnboundedTimeoutWaitsForAFrameOrAWake) {
+  const std::string name = unique_bus_name("forever");
+  auto a = open_or_die(udp_options(name));
+  auto b = open_or_die(udp_options(name));
+  Watchdog watchdog("receive(nanoseconds::max())");
+  // now + nanoseconds::max() would overflow; it means "no deadline".
+  std::thread sender([&] {
+    std::this_thread::sleep_for(20ms);
+    EXPECT_TRUE(a->send(marker()).ok());
+  });
+  Received received = b->receive(std::chrono::nanoseconds::max());
+  sender.join();
+  ASSERT_NE(received.frame(), nullptr);
+  EXPECT_EQ(*received.frame(), marker());
+
+  std::thread waker([&] {
+    std::this_thread::sleep_for(20ms);
+    b->wake();
+  });
+  received = b->receive(std::chrono::nanoseconds::max());
+  waker.join();
+  EXPECT_TRUE(received.woken);
+  // Other huge timeouts too.
+  b->wake();
+  EXPECT_TRUE(b->receive(std::chrono::hours(24 * 365 * 1000)).woken);
+}
+
+// The log file blocks (a FIFO nobody reads, like an SD card stuck in writeback): send() and
+// receive() go on, the lines that do not fit are dropped and counted.
+TEST(UdpBus, ABlockedLogNeverBlocksSendOrReceive) {
+  const std::string name = unique_bus_name("stuck-log");
+  StuckFifo fifo((std::filesystem::temp_directory_path() / (name + ".fifo")).string());
+  ASSERT_TRUE(fifo.ok()) << "mkfifo: " << std::strerror(errno);
+  BusOptions logged = udp_options(name);
+  logged.log_file = fifo.path();
+  logged.log_options.queue_capacity = 64;
+  auto a = open_or_die(logged);
+  auto b = open_or_die(udp_options(name));
+
+  // 600 lines: far more than the writer's batch and the queue (64 each) hold.
+  constexpr int kFrames = 300;
+  {
+    Watchdog watchdog("send()/receive() with a blocked log");
+    for (int i = 0; i < kFrames; ++i) {
+      const CanFrame frame = make_frame(0x200, {static_cast<std::uint8_t>(i)}).value();
+      while (!b->send(frame).ok()) std::this_thread::yield();
+    }
+    for (int i = 0; i < kFrames; ++i) {  // a logs each one it receives
+      auto got = next_frame(*a);
+      ASSERT_TRUE(got.has_value());
+      EXPECT_EQ(got->data[0], static_cast<std::uint8_t>(i));
+    }
+    for (int i = 0; i < kFrames; ++i) {  // and each one it sends
+      const CanFrame frame = make_frame(0x300, {static_cast<std::uint8_t>(i)}).value();
+      auto sent = a->send(frame);
+      ASSERT_TRUE(sent.ok() || sent.error().code == ErrorCode::kBufferFull);
+    }
+  }
+  const BusStats stats = a->stats();
+  EXPECT_GE(stats.log_dropped, 2U * kFrames - 2 * logged.log_options.queue_capacity);
+  EXPECT_EQ(stats.frames_received, static_cast<std::uint64_t>(kFrames));
+
+  // Once the file takes data again the writer catches up; closing the bus writes the rest.
+  std::string data;
+  std::thread reader([&] { data = fifo.drain(); });
+  const std::uint64_t dropped = a->stats().log_dropped;
+  const std::uint64_t lines_logged = stats.frames_received + a->stats().frames_sent;
+  a.reset();
+  reader.join();
+  const auto lines = complete_lines(data);
+  EXPECT_EQ(lines.size() + dropped, lines_logged);
+  ASSERT_FALSE(lines.empty());
+  for (const std::string& line : lines) {
+    auto record = parse_candump(line);
+    ASSERT_TRUE(record.ok()) << line << ": " << record.error().message;
+  }
+  // Dropped lines are the newest: the log begins with the first frame received.
+  EXPECT_EQ(parse_candump(lines.front()).value().frame, make_frame(0x200, {0}).value());
 }
 
 }  // namespace

@@ -110,6 +110,108 @@ TEST(UdpWire, SurvivesEveryByteValueInEveryPosition) {
   }
 }
 
+Datagram error_sample() {
+  Datagram datagram = sample();
+  datagram.frame = CanFrame{};
+  ErrorFrame error;
+  error.classes = 0x004 | 0x200;  // CAN_ERR_CRTL | CAN_ERR_CNT
+  error.data[1] = 0x20;           // CAN_ERR_CRTL_TX_PASSIVE
+  error.data[6] = 130;
+  error.data[7] = 4;
+  datagram.error = error;
+  return datagram;
+}
+
+TEST(UdpWire, CarriesErrorFramesAsSocketCanDoes) {
+  const Datagram datagram = error_sample();
+  const auto bytes = encoded(datagram);
+  EXPECT_EQ(bytes[5], 0x04);   // the error flag alone
+  EXPECT_EQ(bytes[6], 8);      // CAN_ERR_DLC
+  EXPECT_EQ(bytes[26], 0x02);  // error classes 0x00000204 in the identifier
+  EXPECT_EQ(bytes[27], 0x04);
+  EXPECT_EQ(bytes[29], 0x20);  // data[1]
+  EXPECT_EQ(bytes[34], 130);   // data[6]
+  auto decoded = decode_datagram(bytes);
+  ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+  EXPECT_EQ(decoded.value(), datagram);
+  ASSERT_TRUE(decoded->error.has_value());
+  const auto events = decode_error_frame(*decoded->error, BusState::kErrorActive, 0);
+  ASSERT_EQ(events.size(), 1U);
+  EXPECT_EQ(events[0].kind, EventKind::kErrorPassive);
+  EXPECT_EQ(events[0].tx_error_count, 130);
+
+  // Every error class the kernel defines, and unknown ones, up to the largest identifier.
+  for (std::uint32_t classes : {0x001U, 0x040U, 0x100U, 0x3FFU, 0x1FFFFFFFU}) {
+    Datagram other = error_sample();
+    other.error->classes = classes;
+    auto round = decode_datagram(encoded(other));
+    ASSERT_TRUE(round.ok()) << classes << ": " << round.error().message;
+    EXPECT_EQ(round.value(), other);
+  }
+  // Data frames decode without an error frame.
+  auto data = decode_datagram(encoded(sample()));
+  ASSERT_TRUE(data.ok());
+  EXPECT_FALSE(data->error.has_value());
+}
+
+TEST(UdpWire, RejectsMalformedErrorFrames) {
+  const auto good = encoded(error_sample());
+  ASSERT_TRUE(decode_datagram(good).ok());
+  auto with = [&](std::size_t index, std::uint8_t value) {
+    auto bytes = good;
+    bytes[index] = value;
+    return bytes;
+  };
+  auto with_classes = [&](std::uint32_t classes) {
+    auto bytes = good;
+    for (int i = 0; i < 4; ++i)
+      bytes[24 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(classes >> (24 - 8 * i));
+    return bytes;
+  };
+  const std::vector<std::pair<std::string, std::vector<std::uint8_t>>> bad = {
+      {"error + extended", with(5, 0x05)},
+      {"error + remote", with(5, 0x06)},
+      {"error + unknown flag", with(5, 0x0C)},
+      {"dlc 0", with(6, 0)},
+      {"dlc 7", with(6, 7)},
+      {"dlc 9", with(6, 9)},
+      {"no error class", with_classes(0)},
+      {"CAN_ERR_FLAG in the identifier", with_classes(0x20000004U)},
+      {"CAN_EFF_FLAG in the identifier", with_classes(0x80000004U)},
+      {"reserved", with(7, 1)},
+  };
+  for (const auto& [what, bytes] : bad) {
+    auto decoded = decode_datagram(bytes);
+    EXPECT_FALSE(decoded.ok()) << "accepted: " << what;
+    if (!decoded.ok()) {
+      EXPECT_EQ(decoded.error().code, ErrorCode::kInvalidArgument) << what;
+    }
+  }
+  ErrorFrame zero;
+  EXPECT_FALSE(validate_error_frame(zero).ok());
+  zero.classes = 0x40;
+  EXPECT_TRUE(validate_error_frame(zero).ok());
+}
+
+// The same for an error datagram: every single-byte corruption decodes to something valid or
+// is rejected.
+TEST(UdpWire, ErrorDatagramsSurviveEveryByteValueInEveryPosition) {
+  const auto good = encoded(error_sample());
+  for (std::size_t index = 0; index < good.size(); ++index) {
+    for (int value = 0; value < 256; ++value) {
+      auto bytes = good;
+      bytes[index] = static_cast<std::uint8_t>(value);
+      auto decoded = decode_datagram(bytes);
+      if (!decoded.ok()) continue;
+      if (decoded->error) {
+        EXPECT_TRUE(validate_error_frame(*decoded->error).ok());
+      } else {
+        EXPECT_TRUE(validate(decoded->frame).ok());
+      }
+    }
+  }
+}
+
 TEST(UdpWire, BusHashIsFnv1a64) {
   EXPECT_EQ(bus_hash(""), 0xcbf29ce484222325ULL);
   EXPECT_EQ(bus_hash("a"), 0xaf63dc4c8601ec8cULL);

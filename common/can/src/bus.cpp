@@ -37,7 +37,7 @@ Result<std::unique_ptr<CanBus>> open_bus(const BusOptions& options) {
   }
   std::unique_ptr<CandumpLogger> logger;
   if (!options.log_file.empty()) {
-    auto opened = CandumpLogger::open(options.log_file);
+    auto opened = CandumpLogger::open(options.log_file, options.log_options);
     if (!opened) return opened.error();
     logger = std::move(opened.value());
   }
@@ -49,6 +49,12 @@ BusOptions bus_options(const config::CanConfig& config) {
   BusOptions options;
   options.kind = config.bus == config::CanBusKind::kUdp ? BusKind::kUdp : BusKind::kSocketCan;
   options.interface = config.interface;
+  return options;
+}
+
+BusOptions bus_options(const config::CanConfig& config, std::string_view log_file) {
+  BusOptions options = bus_options(config);
+  options.log_file = std::string(log_file);
   return options;
 }
 

@@ -1,8 +1,15 @@
 #include "react/can/candump.hpp"
 
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
+#include <system_error>
+
+#include "posix.hpp"
+#include "react/log/logging.hpp"
 
 namespace react::can {
 namespace {
@@ -142,32 +149,165 @@ Result<CandumpRecord> parse_candump(std::string_view line) {
 }
 
 Result<std::unique_ptr<CandumpLogger>> CandumpLogger::open(const std::string& path) {
-  std::FILE* file = std::fopen(path.c_str(), "w");
+  return open(path, CandumpLoggerOptions{});
+}
+
+Result<std::unique_ptr<CandumpLogger>> CandumpLogger::open(const std::string& path,
+                                                           const CandumpLoggerOptions& options) {
+  // "e": O_CLOEXEC, so a process the agent starts does not inherit (and keep open) the log.
+  std::FILE* file = std::fopen(path.c_str(), "we");
   if (file == nullptr) {
     return Error{ErrorCode::kIo,
                  "candump log '" + path + "': cannot open for writing: " + std::strerror(errno)};
   }
-  return std::unique_ptr<CandumpLogger>(new CandumpLogger(file));
+  try {
+    return std::unique_ptr<CandumpLogger>(new CandumpLogger(file, path, options));
+  } catch (const std::system_error& error) {  // the writer thread could not be started
+    std::fclose(file);
+    return Error{ErrorCode::kIo,
+                 "candump log '" + path + "': cannot start its writer: " + error.what()};
+  }
 }
 
-CandumpLogger::~CandumpLogger() { std::fclose(file_); }
+CandumpLogger::CandumpLogger(std::FILE* file, std::string path, const CandumpLoggerOptions& options)
+    : file_(file),
+      path_(std::move(path)),
+      flush_interval_(std::max(options.flush_interval, std::chrono::milliseconds(1))),
+      ring_(std::max<std::size_t>(options.queue_capacity, 1)),
+      writer_([this] { run(); }) {}
+
+CandumpLogger::~CandumpLogger() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_writer_.notify_one();
+  writer_.join();  // writes what is queued first
+  std::fclose(file_);
+}
+
+template <typename Fill>
+void CandumpLogger::push(Fill&& fill) {
+  bool notify = false;
+  {
+    std::lock_guard lock(mutex_);
+    if (size_ == ring_.size()) {
+      ++dropped_;
+      return;
+    }
+    fill(ring_[(head_ + size_) % ring_.size()]);
+    ++size_;
+    ++queued_;
+    // The writer waits for the first record, then collects for a flush interval or until the
+    // queue is half full: only those two moments need a notification, so a busy bus does not
+    // pay a wake-up per frame.
+    notify = size_ == 1 || size_ == half_full();
+  }
+  if (notify) wake_writer_.notify_one();
+}
 
 void CandumpLogger::log(TimeNs stamp, std::string_view interface, const CanFrame& frame) {
-  write_line(format_candump(stamp, interface, frame));
+  push([&](Record& record) {
+    record.stamp = stamp;
+    record.error = false;
+    record.frame = frame;
+    record.interface.assign(interface);  // reuses the slot's capacity
+  });
 }
 
 void CandumpLogger::log_error(TimeNs stamp, std::string_view interface, std::uint32_t error_classes,
                               const std::array<std::uint8_t, 8>& data) {
-  write_line(format_candump_error(stamp, interface, error_classes, data));
+  push([&](Record& record) {
+    record.stamp = stamp;
+    record.error = true;
+    record.error_frame.classes = error_classes;
+    record.error_frame.data = data;
+    record.interface.assign(interface);
+  });
 }
 
-void CandumpLogger::write_line(const std::string& line) {
+bool CandumpLogger::flush(std::chrono::nanoseconds timeout) {
+  std::unique_lock lock(mutex_);
+  const std::uint64_t target = queued_;
+  auto done = [&] { return flushed_ >= target; };
+  if (done()) return true;
+  flush_wanted_ = std::max(flush_wanted_, target);
+  wake_writer_.notify_one();
+  // wait_for adds the timeout to now(): very long timeouts mean "until done".
+  if (timeout >= std::chrono::hours(24 * 365)) {
+    flushed_cv_.wait(lock, done);
+    return true;
+  }
+  return flushed_cv_.wait_for(lock, timeout, done);
+}
+
+std::uint64_t CandumpLogger::dropped() const {
   std::lock_guard lock(mutex_);
-  std::fputs(line.c_str(), file_);
-  std::fputc('\n', file_);
-  // Flushed per line: frames come at most a few thousand a second, and a log that stops short
-  // of the crash it should explain is worse than the syscalls.
-  std::fflush(file_);
+  return dropped_;
+}
+
+std::uint64_t CandumpLogger::queued() const {
+  std::lock_guard lock(mutex_);
+  return queued_;
+}
+
+void CandumpLogger::run() {
+  // Records are swapped between the queue and this batch, so their interface strings keep
+  // their capacity and a steady state allocates nothing.
+  std::vector<Record> batch(ring_.size());
+  std::uint64_t reported_drops = 0;
+  log::RateLimiter warn_limit(10 * kNanosecondsPerSecond);
+  std::unique_lock lock(mutex_);
+  while (true) {
+    // Idle until there is something to do.
+    wake_writer_.wait(lock, [&] { return size_ > 0 || stop_ || flush_wanted_ > flushed_; });
+    // Then collect for up to a flush interval (one write and flush per interval, not per
+    // frame), unless the queue is half full, a flush() waits or the logger closes.
+    wake_writer_.wait_for(lock, flush_interval_, [&] {
+      return stop_ || flush_wanted_ > flushed_ || size_ >= half_full();
+    });
+    const std::size_t count = size_;
+    for (std::size_t i = 0; i < count; ++i) {
+      std::swap(batch[i], ring_[(head_ + i) % ring_.size()]);
+    }
+    head_ = (head_ + count) % ring_.size();
+    size_ = 0;
+    const std::uint64_t target = queued_;
+    const std::uint64_t drops = dropped_;
+    const bool stopping = stop_;
+    lock.unlock();
+
+    // File I/O only here, with the lock released: log() never waits for it.
+    for (std::size_t i = 0; i < count; ++i) {
+      const Record& record = batch[i];
+      const std::string line =
+          record.error ? format_candump_error(record.stamp, record.interface,
+                                              record.error_frame.classes, record.error_frame.data)
+                       : format_candump(record.stamp, record.interface, record.frame);
+      std::fputs(line.c_str(), file_);
+      std::fputc('\n', file_);
+    }
+    const bool failed = std::fflush(file_) != 0 || std::ferror(file_) != 0;
+    const int error = errno;
+    if (failed) std::clearerr(file_);
+    if (failed || drops != reported_drops) {
+      if (auto suppressed = warn_limit.allow(detail::system_now_ns())) {
+        if (failed) {
+          spdlog::warn("candump log '{}': write failed: {}{}", path_, std::strerror(error),
+                       detail::suppressed_note(*suppressed));
+        } else {
+          spdlog::warn("candump log '{}': the file did not keep up, {} lines dropped so far{}",
+                       path_, drops, detail::suppressed_note(*suppressed));
+        }
+        reported_drops = drops;
+      }
+    }
+
+    lock.lock();
+    flushed_ = target;
+    flushed_cv_.notify_all();
+    if (stopping && size_ == 0) return;
+  }
 }
 
 }  // namespace react::can

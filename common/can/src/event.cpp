@@ -1,5 +1,6 @@
 #include "react/can/event.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace react::can {
@@ -26,7 +27,43 @@ constexpr std::uint8_t kCtrlWarning = 0x04 | 0x08;  // RX or TX warning
 constexpr std::uint8_t kCtrlPassive = 0x10 | 0x20;  // RX or TX passive
 constexpr std::uint8_t kCtrlActive = 0x40;
 
+ErrorFrame controller_frame(std::uint8_t status, int tx_errors, int rx_errors) {
+  ErrorFrame frame;
+  frame.classes = kController;
+  frame.data[1] = status;
+  if (tx_errors >= 0 || rx_errors >= 0) {
+    frame.classes |= kCounters;
+    frame.data[6] = static_cast<std::uint8_t>(std::clamp(tx_errors, 0, 255));
+    frame.data[7] = static_cast<std::uint8_t>(std::clamp(rx_errors, 0, 255));
+  }
+  return frame;
+}
+
 }  // namespace
+
+ErrorFrame error_warning_frame(int tx_errors, int rx_errors) {
+  return controller_frame(0x08, tx_errors, rx_errors);  // CAN_ERR_CRTL_TX_WARNING
+}
+ErrorFrame error_passive_frame(int tx_errors, int rx_errors) {
+  return controller_frame(0x20, tx_errors, rx_errors);  // CAN_ERR_CRTL_TX_PASSIVE
+}
+ErrorFrame error_active_frame(int tx_errors, int rx_errors) {
+  return controller_frame(kCtrlActive, tx_errors, rx_errors);
+}
+ErrorFrame bus_off_frame() {
+  ErrorFrame frame;
+  frame.classes = kBusOff;
+  return frame;
+}
+ErrorFrame restarted_frame() {
+  ErrorFrame frame;
+  frame.classes = kRestarted;
+  return frame;
+}
+
+std::vector<BusEvent> decode_error_frame(const ErrorFrame& frame, BusState state, TimeNs stamp) {
+  return decode_error_frame(frame.classes, frame.data, state, stamp);
+}
 
 std::string_view to_string(BusState state) {
   switch (state) {

@@ -3,9 +3,11 @@
 // Small POSIX helpers shared by the two bus implementations (internal).
 
 #include <poll.h>
+#include <sys/eventfd.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
@@ -73,20 +75,72 @@ int set_option(int fd, int level, int name, const T& value) {
   return ::setsockopt(fd, level, name, &value, sizeof value) == 0 ? 0 : errno;
 }
 
-// Waits for `events` on `fd` for at most `wait` (clamped at 0); the revents, 0 on timeout or
-// EINTR (the caller's loop looks at the clock again).
-inline short poll_one(int fd, short events, std::chrono::nanoseconds wait) {
-  if (wait < std::chrono::nanoseconds::zero()) wait = std::chrono::nanoseconds::zero();
+using SteadyClock = std::chrono::steady_clock;
+
+// now + timeout, saturating: a timeout too long to add (nanoseconds::max(), or anything past
+// the clock's range) gives time_point::max(), "no deadline", instead of signed overflow (UB).
+// Negative timeouts count as 0.
+inline SteadyClock::time_point deadline_after(SteadyClock::time_point now,
+                                              std::chrono::nanoseconds timeout) {
+  if (timeout <= std::chrono::nanoseconds::zero()) return now;
+  const auto room = SteadyClock::time_point::max() - now;
+  if (timeout >= room) return SteadyClock::time_point::max();
+  return now + std::chrono::duration_cast<SteadyClock::duration>(timeout);
+}
+
+// The longest single ppoll(); callers loop until their deadline, so "no deadline" is a loop of
+// these rather than a timespec the kernel might reject.
+inline constexpr std::chrono::hours kMaxPollWait{24};
+
+// Waits for the requests' events for at most `wait` (clamped to 0..kMaxPollWait); the number of
+// ready descriptors (revents filled in), 0 on timeout or EINTR (the caller's loop looks at the
+// clock again).
+inline int poll_fds(pollfd* requests, nfds_t count, std::chrono::nanoseconds wait) {
+  wait = std::clamp<std::chrono::nanoseconds>(wait, std::chrono::nanoseconds::zero(), kMaxPollWait);
   const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(wait);
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(seconds.count());
   ts.tv_nsec = static_cast<long>((wait - seconds).count());
+  for (nfds_t i = 0; i < count; ++i) requests[i].revents = 0;
+  const int ready = ::ppoll(requests, count, &ts, nullptr);
+  return ready > 0 ? ready : 0;
+}
+
+// Waits for `events` on `fd` for at most `wait`; the revents, 0 on timeout or EINTR.
+inline short poll_one(int fd, short events, std::chrono::nanoseconds wait) {
   pollfd request{};
   request.fd = fd;
   request.events = events;
-  const int ready = ::ppoll(&request, 1, &ts, nullptr);
-  return ready > 0 ? request.revents : 0;
+  return poll_fds(&request, 1, wait) > 0 ? request.revents : 0;
 }
+
+// wake() for a receive() blocked in ppoll: an eventfd that is part of its poll set. wake()
+// makes it readable (from any thread, never blocks); take() consumes it. Sticky until taken,
+// so a wake() just before the wait still ends it.
+class Waker {
+ public:
+  // The eventfd, or an error naming `where`.
+  static Result<Waker> create(const std::string& where) {
+    Waker waker;
+    waker.fd_ = UniqueFd(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC));
+    if (!waker.fd_.valid()) return io_error(where + ": eventfd", errno);
+    return waker;
+  }
+  int fd() const { return fd_.get(); }
+  void wake() const {
+    const std::uint64_t one = 1;
+    // EAGAIN only if the counter is at its maximum: it is readable then anyway.
+    [[maybe_unused]] const ssize_t written = ::write(fd_.get(), &one, sizeof one);
+  }
+  // True if wake() was called since the last take() (and resets it).
+  bool take() const {
+    std::uint64_t count = 0;
+    return ::read(fd_.get(), &count, sizeof count) == static_cast<ssize_t>(sizeof count);
+  }
+
+ private:
+  UniqueFd fd_;
+};
 
 // What recvmsg's control messages said (SO_TIMESTAMPNS, SO_RXQ_OVFL).
 struct ControlInfo {

@@ -2,7 +2,11 @@
 //
 // Why it is built this way:
 // - Non-blocking socket, ppoll() with the caller's timeout: receive() never waits longer than
-//   asked, send() never waits at all (a full queue is the caller's to handle).
+//   asked, send() never waits at all (a full queue is the caller's to handle). The mutex is
+//   only ever held for non-blocking work (a write() to the non-blocking socket, queue and
+//   counter updates): the candump log is a queue drained by its own thread, so no file I/O
+//   happens under it and send() cannot be held up behind a receive() that logs.
+// - wake(): an eventfd polled with the socket, so another thread can end a wait (shutdown).
 // - Filters run in the kernel (CAN_RAW_FILTER), so unwanted traffic never wakes the process.
 // - Every error class is enabled (CAN_RAW_ERR_FILTER = CAN_ERR_MASK); error frames are decoded
 //   into BusEvents and never returned as frames.
@@ -134,11 +138,12 @@ Result<OpenedSocket> open_socket(const std::string& name, std::span<const CanFil
 class SocketCanBus final : public CanBus {
  public:
   SocketCanBus(const BusOptions& options, std::unique_ptr<CandumpLogger> logger,
-               OpenedSocket socket)
+               OpenedSocket socket, Waker waker)
       : name_(options.interface),
         reconnect_interval_(std::max(options.reconnect_interval, std::chrono::milliseconds(1))),
         receive_buffer_bytes_(options.receive_buffer_bytes),
         logger_(std::move(logger)),
+        waker_(std::move(waker)),
         fd_(std::move(socket.fd)),
         ifindex_(socket.ifindex),
         filters_(options.filters) {
@@ -163,6 +168,8 @@ class SocketCanBus final : public CanBus {
     std::copy(payload.begin(), payload.end(), out.data);
     int error = 0;
     {
+      // Held across write() because receive() may replace fd_ (reconnect); the socket is
+      // non-blocking, so this never waits for the bus.
       std::lock_guard lock(mutex_);
       if (::write(fd_.get(), &out, sizeof out) == static_cast<ssize_t>(sizeof out)) {
         ++stats_.frames_sent;
@@ -173,7 +180,7 @@ class SocketCanBus final : public CanBus {
       }
     }
     if (error == 0) {
-      if (logger_) logger_->log(system_now_ns(), name_, frame);
+      if (logger_) logger_->log(system_now_ns(), name_, frame);  // queued, never waits
       return true;
     }
     const std::string where = "SocketCAN interface '" + name_ + "'";
@@ -188,7 +195,7 @@ class SocketCanBus final : public CanBus {
   }
 
   Received receive(std::chrono::nanoseconds timeout) override {
-    const auto deadline = Clock::now() + std::max(timeout, std::chrono::nanoseconds::zero());
+    const auto deadline = deadline_after(Clock::now(), timeout);
     for (bool first = true;; first = false) {
       bool down = false;
       Clock::time_point next_check;
@@ -218,13 +225,26 @@ class SocketCanBus final : public CanBus {
       // While down, wait for errors only: a frame that arrives means the interface is back,
       // which check_interface() reports first (kInterfaceUp, then the frames).
       const auto until = down ? std::min(deadline, next_check) : deadline;
-      const short ready = poll_one(fd_.get(), down ? 0 : POLLIN, until - now);
+      pollfd requests[2]{};
+      requests[0].fd = fd_.get();
+      requests[0].events = down ? 0 : POLLIN;
+      requests[1].fd = waker_.fd();
+      requests[1].events = POLLIN;
+      poll_fds(requests, 2, until == Clock::time_point::max() ? kMaxPollWait : until - now);
+      if ((requests[1].revents & POLLIN) != 0 && waker_.take()) {
+        Received out;
+        out.woken = true;
+        return out;
+      }
+      const short ready = requests[0].revents;
       if ((ready & POLLERR) != 0) take_socket_error();
       // Frames queued while the error came in wait until the interface is known to be back
       // (so kInterfaceDown is never followed by frames without a kInterfaceUp).
       if ((ready & POLLIN) != 0 && state() != BusState::kDown) read_one();
     }
   }
+
+  void wake() override { waker_.wake(); }
 
   Result<bool> set_filters(std::span<const CanFilter> filters) override {
     if (auto valid = validate_filters(filters); !valid) return valid.error();
@@ -241,8 +261,13 @@ class SocketCanBus final : public CanBus {
     return state_;
   }
   BusStats stats() const override {
-    std::lock_guard lock(mutex_);
-    return stats_;
+    BusStats out;
+    {
+      std::lock_guard lock(mutex_);
+      out = stats_;
+    }
+    if (logger_) out.log_dropped = logger_->dropped();
+    return out;
   }
   BusKind kind() const override { return BusKind::kSocketCan; }
   const std::string& interface() const override { return name_; }
@@ -348,7 +373,7 @@ class SocketCanBus final : public CanBus {
       return;
     }
     const TimeNs stamp = info.stamp.value_or(system_now_ns());
-    std::lock_guard lock(mutex_);
+    std::unique_lock lock(mutex_);
     if (info.drop_count && *info.drop_count != last_drop_count_) {
       // The counter is the socket's total (it wraps at 2^32; unsigned subtraction copes).
       const std::uint32_t lost = *info.drop_count - last_drop_count_;
@@ -376,6 +401,7 @@ class SocketCanBus final : public CanBus {
         event.state = state_;
         push_event_locked(event);
       }
+      lock.unlock();  // the logger has a lock of its own; nothing under ours but our state
       if (logger_) logger_->log_error(stamp, name_, classes, data);
       return;
     }
@@ -386,17 +412,19 @@ class SocketCanBus final : public CanBus {
     frame.dlc = in.len;
     if (!frame.remote) std::copy(in.data, in.data + in.len, frame.data.begin());
     ++stats_.frames_received;
-    if (logger_) logger_->log(stamp, name_, frame);
     Received out;
     out.stamp = stamp;
     out.item = frame;
     pending_ = std::move(out);
+    lock.unlock();
+    if (logger_) logger_->log(stamp, name_, frame);
   }
 
   const std::string name_;
   const std::chrono::milliseconds reconnect_interval_;
   const int receive_buffer_bytes_;
   const std::unique_ptr<CandumpLogger> logger_;
+  const Waker waker_;
 
   mutable std::mutex mutex_;  // guards everything below; fd_ is replaced only by receive()
   UniqueFd fd_;
@@ -418,8 +446,10 @@ Result<std::unique_ptr<CanBus>> open_socketcan(const BusOptions& options,
                                                std::unique_ptr<CandumpLogger> logger) {
   auto socket = open_socket(options.interface, options.filters, options.receive_buffer_bytes);
   if (!socket) return socket.error();
-  return std::unique_ptr<CanBus>(
-      new SocketCanBus(options, std::move(logger), std::move(socket.value())));
+  auto waker = Waker::create("SocketCAN interface '" + options.interface + "'");
+  if (!waker) return waker.error();
+  return std::unique_ptr<CanBus>(new SocketCanBus(
+      options, std::move(logger), std::move(socket.value()), std::move(waker.value())));
 }
 
 }  // namespace react::can::detail

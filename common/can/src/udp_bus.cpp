@@ -6,11 +6,18 @@
 // carry its own, which gives SocketCAN's default "others see my frames, I do not". Filters are
 // the same rule as the kernel's (matches()), applied here. Everything received is validated
 // (udp_wire.hpp); what fails is counted and logged at a limited rate, never trusted.
+//
+// Error frames (inject_error) travel as SocketCAN's do and are decoded by the same
+// decode_error_frame into the same events and state changes, so a simulator can put a driver
+// through bus-off and error passive without kernel CAN. The mutex is only held for queue and
+// counter updates: sendto() on the non-blocking socket and the candump log (a queue with its
+// own writer thread) run outside it. wake() is an eventfd in receive()'s poll set.
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <spdlog/spdlog.h>
 
+#include <deque>
 #include <mutex>
 #include <random>
 #include <vector>
@@ -24,6 +31,9 @@ namespace react::can::detail {
 namespace {
 
 bool is_multicast(in_addr address) { return (ntohl(address.s_addr) >> 28) == 0xE; }
+// lo is 127.0.0.1/8: its one broadcast address. Any other 127.x.y.255 is a local unicast
+// address, which the kernel hands to one of the bound sockets only (not a bus).
+bool is_loopback_broadcast(in_addr address) { return ntohl(address.s_addr) == 0x7FFFFFFFU; }
 
 std::uint64_t random_sender_id() {
   std::random_device device;
@@ -33,13 +43,14 @@ std::uint64_t random_sender_id() {
 class UdpBus final : public CanBus {
  public:
   UdpBus(const BusOptions& options, std::unique_ptr<CandumpLogger> logger, UniqueFd fd,
-         sockaddr_in destination)
+         sockaddr_in destination, Waker waker)
       : name_(options.interface),
         hash_(bus_hash(options.interface)),
         sender_(random_sender_id()),
         logger_(std::move(logger)),
         fd_(std::move(fd)),
         destination_(destination),
+        waker_(std::move(waker)),
         filters_(options.filters) {}
 
   Result<bool> send(const CanFrame& frame) override {
@@ -52,12 +63,7 @@ class UdpBus final : public CanBus {
     datagram.bus_hash = hash_;
     datagram.sender = sender_;
     datagram.frame = frame;
-    const auto bytes = encode_datagram(datagram);
-    const ssize_t sent =
-        ::sendto(fd_.get(), bytes.data(), bytes.size(), MSG_DONTWAIT,
-                 reinterpret_cast<const sockaddr*>(&destination_), sizeof destination_);
-    const int error =
-        sent == static_cast<ssize_t>(bytes.size()) ? 0 : (sent < 0 ? errno : EMSGSIZE);
+    const int error = send_datagram(datagram);
     {
       std::lock_guard lock(mutex_);
       if (error == 0) {
@@ -67,27 +73,38 @@ class UdpBus final : public CanBus {
       }
     }
     if (error == 0) {
-      if (logger_) logger_->log(system_now_ns(), name_, frame);
+      if (logger_) logger_->log(system_now_ns(), name_, frame);  // queued, never waits
       return true;
     }
-    if (error == EAGAIN || error == EWOULDBLOCK || error == ENOBUFS) {
-      return Error{ErrorCode::kBufferFull,
-                   "UDP CAN bus '" + name_ + "': send buffer full, retry later"};
+    return send_error(error);
+  }
+
+  Result<bool> inject_error(const ErrorFrame& frame) override {
+    if (auto valid = validate_error_frame(frame); !valid) {
+      Error error = valid.error();
+      error.message = "UDP CAN bus '" + name_ + "': " + error.message;
+      return error;
     }
-    return io_error("UDP CAN bus '" + name_ + "': sendto", error);
+    Datagram datagram;
+    datagram.bus_hash = hash_;
+    datagram.sender = sender_;
+    datagram.error = frame;
+    if (const int error = send_datagram(datagram); error != 0) return send_error(error);
+    if (logger_) logger_->log_error(system_now_ns(), name_, frame.classes, frame.data);
+    return true;
   }
 
   Received receive(std::chrono::nanoseconds timeout) override {
-    using Clock = std::chrono::steady_clock;
-    const auto deadline = Clock::now() + std::max(timeout, std::chrono::nanoseconds::zero());
+    using Clock = SteadyClock;
+    const auto deadline = deadline_after(Clock::now(), timeout);
     for (bool first = true;; first = false) {
       {
         std::lock_guard lock(mutex_);
-        if (pending_event_) {
+        if (!events_.empty()) {
           Received out;
-          out.stamp = pending_event_->stamp;
-          out.item = *pending_event_;
-          pending_event_.reset();
+          out.stamp = events_.front().stamp;
+          out.item = events_.front();
+          events_.pop_front();
           return out;
         }
         if (pending_frame_) {
@@ -98,9 +115,22 @@ class UdpBus final : public CanBus {
       }
       const auto now = Clock::now();
       if (!first && now >= deadline) return {};
-      if ((poll_one(fd_.get(), POLLIN, deadline - now) & POLLIN) != 0) read_one();
+      pollfd requests[2]{};
+      requests[0].fd = fd_.get();
+      requests[0].events = POLLIN;
+      requests[1].fd = waker_.fd();
+      requests[1].events = POLLIN;
+      poll_fds(requests, 2, deadline == Clock::time_point::max() ? kMaxPollWait : deadline - now);
+      if ((requests[1].revents & POLLIN) != 0 && waker_.take()) {
+        Received out;
+        out.woken = true;
+        return out;
+      }
+      if ((requests[0].revents & POLLIN) != 0) read_one();
     }
   }
+
+  void wake() override { waker_.wake(); }
 
   Result<bool> set_filters(std::span<const CanFilter> filters) override {
     if (auto valid = validate_filters(filters); !valid) return valid.error();
@@ -109,15 +139,40 @@ class UdpBus final : public CanBus {
     return true;
   }
 
-  BusState state() const override { return BusState::kErrorActive; }
-  BusStats stats() const override {
+  BusState state() const override {
     std::lock_guard lock(mutex_);
-    return stats_;
+    return state_;
+  }
+  BusStats stats() const override {
+    BusStats out;
+    {
+      std::lock_guard lock(mutex_);
+      out = stats_;
+    }
+    if (logger_) out.log_dropped = logger_->dropped();
+    return out;
   }
   BusKind kind() const override { return BusKind::kUdp; }
   const std::string& interface() const override { return name_; }
 
  private:
+  // sendto() without blocking; 0 or the errno.
+  int send_datagram(const Datagram& datagram) {
+    const auto bytes = encode_datagram(datagram);
+    const ssize_t sent =
+        ::sendto(fd_.get(), bytes.data(), bytes.size(), MSG_DONTWAIT,
+                 reinterpret_cast<const sockaddr*>(&destination_), sizeof destination_);
+    return sent == static_cast<ssize_t>(bytes.size()) ? 0 : (sent < 0 ? errno : EMSGSIZE);
+  }
+
+  Error send_error(int error) const {
+    if (error == EAGAIN || error == EWOULDBLOCK || error == ENOBUFS) {
+      return Error{ErrorCode::kBufferFull,
+                   "UDP CAN bus '" + name_ + "': send buffer full, retry later"};
+    }
+    return io_error("UDP CAN bus '" + name_ + "': sendto", error);
+  }
+
   void read_one() {
     // One byte more than a datagram, so an oversized one shows up as too long.
     std::array<std::uint8_t, kDatagramSize + 1> buffer{};
@@ -132,16 +187,17 @@ class UdpBus final : public CanBus {
       return;
     }
     const TimeNs stamp = info.stamp.value_or(system_now_ns());
-    std::lock_guard lock(mutex_);
+    std::unique_lock lock(mutex_);
     if (info.drop_count && *info.drop_count != last_drop_count_) {
       const std::uint32_t lost = *info.drop_count - last_drop_count_;
       last_drop_count_ = *info.drop_count;
       stats_.dropped += lost;
       BusEvent event;
       event.kind = EventKind::kFramesDropped;
+      event.state = state_;
       event.stamp = stamp;
       event.dropped = lost;
-      pending_event_ = event;
+      events_.push_back(event);
     }
     if (truncated) {
       ++stats_.malformed;
@@ -162,16 +218,30 @@ class UdpBus final : public CanBus {
       return;
     }
     if (datagram.sender == sender_) return;  // our own frame, looped back
+    if (datagram.error) {
+      // As on SocketCAN: error frames pass whatever the data filters say.
+      ++stats_.error_frames;
+      for (BusEvent& event : decode_error_frame(*datagram.error, state_, stamp)) {
+        state_ = event.state;
+        events_.push_back(event);
+      }
+      lock.unlock();
+      if (logger_) {
+        logger_->log_error(stamp, name_, datagram.error->classes, datagram.error->data);
+      }
+      return;
+    }
     if (!matches_any(filters_, datagram.frame)) {
       ++stats_.filtered;
       return;
     }
     ++stats_.frames_received;
-    if (logger_) logger_->log(stamp, name_, datagram.frame);
     Received out;
     out.stamp = stamp;
     out.item = datagram.frame;
     pending_frame_ = std::move(out);
+    lock.unlock();
+    if (logger_) logger_->log(stamp, name_, datagram.frame);
   }
 
   void warn_limited(const std::string& message) {
@@ -190,11 +260,13 @@ class UdpBus final : public CanBus {
   const std::unique_ptr<CandumpLogger> logger_;
   const UniqueFd fd_;
   const sockaddr_in destination_;
+  const Waker waker_;
 
   mutable std::mutex mutex_;  // guards everything below
   std::vector<CanFilter> filters_;
-  std::optional<BusEvent> pending_event_;
-  std::optional<Received> pending_frame_;  // behind pending_event_
+  BusState state_ = BusState::kErrorActive;  // from the error frames received
+  std::deque<BusEvent> events_;
+  std::optional<Received> pending_frame_;  // behind events_
   BusStats stats_;
   std::uint32_t last_drop_count_ = 0;
   log::RateLimiter log_limit_{10 * kNanosecondsPerSecond};
@@ -219,6 +291,19 @@ Result<std::unique_ptr<CanBus>> open_udp(const BusOptions& options,
     return Error{ErrorCode::kInvalidArgument,
                  where + ": udp.address '" + options.udp.address +
                      "' is neither a broadcast address (x.x.x.255) nor multicast (224.0.0.0/4)"};
+  }
+  // A broadcast address outside 127/8 is some network's: the robot's motor frames would go out
+  // to its LAN. Multicast is always joined on loopback with TTL 0 (below), so it stays home.
+  if (!multicast && !is_loopback_broadcast(address.sin_addr) && !options.udp.allow_non_loopback) {
+    const bool in_loopback_net = (ntohl(address.sin_addr.s_addr) >> 24) == 127;
+    return Error{
+        ErrorCode::kInvalidArgument,
+        where + ": udp.address '" + options.udp.address +
+            (in_loopback_net ? "' is not loopback's broadcast address (one socket would get each "
+                               "datagram): use 127.255.255.255 or a multicast group"
+                             : "' is not on loopback: its datagrams would leave the host; use "
+                               "127.255.255.255 or a multicast group, or set "
+                               "udp.allow_non_loopback")};
   }
 
   UniqueFd fd(::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0));
@@ -260,7 +345,10 @@ Result<std::unique_ptr<CanBus>> open_udp(const BusOptions& options,
     set_option(s, IPPROTO_IP, IP_MULTICAST_LOOP, static_cast<unsigned char>(1));
     set_option(s, IPPROTO_IP, IP_MULTICAST_TTL, static_cast<unsigned char>(0));
   }
-  return std::unique_ptr<CanBus>(new UdpBus(options, std::move(logger), std::move(fd), address));
+  auto waker = Waker::create(where);
+  if (!waker) return waker.error();
+  return std::unique_ptr<CanBus>(
+      new UdpBus(options, std::move(logger), std::move(fd), address, std::move(waker.value())));
 }
 
 }  // namespace react::can::detail

@@ -9,6 +9,7 @@
 #include <variant>
 #include <vector>
 
+#include "react/can/candump.hpp"
 #include "react/can/error.hpp"
 #include "react/can/event.hpp"
 #include "react/can/filter.hpp"
@@ -22,7 +23,9 @@
 //   vanishing is reported and the bus reconnects when it is back.
 // - UDP: a user-space bus for hosts without kernel CAN. Each frame is one datagram sent to a
 //   broadcast (default 127.255.255.255) or multicast address on loopback, on a port derived from
-//   the bus name, so every bus object of that name, in any process on the host, receives it.
+//   the bus name, so every bus object of that name, in any process on the host (in one network
+//   namespace: not across docker containers without host networking), receives it. Error
+//   frames travel too (inject_error), so simulators can produce bus-off and error passive.
 //
 // Both give SocketCAN's default semantics: every other participant receives each frame sent,
 // the sender does not receive its own (no CAN_RAW_RECV_OWN_MSGS), frames from one sender
@@ -38,12 +41,18 @@ std::string_view to_string(BusKind kind);
 
 // Where the UDP bus sends its datagrams.
 struct UdpOptions {
-  // IPv4 address the datagrams go to and the bus sockets bind to: a broadcast address (last
-  // byte 255) or a multicast group (224.0.0.0/4, joined on loopback). Default: loopback
-  // broadcast, which works without the MULTICAST flag on lo.
+  // IPv4 address the datagrams go to and the bus sockets bind to: loopback's broadcast address
+  // 127.255.255.255 (default; works without the MULTICAST flag on lo) or a multicast group
+  // (224.0.0.0/4, always joined on loopback with TTL 0). Other addresses are refused: another
+  // 127.x.y.255 is a unicast address on lo (one socket would get each datagram), and a
+  // broadcast address elsewhere leaves the host (see allow_non_loopback).
   std::string address = "127.255.255.255";
   // UDP port; 0 (default) derives it from the bus name: default_udp_port(name).
   std::uint16_t port = 0;
+  // Allows any broadcast address (x.x.x.255, an interface's broadcast address), whose datagrams
+  // leave the host: on a robot's LAN that broadcasts every motor frame to the LAN. Default
+  // false; only for a deliberate bus between hosts or containers.
+  bool allow_non_loopback = false;
 };
 
 // How to open a bus. Set fields one by one (GCC 12 warns about designated initialisers that
@@ -59,19 +68,32 @@ struct BusOptions {
   // 100 ms.
   std::chrono::milliseconds reconnect_interval{100};
   // If not empty, every frame sent and received (and every error frame) is appended to this
-  // file in candump's log format (candump.hpp); default empty (no log).
+  // file in candump's log format (candump.hpp); default empty (no log). A writer thread of its
+  // own writes it: send() and receive() never wait for the file; lines the file cannot take in
+  // time are dropped and counted (BusStats::log_dropped).
   std::string log_file;
+  // The log's queue and flush interval (candump.hpp); only with log_file.
+  CandumpLoggerOptions log_options;
   // Socket receive buffer in bytes (SO_RCVBUF, capped by net.core.rmem_max); 0 keeps the
   // system default. Default 1 MiB: room for a few thousand frames if the reader stalls.
   int receive_buffer_bytes = 1 << 20;
   UdpOptions udp;  // only for kind == kUdp
 };
 
-// What one receive() yields: a frame, an event, or nothing before the timeout.
+// What one receive() yields: a frame, an event, or nothing (timed out, or woken by wake()).
 struct Received {
-  TimeNs stamp = 0;  // reception time, system clock ns (the kernel's timestamp on SocketCAN)
+  // Reception time in system clock ns (the kernel's timestamp of the datagram or frame), the
+  // project's stamp clock (DESIGN.md "Time and frames"), for logs and for matching with other
+  // stamps. The system clock jumps (NTP steps, PTP corrections): protocol timeouts (SDO,
+  // heartbeat, stall detection) must use a steady clock or the caller's clock, never
+  // differences of these stamps. 0 when nothing was received.
+  TimeNs stamp = 0;
   std::variant<std::monostate, CanFrame, BusEvent> item;
+  // True when receive() returned early because of wake() (item is empty, so timed_out() is
+  // true as well: code that does not care treats it as a timeout).
+  bool woken = false;
 
+  // Nothing was received: the timeout passed, or wake() ended the wait (see woken).
   bool timed_out() const { return item.index() == 0; }
   const CanFrame* frame() const { return std::get_if<CanFrame>(&item); }
   const BusEvent* event() const { return std::get_if<BusEvent>(&item); }
@@ -82,32 +104,55 @@ struct BusStats {
   std::uint64_t frames_sent = 0;      // send() calls that succeeded
   std::uint64_t frames_received = 0;  // frames receive() returned
   std::uint64_t send_errors = 0;      // send() calls that failed (invalid frames included)
-  std::uint64_t error_frames = 0;     // SocketCAN error frames decoded into events
+  std::uint64_t error_frames = 0;     // error frames received and decoded into events
   std::uint64_t dropped = 0;          // frames lost to a full receive queue (SO_RXQ_OVFL)
   std::uint64_t malformed = 0;        // rejected input: UDP datagrams failing validation,
                                       //   kernel frames with a DLC above 8
   std::uint64_t foreign = 0;          // UDP: datagrams of another bus that shares the port
   std::uint64_t filtered = 0;         // UDP: frames the user-space filters dropped
+  std::uint64_t log_dropped = 0;      // candump log lines dropped: the file did not keep up
 };
 
 // One CAN bus. send() may be called from one thread while another is in receive();
-// set_filters(), state() and stats() from any thread. Only one thread may receive at a time.
+// set_filters(), state(), stats() and wake() from any thread. Only one thread may receive at a
+// time.
 class CanBus {
  public:
   virtual ~CanBus() = default;
   CanBus(const CanBus&) = delete;
   CanBus& operator=(const CanBus&) = delete;
 
-  // Sends one frame without blocking. Errors: kInvalidArgument (validate() failed),
-  // kInterfaceDown (SocketCAN interface down or gone: the bus reconnects, retry later),
-  // kBufferFull (transmit queue full: retry later), kIo.
+  // Sends one frame without blocking, neither on the socket nor on the log file. Errors:
+  // kInvalidArgument (validate() failed), kInterfaceDown (SocketCAN interface down or gone: the
+  // bus reconnects, retry later), kBufferFull (transmit queue full: retry later), kIo.
   virtual Result<bool> send(const CanFrame& frame) = 0;
 
   // Waits up to `timeout` (0: just look) for the next frame that passes the filters or the next
   // event, and returns it; Received::timed_out() if neither came. Events queue up in order with
   // the frames, so none is lost. On SocketCAN this is also where a down interface is noticed and
-  // a returning one reconnected: call it regularly.
+  // a returning one reconnected: call it regularly. Any timeout works: negative means 0, and
+  // one too long to add to the clock (nanoseconds::max()) waits until something comes or
+  // wake() is called.
   virtual Received receive(std::chrono::nanoseconds timeout) = 0;
+
+  // Ends a receive() that is waiting, from another thread (shutdown): it returns promptly with
+  // Received::woken. A wake() while no receive() waits is kept: the next receive() returns
+  // woken without waiting, so a wake() just before the wait is not lost. Several wake()s before
+  // a receive() count as one. The SocketCAN and UDP buses implement it with an eventfd in the
+  // poll set; the default does nothing, which suits a bus whose receive() never waits.
+  virtual void wake() {}
+
+  // Injects an error frame, as a controller would report it, for the bus's other participants:
+  // each of them decodes it (decode_error_frame) into events and changes its state(), exactly as
+  // SocketCAN does with a kernel error frame; this bus itself sees nothing (as with send()).
+  // For simulators and tests: see error_passive_frame(), bus_off_frame(), restarted_frame().
+  // The UDP bus implements it (the frame is logged like a sent one); the default, and SocketCAN
+  // (where error frames come from the controller), return kUnsupported. kInvalidArgument for
+  // classes outside 1..0x1FFFFFFF.
+  virtual Result<bool> inject_error(const ErrorFrame& /*frame*/) {
+    return Error{ErrorCode::kUnsupported, std::string(to_string(kind())) + " CAN bus '" +
+                                              interface() + "': cannot inject error frames"};
+  }
 
   // Replaces the receive filters (validate_filters() rules); an empty list receives no frames.
   // Frames already queued may still have passed the old filters.

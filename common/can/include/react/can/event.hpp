@@ -16,7 +16,7 @@ namespace react::can {
 
 // The bus state as far as this node can tell.
 enum class BusState : std::uint8_t {
-  kErrorActive,   // normal operation (also the UDP bus, always)
+  kErrorActive,   // normal operation (the UDP bus's state until an error frame is injected)
   kErrorWarning,  // an error counter reached 96
   kErrorPassive,  // an error counter exceeded 127: this node may no longer signal errors
   kBusOff,        // transmit error counter exceeded 255: the controller is off the bus until it
@@ -63,6 +63,26 @@ struct BusEvent {
 // One line for logs: "bus-off (tx errors 248, rx errors 0)", "interface down", ...
 std::string describe(const BusEvent& event);
 
+// A SocketCAN error frame: what the kernel (or, on the UDP bus, a simulator through
+// CanBus::inject_error) reports about the controller. `classes` are the CAN_ERR_* bits of the
+// identifier without CAN_ERR_FLAG (<= 0x1FFFFFFF), `data` the 8 data bytes laid out as in
+// linux/can/error.h (data[1] controller status, data[6] / data[7] TX / RX error counters, ...).
+struct ErrorFrame {
+  std::uint32_t classes = 0;
+  std::array<std::uint8_t, 8> data{};
+
+  bool operator==(const ErrorFrame&) const = default;
+};
+
+// Error frames as a controller driver sends them (drivers/net/can/dev), for simulators and
+// tests: each decodes (decode_error_frame) into the event its name says. With counters >= 0
+// they also carry CAN_ERR_CNT and the counters (clamped to 0..255).
+ErrorFrame error_warning_frame(int tx_errors = -1, int rx_errors = -1);  // kErrorWarning (TX)
+ErrorFrame error_passive_frame(int tx_errors = -1, int rx_errors = -1);  // kErrorPassive (TX)
+ErrorFrame error_active_frame(int tx_errors = -1, int rx_errors = -1);   // kErrorActive
+ErrorFrame bus_off_frame();                                              // kBusOff
+ErrorFrame restarted_frame();                                            // kRestarted
+
 // Decodes one SocketCAN error frame (its identifier without CAN_ERR_FLAG, and its 8 data bytes)
 // into events, in the order the classes are listed in linux/can/error.h; `state` is the bus state
 // before the frame, each event carries the state after it. Pure: tests feed it constructed
@@ -70,5 +90,7 @@ std::string describe(const BusEvent& event);
 std::vector<BusEvent> decode_error_frame(std::uint32_t error_classes,
                                          const std::array<std::uint8_t, 8>& data, BusState state,
                                          TimeNs stamp);
+// The same for an ErrorFrame.
+std::vector<BusEvent> decode_error_frame(const ErrorFrame& frame, BusState state, TimeNs stamp);
 
 }  // namespace react::can
