@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
 
+#include "react/trajectory/minco.hpp"
 #include "react/vehicle/bicycle_model.hpp"
 #include "react/vehicle/footprint.hpp"
 #include "react/vehicle/tracking_controller.hpp"
@@ -375,9 +377,11 @@ TEST(Aeb, ClosedLoopHeadOnBothRobotsStop) {
 }
 
 // The TTC against an independent brute-force search: the same rule (aeb.hpp) evaluated on
-// every sample, with the ego's arc from the bicycle model instead of the closed form, over
-// random scenes of static points and moving discs. Checks the conservative advancement (samples
-// skipped for far objects) changes nothing.
+// every sample, with the ego's arcs from the bicycle model instead of the closed form, over
+// random scenes of static points and moving discs. In half of the scenes the controller asks for
+// another steering than the measured one: the TTC is then the lower of the two arcs'. Checks the
+// conservative advancement (samples skipped for far objects) and the pruning of the second arc
+// by the first change nothing.
 TEST(Aeb, RandomScenesMatchABruteForceSearch) {
   const AebOptions options;
   VehicleOptions no_lag;
@@ -389,9 +393,10 @@ TEST(Aeb, RandomScenesMatchABruteForceSearch) {
     return std::uniform_real_distribution<double>(low, high)(random);
   };
   const int count = static_cast<int>(std::ceil(options.horizon_s / options.step_s));
-  int threats = 0;
+  int threats = 0, second_arc_lower = 0;
   for (int scene = 0; scene < 200; ++scene) {
     const VehicleState start = ego(0, 0, uniform(-kPi, kPi), uniform(0.0, 1.0), uniform(-0.5, 0.5));
+    const double commanded_steering = scene % 2 == 0 ? start.steering : uniform(-0.5, 0.5);
     std::vector<Eigen::Vector2d> points;
     for (int i = 0; i < 20; ++i) points.emplace_back(uniform(-1.5, 1.5), uniform(-1.5, 1.5));
     std::vector<TrackedObstacle> obstacles;
@@ -399,51 +404,62 @@ TEST(Aeb, RandomScenesMatchABruteForceSearch) {
       obstacles.push_back(obstacle(uniform(-1.5, 1.5), uniform(-1.5, 1.5), uniform(-0.8, 0.8),
                                    uniform(-0.8, 0.8), uniform(0.02, 0.2)));
     }
-    // Stamped 1 s ago (old enough to mask no point): their positions then.
+    // Stamped 0.3 s ago (old enough to mask no point, young enough to be extrapolated): their
+    // positions then.
     AebInputs in = inputs_for(start);
+    in.command.steering = commanded_steering;
     in.now = from_seconds(1.0);
-    in.obstacles_stamp = 0;
+    in.obstacles_stamp = from_seconds(0.7);
     std::vector<TrackedObstacle> stamped = obstacles;
-    for (TrackedObstacle& o : stamped) o.position -= o.velocity * 1.0;
+    for (TrackedObstacle& o : stamped) o.position -= o.velocity * 0.3;
     in.scan_points = points;
     in.obstacles = stamped;
 
-    // The ego's body at every sample time.
-    std::vector<double> times(count + 1);
-    std::vector<OrientedBox> bodies(count + 1);
-    VehicleState state = start;
-    VehicleCommand hold;
-    hold.speed = start.speed;
-    hold.steering = start.steering;
-    for (int k = 0; k <= count; ++k) {
-      times[k] = std::min(options.horizon_s, k * options.step_s);
-      if (k > 0) state = *model.step(state, hold, times[k] - times[k - 1]);
-      bodies[k] = footprint_at(state.pose, no_lag);
-    }
-    const auto first = [&](const auto& clearance) {
-      const double now = clearance(0);
-      for (int k = 1; k <= count; ++k) {
-        const double c = clearance(k);
-        if (c < options.margin && c < now - 1e-9) {
-          const double previous = clearance(k - 1);
-          if (previous < options.margin) return times[k - 1];
-          return times[k - 1] +
-                 (times[k] - times[k - 1]) * (previous - options.margin) / (previous - c);
-        }
+    // The first threat along the arc of a constant `steering`, sample by sample.
+    const auto along = [&](double steering) {
+      std::vector<double> times(count + 1);
+      std::vector<OrientedBox> bodies(count + 1);
+      VehicleState state = start;
+      state.steering = steering;
+      VehicleCommand hold;
+      hold.speed = start.speed;
+      hold.steering = steering;
+      for (int k = 0; k <= count; ++k) {
+        times[k] = std::min(options.horizon_s, k * options.step_s);
+        if (k > 0) state = *model.step(state, hold, times[k] - times[k - 1]);
+        bodies[k] = footprint_at(state.pose, no_lag);
       }
-      return kInf;
+      const auto first = [&](const auto& clearance) {
+        const double now = clearance(0);
+        for (int k = 1; k <= count; ++k) {
+          const double c = clearance(k);
+          if (c < options.margin && c < now - 1e-9) {
+            const double previous = clearance(k - 1);
+            if (previous < options.margin) return times[k - 1];
+            return times[k - 1] +
+                   (times[k] - times[k - 1]) * (previous - options.margin) / (previous - c);
+          }
+        }
+        return kInf;
+      };
+      double expected = kInf;
+      for (const Eigen::Vector2d& p : points) {
+        expected = std::min(expected, first([&](int k) { return signed_distance(bodies[k], p); }));
+      }
+      for (const TrackedObstacle& o : obstacles) {
+        expected =
+            std::min(expected, first([&](int k) {
+                       return signed_distance(bodies[k],
+                                              Eigen::Vector2d(o.position + o.velocity * times[k])) -
+                              o.radius;
+                     }));
+      }
+      return expected;
     };
-    double expected = kInf;
-    for (const Eigen::Vector2d& p : points) {
-      expected = std::min(expected, first([&](int k) { return signed_distance(bodies[k], p); }));
-    }
-    for (const TrackedObstacle& o : obstacles) {
-      expected = std::min(
-          expected, first([&](int k) {
-            return signed_distance(bodies[k], Eigen::Vector2d(o.position + o.velocity * times[k])) -
-                   o.radius;
-          }));
-    }
+    const double measured_arc = along(start.steering);
+    const double commanded_arc = along(commanded_steering);
+    const double expected = std::min(measured_arc, commanded_arc);
+    second_arc_lower += commanded_arc < measured_arc;
     const TimeToCollision got = time_to_collision(in, no_lag, options);
     if (std::isinf(expected)) {
       EXPECT_TRUE(std::isinf(got.ttc)) << scene << " " << got.ttc;
@@ -454,6 +470,295 @@ TEST(Aeb, RandomScenesMatchABruteForceSearch) {
   }
   EXPECT_GT(threats, 40);  // the scenes are not all trivially clear
   EXPECT_LT(threats, 190);
+  EXPECT_GT(second_arc_lower, 10);  // and the commanded arc often decides
+}
+
+// The reviewer's probe: at rest, wheels straight, a scan point 15 cm ahead of the front and 9 cm
+// right, the controller asking for 0.3 m/s at full left. The measured (straight) arc hits the
+// point, the commanded one clears it (it passes 5 cm farther than the body's far corner reaches).
+// Before, the AEB braked in every cycle for good: the prediction stayed on the straight arc and the
+// steering was held straight. Now the wheels turn at rest while it brakes, the arcs meet, it
+// releases and the robot drives its circle around the point.
+TEST(Aeb, StoppedRobotTurnsItsWheelsAndDrivesOffAlongTheCommand) {
+  const BicycleModel model = *BicycleModel::create(VehicleOptions{});
+  EmergencyBrake aeb = brake();
+  const std::vector<Eigen::Vector2d> point = {{kFront + 0.15, -0.09}};
+  VehicleState state = ego(0, 0, 0, 0.0);
+  VehicleCommand controller;
+  controller.speed = 0.3;
+  controller.steering = 0.5;
+  int braking_cycles = 0, engagements = 0, last_braking_cycle = -1;
+  double min_clearance = kInf, travelled = 0.0;
+  for (int cycle = 0; cycle < 500; ++cycle) {  // 10 s
+    AebInputs in;
+    in.now = cycle * kCycle;
+    in.ego = state;
+    in.command = controller;
+    in.scan_points = point;
+    const AebDecision d = aeb.update(in);
+    if (d.braking) {
+      ++braking_cycles;
+      last_braking_cycle = cycle;
+      // Stopped: the commanded steering goes through, the speed does not.
+      EXPECT_EQ(d.command.steering, 0.5) << cycle;
+      EXPECT_TRUE(d.command.emergency_stop);
+    }
+    engagements += d.engaged;
+    const VehicleState next = *model.step(state, d.command, to_seconds(kCycle));
+    travelled += (next.pose.position - state.pose.position).norm();
+    state = next;
+    min_clearance =
+        std::min(min_clearance, signed_distance(footprint_at(state.pose, {}), point[0]));
+  }
+  std::printf("braking %d cycles (last %d), travelled %.3f m, min clearance %.4f m\n",
+              braking_cycles, last_braking_cycle, travelled, min_clearance);
+  // Brakes at once (TTC (0.15 - 0.03) / 0.3 = 0.4 s on the straight arc); the wheels turning at
+  // 3 rad/s clear the measured arc off the point within a few cycles, then min_hold_s = 0.5 s
+  // (25 cycles) of clear way: released after 28 cycles (measured).
+  EXPECT_EQ(engagements, 1);
+  EXPECT_GT(braking_cycles, 25);
+  EXPECT_LE(braking_cycles, 35);
+  EXPECT_EQ(last_braking_cycle, braking_cycles - 1);  // one stretch, from the first cycle
+  EXPECT_GT(travelled, 2.5);                          // ~9 s at 0.3 m/s
+  EXPECT_GT(min_clearance, kMargin);                  // never inside the margin of the point
+}
+
+TEST(Aeb, PredictsAlongTheLowerOfTheMeasuredAndCommandedArcs) {
+  // Full left: R = 0.275 m; a point on that circle is on the commanded arc only.
+  const std::vector<Eigen::Vector2d> on_arc = {{0.275, 0.275}};
+  AebInputs in = inputs_for(ego(0, 0, 0, 0.5));
+  in.scan_points = on_arc;
+  EXPECT_TRUE(std::isinf(ttc(in).ttc));
+  in.command.steering = 0.5;
+  const double turning = ttc(in).ttc;
+  EXPECT_LT(turning, 0.5);
+  // And the other way round: wheels at full left, command straight, the same TTC.
+  AebInputs swapped = inputs_for(ego(0, 0, 0, 0.5, 0.5));
+  swapped.scan_points = on_arc;
+  swapped.command.steering = 0.0;
+  EXPECT_EQ(ttc(swapped).ttc, turning);
+  // A steering command beyond delta_max is clamped, a non-finite one leaves the measured arc.
+  in.command.steering = 3.0;
+  EXPECT_EQ(ttc(in).ttc, turning);
+  in.command.steering = kNaN;
+  EXPECT_TRUE(std::isinf(ttc(in).ttc));
+}
+
+TEST(Aeb, WhileBrakingTheSteeringIsHeldWhileMovingAndCommandedOnceStopped) {
+  EmergencyBrake aeb = brake();
+  const std::vector<Eigen::Vector2d> wall_ahead = wall({kFront + 0.1, -0.5}, {kFront + 0.1, 0.5});
+  AebInputs in = inputs_for(ego(0, 0, 0, 0.5, 0.1));
+  in.command.steering = -0.3;
+  in.scan_points = wall_ahead;
+  AebDecision d = aeb.update(in);
+  ASSERT_TRUE(d.braking);
+  EXPECT_EQ(d.command.steering, 0.1);  // moving: stops on the measured arc
+  in.ego.speed = 0.03;                 // still above stopped_speed
+  EXPECT_EQ(aeb.update(in).command.steering, 0.1);
+  in.ego.speed = 0.02;  // stopped
+  EXPECT_EQ(aeb.update(in).command.steering, -0.3);
+  in.command.steering = -2.0;  // clamped
+  EXPECT_EQ(aeb.update(in).command.steering, -0.5);
+  in.command.steering = kNaN;  // held
+  EXPECT_EQ(aeb.update(in).command.steering, 0.1);
+}
+
+// Closed loop: the controller drives the robot at 0.3 m/s along a straight reference at a post
+// 9 cm right of its centre line; the AEB stops it. Then the planner replans from the stopped
+// robot: a trajectory that turns left around the post. The robot drives off along it.
+TEST(Aeb, ClosedLoopDrivesOffWhenTheReferenceTurnsAwayAfterTheStop) {
+  QuinticPiece piece;
+  piece.duration = 10.0;
+  piece.coefficients(0, 1) = 0.3;
+  PlannedTrajectory reference;
+  reference.pieces = {piece};
+  // A post of 2 cm radius whose nearest point is 9 cm right of the centre line.
+  std::vector<Eigen::Vector2d> post;
+  const Eigen::Vector2d post_centre(1.2, -0.11);
+  for (int i = 0; i < 12; ++i) {
+    const double a = 2.0 * kPi * i / 12.0;
+    post.push_back(post_centre + 0.02 * Eigen::Vector2d(std::cos(a), std::sin(a)));
+  }
+  const BicycleModel model = *BicycleModel::create(VehicleOptions{});
+  TrackingController controller = *TrackingController::create(VehicleOptions{});
+  EmergencyBrake aeb = brake();
+  VehicleState state = ego(0, 0, 0, 0.3);
+  int engagements = 0, releases = 0;
+  bool was_braking = false, replanned = false;
+  double min_clearance = kInf;
+  TimeNs stopped_at = -1, released_at = -1;
+  const TimeNs replan_at = from_seconds(5.0);
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();
+  for (TimeNs t = 0; t <= from_seconds(12.0); t += kCycle) {
+    if (t == replan_at) {
+      // From the stopped robot: a quarter circle of 0.4 m radius to the left at 0.3 m/s, then
+      // 0.4 m straight, ending at rest (a MINCO, as JSTP sends). It starts at speed, so the
+      // controller asks at once for 0.3 m/s and a left turn: with the measured (straight) arc at
+      // that speed the AEB would hold the robot for good.
+      ASSERT_TRUE(aeb.braking());
+      const double h = state.pose.heading;
+      const Eigen::Vector2d forward(std::cos(h), std::sin(h));
+      const Eigen::Vector2d left(-forward.y(), forward.x());
+      const Eigen::Vector2d centre = state.pose.position + 0.4 * left;
+      const auto on_circle = [&](double angle) {
+        return Eigen::Vector2d(centre - 0.4 * std::cos(angle) * left +
+                               0.4 * std::sin(angle) * forward);
+      };
+      react::trajectory::BoundaryState head = react::trajectory::BoundaryState::Zero();
+      head.col(0) = state.pose.position;
+      head.col(1) = 0.3 * forward;
+      head.col(2) = 0.3 * 0.3 / 0.4 * left;
+      react::trajectory::BoundaryState tail = react::trajectory::BoundaryState::Zero();
+      goal = on_circle(kPi / 2.0) + 0.4 * left;
+      tail.col(0) = goal;
+      Eigen::Matrix2Xd q(2, 3);
+      q.col(0) = on_circle(kPi / 6.0);
+      q.col(1) = on_circle(kPi / 3.0);
+      q.col(2) = on_circle(kPi / 2.0);
+      Eigen::VectorXd durations(4);
+      durations << 0.7, 0.7, 0.7, 2.0;
+      react::trajectory::MincoS3 minco;
+      ASSERT_TRUE(minco.reset(head, tail, 4).ok());
+      ASSERT_TRUE(minco.generate(q, durations).ok());
+      reference = PlannedTrajectory{};
+      reference.start_time = t;
+      reference.pieces = minco.to_pieces();
+      controller.reset();
+      replanned = true;
+    }
+    AebInputs in;
+    in.now = t;
+    in.ego = state;
+    in.command = controller.update(state, reference, t).command;
+    in.scan_points = post;
+    const AebDecision d = aeb.update(in);
+    engagements += d.braking && !was_braking;
+    if (!d.braking && was_braking) {
+      ++releases;
+      released_at = t;
+    }
+    was_braking = d.braking;
+    state = *model.step(state, d.command, to_seconds(kCycle));
+    if (d.braking && state.speed == 0.0 && stopped_at < 0) stopped_at = t;
+    for (const Eigen::Vector2d& p : post) {
+      min_clearance = std::min(min_clearance, signed_distance(footprint_at(state.pose, {}), p));
+    }
+  }
+  ASSERT_TRUE(replanned);
+  std::printf("stopped at %.2f s, released at %.2f s, min clearance %.4f m, %.4f m from the goal\n",
+              to_seconds(stopped_at), to_seconds(released_at), min_clearance,
+              (state.pose.position - goal).norm());
+  EXPECT_EQ(engagements, 1);
+  EXPECT_EQ(releases, 1);
+  EXPECT_GT(stopped_at, 0);
+  EXPECT_LT(stopped_at, replan_at);
+  // Released within 1 s of the replan (the wheels turn at rest, then min_hold_s; measured
+  // 0.56 s), and the robot ends where the new reference does (measured 1 cm).
+  EXPECT_GT(released_at, replan_at);
+  EXPECT_LT(released_at, replan_at + from_seconds(1.0));
+  EXPECT_LT((state.pose.position - goal).norm(), 0.02);
+  EXPECT_GT(min_clearance, kMargin);
+}
+
+// A robot last heard from while turning: extrapolated without limit it circles for ever and
+// crosses the (resting) ego's body every lap, a false alarm each time. Stale, it is static at its
+// last pose, next to the ego but not coming at it.
+TEST(Aeb, StaleRobotStatesAreStaticAtTheirLastPose) {
+  std::vector<RobotState> others = {robot(2, 0.4, -0.3, kPi / 2.0, 0.5)};
+  others[0].steering = 0.5;  // circle of 0.275 m through the ego's body
+  AebInputs in = inputs_for(ego(0, 0, 0, 0.0));
+  in.robots = others;
+  AebOptions unlimited;
+  unlimited.max_state_age_s = 1e9;  // the old behaviour
+  int alarms = 0, alarms_unlimited = 0;
+  for (int age_ds = 10; age_ds <= 600; ++age_ds) {  // 1 s to 60 s
+    in.now = from_seconds(0.1 * age_ds);
+    const TimeToCollision t = ttc(in);
+    EXPECT_EQ(t.stale, 1u);
+    alarms += t.ttc < AebOptions{}.brake_ttc_s;
+    alarms_unlimited += time_to_collision(in, {}, unlimited).ttc < AebOptions{}.brake_ttc_s;
+  }
+  std::printf("false alarms over 1..60 s of age: %d, extrapolated without limit %d of 591\n",
+              alarms, alarms_unlimited);
+  EXPECT_EQ(alarms, 0);
+  EXPECT_GT(alarms_unlimited, 50);
+  // Fresh (0.4 s old), it is still predicted along its arc: it is coming at the ego.
+  in.now = from_seconds(0.4);
+  EXPECT_EQ(ttc(in).stale, 0u);
+  EXPECT_LT(ttc(in).ttc, AebOptions{}.brake_ttc_s);
+  // A stamp in the future by more than max_state_age_s is stale too, and so is one so far off
+  // that now - stamp overflows int64.
+  in.now = 0;
+  others[0].stamp = from_seconds(0.6);
+  EXPECT_EQ(ttc(in).stale, 1u);
+  in.now = from_seconds(1.7e9);
+  others[0].stamp = std::numeric_limits<TimeNs>::min();
+  EXPECT_EQ(ttc(in).stale, 1u);
+  EXPECT_TRUE(std::isinf(ttc(in).ttc));
+}
+
+TEST(Aeb, StaleRobotIsStillAThreatWhenTheEgoDrivesAtIt) {
+  // Its rear 0.3 m ahead of the ego's front, last seen 5 s ago driving away in a turn.
+  std::vector<RobotState> others = {robot(2, kFront + 0.3 + 0.035, 0.0, 0.0, 0.5)};
+  others[0].steering = 0.3;
+  AebInputs in = inputs_for(ego(0, 0, 0, 0.5));
+  in.now = from_seconds(5.0);
+  in.robots = others;
+  const TimeToCollision t = ttc(in);
+  EXPECT_NEAR(t.ttc, (0.3 - kMargin) / 0.5, 1e-9);
+  EXPECT_EQ(t.kind, ThreatKind::kRobot);
+  EXPECT_EQ(t.stale, 1u);
+}
+
+// Obstacles whose stamp was never set (0) on system time, or is old: static at their reported
+// positions and counted, not pushed away along their velocity (and lost).
+TEST(Aeb, StaleOrMissingObstacleStampsAreStaticAndCounted) {
+  // A disc of 0.1 m whose edge is 0.3 m ahead of the front, crossing at 0.5 m/s.
+  const std::vector<TrackedObstacle> obstacles = {obstacle(kFront + 0.3 + 0.1, 0.0, 0.0, 0.5, 0.1)};
+  AebInputs in = inputs_for(ego(0, 0, 0, 0.5));
+  in.obstacles = obstacles;
+  for (const TimeNs now : {from_seconds(1.7e9), from_seconds(12.0)}) {
+    in.now = now;
+    in.obstacles_stamp = 0;  // unset on system time; 12 s old in the second case
+    const TimeToCollision t = ttc(in);
+    EXPECT_NEAR(t.ttc, (0.3 - kMargin) / 0.5, 1e-9) << now;
+    EXPECT_EQ(t.kind, ThreatKind::kObstacle);
+    EXPECT_EQ(t.stale, 1u);
+    EXPECT_EQ(t.ignored, 0u);
+  }
+  // Fresh (0.5 s old at most): extrapolated, it has crossed 0.25 m and is no threat.
+  in.now = from_seconds(12.0);
+  in.obstacles_stamp = in.now - from_seconds(0.5);
+  EXPECT_TRUE(std::isinf(ttc(in).ttc));
+  EXPECT_EQ(ttc(in).stale, 0u);
+  // Stale obstacles mask no scan points: a point 1 cm in front of the disc (within mask_margin)
+  // is masked while the stamp is fresh, a threat of its own once it is not.
+  const std::vector<Eigen::Vector2d> its_points = {{kFront + 0.29, 0.0}};
+  const std::vector<TrackedObstacle> resting = {obstacle(kFront + 0.3 + 0.1, 0.0, 0.0, 0.0, 0.1)};
+  in.obstacles = resting;
+  in.scan_points = its_points;
+  in.obstacles_stamp = in.now;
+  EXPECT_EQ(ttc(in).kind, ThreatKind::kObstacle);
+  in.obstacles_stamp = 0;
+  EXPECT_EQ(ttc(in).kind, ThreatKind::kScanPoint);
+  EXPECT_NEAR(ttc(in).ttc, (0.29 - kMargin) / 0.5, 1e-9);
+}
+
+// Finite but absurd obstacle velocities (1e200 makes the clearances and closing speeds infinite,
+// the advancement's sample index NaN, and its cast to int undefined) are ignored and counted.
+TEST(Aeb, NonPhysicalObstacleSpeedsAreIgnored) {
+  const std::vector<Eigen::Vector2d> points = {{kFront + 0.2, 0.0}};
+  const std::vector<TrackedObstacle> obstacles = {
+      obstacle(kFront + 0.5, 0.0, -1e200, 0.0, 0.1), obstacle(kFront + 0.5, 0.0, 1e300, 1e300, 0.1),
+      obstacle(kFront + 0.5, 0.0, 0.0, -150.0, 0.1), obstacle(5.0, 5.0, 99.0, 0.0, 0.1)};
+  AebInputs in = inputs_for(ego(0, 0, 0, 0.5));
+  in.scan_points = points;
+  in.obstacles = obstacles;
+  in.obstacles_stamp = in.now;
+  const TimeToCollision t = ttc(in);
+  EXPECT_EQ(t.ignored, 3u);  // 99 m/s is allowed
+  EXPECT_NEAR(t.ttc, (0.2 - kMargin) / 0.5, 1e-9);
+  EXPECT_EQ(t.kind, ThreatKind::kScanPoint);
 }
 
 TEST(Aeb, BadInput) {
@@ -498,6 +803,12 @@ TEST(Aeb, RejectsBadOptions) {
   EXPECT_FALSE(validate(o).ok());
   o = AebOptions{};
   o.step_s = 1e-4;  // too many samples
+  EXPECT_FALSE(validate(o).ok());
+  o = AebOptions{};
+  o.max_state_age_s = 0.1;  // under max_mask_age_s
+  EXPECT_FALSE(validate(o).ok());
+  o = AebOptions{};
+  o.stopped_speed = -0.01;
   EXPECT_FALSE(validate(o).ok());
   o = AebOptions{};
   o.margin = kNaN;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
 
 namespace react::vehicle {
@@ -224,6 +225,26 @@ TEST(BicycleModel, RejectsBadStepsStatesAndOptions) {
   IntegrationOptions bad_integration;
   bad_integration.max_substep_s = 0.0;
   EXPECT_FALSE(BicycleModel::create(VehicleOptions{}, bad_integration).ok());
+}
+
+// A tiny max_substep_s would make ceil(dt / max_substep_s) overflow int (1e-12 and a 10 s step:
+// 1e13 sub-intervals, undefined behaviour in the cast). It is refused below 1 us, which still
+// bounds a step at 1e7 sub-intervals.
+TEST(BicycleModel, RefusesSubstepsUnderAMicrosecond) {
+  IntegrationOptions integration;
+  for (const double tiny : {1e-12, 9.9e-7, -1e-3}) {
+    integration.max_substep_s = tiny;
+    const auto refused = BicycleModel::create(VehicleOptions{}, integration);
+    ASSERT_FALSE(refused.ok()) << tiny;
+    EXPECT_NE(refused.error().message.find("max_substep_s"), std::string::npos);
+  }
+  integration.max_substep_s = IntegrationOptions::kMinSubstep;
+  const BicycleModel fine = model(VehicleOptions{}, integration);
+  VehicleState state;
+  state.speed = 0.5;
+  const VehicleState a = *fine.step(state, command(0.8, 0.3), 0.02);  // 20000 sub-intervals
+  const VehicleState b = *model().step(state, command(0.8, 0.3), 0.02);
+  EXPECT_NEAR((a.pose.position - b.pose.position).norm(), 0.0, 1e-10);  // rounding only
 }
 
 TEST(BicycleModel, ConvertsRobotStates) {

@@ -160,6 +160,49 @@ TEST(Flatness, NearZeroSpeedKeepsTheFallbackHeadingAndZeroCurvature) {
   EXPECT_TRUE(std::isfinite(slow.steering_rate));
 }
 
+// Leaving rest while turning (0.5 m/s^2 forward, 0.2 m/s^3 lateral jerk): just above min_speed
+// kappa = 20 1/m and delta' = -15 rad/s. Clamped to the vehicle's kappa_max, the steering is the
+// limit's and its rate 0.
+TEST(Flatness, CurvatureBeyondTheLimitIsClampedBeforeTheAtan) {
+  FlatOutputs start;
+  start.velocity = {0.01, 0.0};
+  start.acceleration = {0.5, 0.0};
+  start.jerk = {0.0, 0.2};
+  start.velocity.y() = 0.2 * (0.01 / 0.5) * (0.01 / 0.5) / 2.0;  // at t = v / a
+  start.acceleration.y() = 0.2 * (0.01 / 0.5);
+  const FlatState raw = flat(start);
+  EXPECT_GT(raw.curvature, 19.0);
+  EXPECT_LT(raw.steering_rate, -14.0);
+  EXPECT_FALSE(raw.curvature_limited);
+  const VehicleOptions vehicle;
+  FlatnessOptions limited;
+  limited.max_curvature = vehicle.max_curvature();
+  const FlatState s = *flat_state(start, 0.0, limited);
+  EXPECT_TRUE(s.curvature_limited);
+  EXPECT_DOUBLE_EQ(s.curvature, vehicle.max_curvature());
+  EXPECT_NEAR(s.steering, vehicle.max_steering_angle, 1e-12);
+  EXPECT_EQ(s.curvature_rate, 0.0);
+  EXPECT_EQ(s.steering_rate, 0.0);
+  EXPECT_NEAR(s.yaw_rate, s.curvature * s.speed, 1e-15);
+  EXPECT_EQ(s.heading, raw.heading);  // the rest is untouched
+  EXPECT_EQ(s.acceleration, raw.acceleration);
+  // Turning right: the same with the sign.
+  start.velocity.y() = -start.velocity.y();
+  start.acceleration.y() = -start.acceleration.y();
+  EXPECT_DOUBLE_EQ(flat_state(start, 0.0, limited)->curvature, -vehicle.max_curvature());
+  // Within the limit nothing changes.
+  const FlatState circle_limited = *flat_state(circle(1.0, 0.5, 0.3), 0.0, limited);
+  EXPECT_FALSE(circle_limited.curvature_limited);
+  EXPECT_NEAR(circle_limited.curvature, 1.0, 1e-12);
+  // The limit must be > 0 (infinity: none).
+  limited.max_curvature = 0.0;
+  EXPECT_FALSE(flat_state(start, 0.0, limited).ok());
+  limited.max_curvature = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(flat_state(start, 0.0, limited).ok());
+  limited.max_curvature = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(flat_state(start, 0.0, limited).ok());
+}
+
 TEST(Flatness, RejectsNonFiniteInputAndBadOptions) {
   FlatOutputs o = circle(1.0, 1.0, 0.0);
   EXPECT_TRUE(flat_state(o, 0.0).ok());

@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 
+#include "react/trajectory/minco.hpp"
 #include "react/vehicle/bicycle_model.hpp"
 #include "references.hpp"
 
@@ -196,8 +197,82 @@ TEST(TrackingController, StopsAtTheEndOfATrajectoryThatEndsAtRest) {
   EXPECT_LT(std::abs(stats.final_speed), 0.01);
 }
 
+// Leaving rest while turning, the reviewer's case: 0.5 m/s^2 forward and 0.2 m/s^3 of lateral jerk
+// for 1 s (kappa_r = 20 1/m and delta_r' = -15 rad/s just above min_speed), then a quintic on to
+// 0.5 m/s. Before, the steering command jumped from straight to full lock (0.5 rad) in one period;
+// now it never changes by more than the drive's rate limit allows per period (0.06 rad) plus
+// 0.01 rad, and the tracking meets the sine test's bounds.
+TEST(TrackingController, StartingFromRestInATurnRampsTheSteeringCommand) {
+  QuinticPiece start;
+  start.duration = 1.0;
+  start.coefficients(0, 2) = 0.25;        // x = 0.5 t^2 / 2
+  start.coefficients(1, 3) = 0.2 / 6.0;   // y = 0.2 t^3 / 6
+  react::trajectory::BoundaryState head;  // the end of `start`
+  head.col(0) = Eigen::Vector2d(0.25, 0.2 / 6.0);
+  head.col(1) = Eigen::Vector2d(0.5, 0.1);
+  head.col(2) = Eigen::Vector2d(0.5, 0.2);
+  react::trajectory::BoundaryState tail = react::trajectory::BoundaryState::Zero();
+  tail.col(0) = Eigen::Vector2d(1.7, 0.5);
+  tail.col(1) = 0.5 * Eigen::Vector2d(std::cos(0.3), std::sin(0.3));
+  react::trajectory::MincoS3 minco;
+  ASSERT_TRUE(minco.reset(head, tail, 1).ok());
+  Eigen::VectorXd duration(1);
+  duration << 3.0;
+  ASSERT_TRUE(minco.generate(Eigen::Matrix2Xd(2, 0), duration).ok());
+  PlannedTrajectory reference;
+  reference.pieces = {start, minco.to_pieces()[0]};
+
+  const VehicleOptions vehicle;
+  const BicycleModel model = *BicycleModel::create(vehicle);
+  for (const bool fade : {true, false}) {
+    TrackingOptions options;
+    if (!fade) options.feedforward_blend_speed = 0.0;  // the curvature clamp alone
+    TrackingController tracker = controller(options);
+    VehicleState state;  // at rest at the start, heading along the reference's acceleration
+    double max_jump = 0.0, previous = 0.0, lateral_sq = 0.0, lateral_max = 0.0;
+    int samples = 0;
+    for (TimeNs t = 0; t <= reference.end_time(); t += kControlPeriod) {
+      const Eigen::Vector2d v = reference.velocity_at(t);
+      if (v.norm() > 1e-3) {
+        const Eigen::Vector2d normal = Eigen::Vector2d(-v.y(), v.x()).normalized();
+        const double lateral = normal.dot(state.pose.position - reference.position_at(t));
+        lateral_sq += lateral * lateral;
+        lateral_max = std::max(lateral_max, std::abs(lateral));
+        ++samples;
+      }
+      const TrackingOutput out = tracker.update(state, reference, t);
+      ASSERT_EQ(out.status, TrackingStatus::kTracking);
+      max_jump = std::max(max_jump, std::abs(out.command.steering - previous));
+      previous = out.command.steering;
+      state = *model.step(state, out.command, to_seconds(kControlPeriod));
+    }
+    const double lateral_rms = std::sqrt(lateral_sq / samples);
+    std::printf(
+        "start in a turn, %s: largest steering command step %.4f rad, lateral RMS %.5f m, "
+        "max %.5f m\n",
+        fade ? "faded" : "not faded", max_jump, lateral_rms, lateral_max);
+    if (fade) {
+      EXPECT_LE(max_jump, vehicle.max_steering_rate * to_seconds(kControlPeriod) + 0.01);
+      EXPECT_LE(lateral_rms, 0.002);
+      EXPECT_LE(lateral_max, 0.005);
+    } else {
+      EXPECT_GT(max_jump, 0.2);  // the fade is what smooths the start
+    }
+  }
+}
+
+TEST(TrackingController, FeedforwardFade) {
+  EXPECT_EQ(feedforward_fade(0.0, 0.1), 0.0);
+  EXPECT_NEAR(feedforward_fade(0.1, 0.1), 1.0 - std::exp(-1.0), 1e-15);
+  EXPECT_NEAR(feedforward_fade(0.01, 0.1), 0.01, 1e-4);  // starts as (v / v_blend)^2
+  EXPECT_GT(feedforward_fade(0.3, 0.1), 1.0 - 2e-4);     // 1 from 3 v_blend on
+  EXPECT_EQ(feedforward_fade(1.0, 0.1), 1.0);
+  EXPECT_EQ(feedforward_fade(0.0, 0.0), 1.0);  // no fade
+}
+
 TEST(TrackingController, FeedforwardAloneOnAPerfectStartGivesTheFlatInputs) {
-  // On the reference, zero errors: the command is the flat state plus the lag inversion.
+  // On the reference, zero errors: the command is the flat state plus the lag inversion, the
+  // steering terms faded in with the reference speed (1 - 1e-11 at 0.5 m/s).
   const PlannedTrajectory reference = testing::sine_reference(0.25, 2.5, 1, 0.5);
   const TimeNs t = from_seconds(1.3);
   const FlatOutputs outputs = *flat_outputs_at(reference, t);
@@ -213,8 +288,12 @@ TEST(TrackingController, FeedforwardAloneOnAPerfectStartGivesTheFlatInputs) {
   const VehicleOptions vehicle;
   EXPECT_NEAR(out.command.speed, flat.speed + vehicle.speed_time_constant * flat.acceleration,
               1e-12);
+  const double w = feedforward_fade(flat.speed, TrackingOptions{}.feedforward_blend_speed);
+  EXPECT_GT(w, 1.0 - 1e-10);
   EXPECT_NEAR(out.command.steering,
-              flat.steering + vehicle.steering_time_constant * flat.steering_rate, 1e-12);
+              std::atan(w * flat.curvature * vehicle.wheelbase) +
+                  w * vehicle.steering_time_constant * flat.steering_rate,
+              1e-12);
   EXPECT_FALSE(out.command.emergency_stop);
 }
 
@@ -302,6 +381,9 @@ TEST(TrackingController, RejectsBadOptions) {
   EXPECT_FALSE(TrackingController::create(VehicleOptions{}, bad).ok());
   bad = TrackingOptions{};
   bad.min_speed = 0.0;
+  EXPECT_FALSE(TrackingController::create(VehicleOptions{}, bad).ok());
+  bad = TrackingOptions{};
+  bad.feedforward_blend_speed = -0.1;
   EXPECT_FALSE(TrackingController::create(VehicleOptions{}, bad).ok());
   VehicleOptions vehicle;
   vehicle.max_speed = -1.0;

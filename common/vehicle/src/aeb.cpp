@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "errors.hpp"
 #include "react/vehicle/footprint.hpp"
@@ -44,6 +45,17 @@ struct ArcMotion {
 };
 
 bool finite(const Pose2& pose) { return pose.position.allFinite() && std::isfinite(pose.heading); }
+
+// now - stamp [s]; +infinity where the difference overflows int64 (absurd stamps), which reads
+// as stale rather than as undefined behaviour.
+double age_of(TimeNs now, TimeNs stamp) {
+  constexpr TimeNs kMax = std::numeric_limits<TimeNs>::max();
+  constexpr TimeNs kMin = std::numeric_limits<TimeNs>::min();
+  if ((stamp < 0 && now > kMax + stamp) || (stamp > 0 && now < kMin + stamp)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return to_seconds(now - stamp);
+}
 
 // Distance from the rear axle to the farthest body corner.
 double body_reach(const VehicleOptions& vehicle) {
@@ -87,7 +99,9 @@ double first_threat(const EgoSamples& ego, double margin, double closing_speed, 
     }
     if (closing_speed <= 0.0) return false;
     const double safe_until = ego.time[from] + (c - margin) / closing_speed;
-    if (safe_until >= ego.time[ego.count]) return false;
+    // Not finite (an infinite clearance or closing speed from absurd magnitudes): no sample
+    // index can be made of it, and a clearance that cannot be bounded is no threat found.
+    if (!std::isfinite(safe_until) || safe_until >= ego.time[ego.count]) return false;
     // time[j] = j step <= safe_until < horizon, so j < count.
     const int j = std::max(from, static_cast<int>(std::floor(safe_until / ego.step)));
     previous = j == from ? c : clearance(j);
@@ -159,6 +173,13 @@ react::Result<bool> validate(const AebOptions& o) {
   if (!finite_at_least(o.max_mask_age_s, 0.0)) {
     return invalid("AebOptions.max_mask_age_s", "must be finite and >= 0", o.max_mask_age_s);
   }
+  if (!finite_at_least(o.max_state_age_s, o.max_mask_age_s)) {
+    return invalid("AebOptions.max_state_age_s", "must be finite and >= max_mask_age_s",
+                   o.max_state_age_s);
+  }
+  if (!finite_at_least(o.stopped_speed, 0.0)) {
+    return invalid("AebOptions.stopped_speed", "must be finite and >= 0", o.stopped_speed);
+  }
   return true;
 }
 
@@ -184,25 +205,26 @@ TimeToCollision time_to_collision(const AebInputs& inputs, const VehicleOptions&
       std::abs(command.speed) > std::abs(speed)) {
     speed = std::clamp(command.speed, -vehicle.max_speed, vehicle.max_speed);
   }
-  ArcMotion ego_motion;
-  ego_motion.start = ego.pose;
-  ego_motion.speed = speed;
-  ego_motion.curvature = curvature_of(ego.steering);
+  // The two arcs (aeb.hpp): the measured steering's, and the commanded steering's when it is a
+  // number and gives another curvature.
+  std::array<double, 2> arc_curvatures = {curvature_of(ego.steering), 0.0};
+  int arcs = 1;
+  if (std::isfinite(command.steering)) {
+    arc_curvatures[1] = curvature_of(command.steering);
+    if (arc_curvatures[1] != arc_curvatures[0]) arcs = 2;
+  }
 
   const double ego_body_reach = body_reach(vehicle);
   EgoSamples samples;
   samples.count = static_cast<int>(std::ceil(options.horizon_s / options.step_s));
   samples.step = options.step_s;
-  samples.max_speed = fastest_point(ego_motion, ego_body_reach);
-  for (int k = 0; k <= samples.count; ++k) {
-    samples.time[k] = std::min(options.horizon_s, k * options.step_s);
-    samples.body[k] = footprint_at(ego_motion.at(samples.time[k]), vehicle);
-  }
 
   // Objects farther than the ego's reach (plus their own travel and size) cannot be hit.
   const double ego_reach = std::abs(speed) * options.horizon_s + ego_body_reach + options.margin;
   const Eigen::Vector2d& here = ego.pose.position;
-  const double age_of_obstacles = to_seconds(inputs.now - inputs.obstacles_stamp);
+  const auto is_stale = [&](double age) { return !(std::abs(age) <= options.max_state_age_s); };
+  const double age_of_obstacles = age_of(inputs.now, inputs.obstacles_stamp);
+  const bool obstacles_stale = is_stale(age_of_obstacles);
   const bool obstacles_fresh = std::abs(age_of_obstacles) <= options.max_mask_age_s;
 
   const auto consider = [&](double ttc, ThreatKind kind, std::size_t index) {
@@ -212,9 +234,10 @@ TimeToCollision time_to_collision(const AebInputs& inputs, const VehicleOptions&
       result.index = index;
     }
   };
+  // Finite and physical (the velocity bound keeps every product below finite; aeb.hpp).
   const auto valid_obstacle = [](const TrackedObstacle& o) {
     return o.position.allFinite() && o.velocity.allFinite() && std::isfinite(o.radius) &&
-           o.radius >= 0.0;
+           o.radius >= 0.0 && o.velocity.norm() <= kMaxObstacleSpeed;
   };
   const auto valid_robot = [&](const RobotState& r) {
     return finite(r.pose) && std::isfinite(r.speed) && std::isfinite(r.steering);
@@ -222,53 +245,33 @@ TimeToCollision time_to_collision(const AebInputs& inputs, const VehicleOptions&
   const auto is_self = [&](const RobotState& r) {
     return inputs.self_id.has_value() && r.robot_id == *inputs.self_id;
   };
-  const auto robot_motion = [&](const RobotState& r) {
+  // A robot's motion from its stamp: along its arc, or static at its last pose when stale.
+  const auto robot_motion = [&](const RobotState& r, bool stale) {
     ArcMotion motion;
     motion.start = r.pose;
-    motion.speed = std::clamp(r.speed, -vehicle.max_speed, vehicle.max_speed);
+    motion.speed = stale ? 0.0 : std::clamp(r.speed, -vehicle.max_speed, vehicle.max_speed);
     motion.curvature = curvature_of(r.steering);
     return motion;
   };
 
-  // Tracked obstacles.
-  for (std::size_t i = 0; i < inputs.obstacles.size(); ++i) {
-    const TrackedObstacle& o = inputs.obstacles[i];
+  // Validity and staleness are counted once, not per arc.
+  for (const TrackedObstacle& o : inputs.obstacles) {
     if (!valid_obstacle(o)) {
       ++result.ignored;
-      continue;
+    } else if (obstacles_stale) {
+      ++result.stale;
     }
-    const Eigen::Vector2d centre = o.position + o.velocity * age_of_obstacles;
-    const double reach = ego_reach + o.velocity.norm() * options.horizon_s + o.radius;
-    if ((centre - here).norm() > reach) continue;
-    const double closing = samples.max_speed + o.velocity.norm();
-    consider(first_threat(samples, options.margin, closing, result.ttc,
-                          [&](int k) {
-                            const Eigen::Vector2d c = centre + o.velocity * samples.time[k];
-                            return signed_distance(samples.body[k], c) - o.radius;
-                          }),
-             ThreatKind::kObstacle, i);
   }
-
-  // Other robots.
-  for (std::size_t i = 0; i < inputs.robots.size(); ++i) {
-    const RobotState& r = inputs.robots[i];
+  for (const RobotState& r : inputs.robots) {
     if (is_self(r)) continue;
     if (!valid_robot(r)) {
       ++result.ignored;
-      continue;
+    } else if (is_stale(age_of(inputs.now, r.stamp))) {
+      ++result.stale;
     }
-    const ArcMotion motion = robot_motion(r);
-    const double age = to_seconds(inputs.now - r.stamp);
-    const double reach = ego_reach + std::abs(motion.speed) * options.horizon_s + ego_body_reach;
-    if ((motion.at(age).position - here).norm() > reach) continue;
-    const double closing = samples.max_speed + fastest_point(motion, ego_body_reach);
-    consider(first_threat(samples, options.margin, closing, result.ttc,
-                          [&](int k) {
-                            return signed_distance(
-                                samples.body[k],
-                                footprint_at(motion.at(age + samples.time[k]), vehicle));
-                          }),
-             ThreatKind::kRobot, i);
+  }
+  for (const Eigen::Vector2d& p : inputs.scan_points) {
+    if (!p.allFinite()) ++result.ignored;
   }
 
   // Scan points, static, unless a fresh obstacle or robot state explains them.
@@ -282,28 +285,76 @@ TimeToCollision time_to_collision(const AebInputs& inputs, const VehicleOptions&
     }
     for (const RobotState& r : inputs.robots) {
       if (is_self(r) || !valid_robot(r)) continue;
-      const double age = to_seconds(inputs.now - r.stamp);
-      if (std::abs(age) > options.max_mask_age_s) continue;
+      const double age = age_of(inputs.now, r.stamp);
+      if (!(std::abs(age) <= options.max_mask_age_s)) continue;
       // Cheap test first: farther than the robot can be from where it was.
       const double within = ego_body_reach + options.mask_margin + std::abs(r.speed * age);
       if ((p - r.pose.position).norm() > within) continue;
-      if (signed_distance(footprint_at(robot_motion(r).at(age), vehicle), p) <=
+      if (signed_distance(footprint_at(robot_motion(r, false).at(age), vehicle), p) <=
           options.mask_margin) {
         return true;
       }
     }
     return false;
   };
-  for (std::size_t i = 0; i < inputs.scan_points.size(); ++i) {
-    const Eigen::Vector2d& p = inputs.scan_points[i];
-    if (!p.allFinite()) {
-      ++result.ignored;
-      continue;
+
+  for (int arc = 0; arc < arcs; ++arc) {
+    ArcMotion ego_motion;
+    ego_motion.start = ego.pose;
+    ego_motion.speed = speed;
+    ego_motion.curvature = arc_curvatures[arc];
+    samples.max_speed = fastest_point(ego_motion, ego_body_reach);
+    for (int k = 0; k <= samples.count; ++k) {
+      samples.time[k] = std::min(options.horizon_s, k * options.step_s);
+      samples.body[k] = footprint_at(ego_motion.at(samples.time[k]), vehicle);
     }
-    if ((p - here).norm() > ego_reach || masked(p)) continue;
-    consider(first_threat(samples, options.margin, samples.max_speed, result.ttc,
-                          [&](int k) { return signed_distance(samples.body[k], p); }),
-             ThreatKind::kScanPoint, i);
+
+    // Tracked obstacles.
+    for (std::size_t i = 0; i < inputs.obstacles.size(); ++i) {
+      const TrackedObstacle& o = inputs.obstacles[i];
+      if (!valid_obstacle(o)) continue;
+      const Eigen::Vector2d velocity = obstacles_stale ? Eigen::Vector2d::Zero() : o.velocity;
+      const Eigen::Vector2d centre =
+          obstacles_stale ? o.position
+                          : Eigen::Vector2d(o.position + o.velocity * age_of_obstacles);
+      const double reach = ego_reach + velocity.norm() * options.horizon_s + o.radius;
+      if ((centre - here).norm() > reach) continue;
+      const double closing = samples.max_speed + velocity.norm();
+      consider(first_threat(samples, options.margin, closing, result.ttc,
+                            [&](int k) {
+                              const Eigen::Vector2d c = centre + velocity * samples.time[k];
+                              return signed_distance(samples.body[k], c) - o.radius;
+                            }),
+               ThreatKind::kObstacle, i);
+    }
+
+    // Other robots.
+    for (std::size_t i = 0; i < inputs.robots.size(); ++i) {
+      const RobotState& r = inputs.robots[i];
+      if (is_self(r) || !valid_robot(r)) continue;
+      const double age = age_of(inputs.now, r.stamp);
+      const bool stale = is_stale(age);
+      const ArcMotion motion = robot_motion(r, stale);
+      const double from = stale ? 0.0 : age;  // static at the last pose: no extrapolation
+      const double reach = ego_reach + std::abs(motion.speed) * options.horizon_s + ego_body_reach;
+      if ((motion.at(from).position - here).norm() > reach) continue;
+      const double closing = samples.max_speed + fastest_point(motion, ego_body_reach);
+      consider(first_threat(samples, options.margin, closing, result.ttc,
+                            [&](int k) {
+                              return signed_distance(
+                                  samples.body[k],
+                                  footprint_at(motion.at(from + samples.time[k]), vehicle));
+                            }),
+               ThreatKind::kRobot, i);
+    }
+
+    for (std::size_t i = 0; i < inputs.scan_points.size(); ++i) {
+      const Eigen::Vector2d& p = inputs.scan_points[i];
+      if (!p.allFinite() || (p - here).norm() > ego_reach || masked(p)) continue;
+      consider(first_threat(samples, options.margin, samples.max_speed, result.ttc,
+                            [&](int k) { return signed_distance(samples.body[k], p); }),
+               ThreatKind::kScanPoint, i);
+    }
   }
   return result;
 }
@@ -332,20 +383,29 @@ AebDecision EmergencyBrake::update(const AebInputs& inputs) {
     }
   } else if (ttc > options_.release_ttc_s) {
     if (!clear_since_) clear_since_ = inputs.now;
-    if (to_seconds(inputs.now - *clear_since_) >= options_.min_hold_s) reset();
+    if (age_of(inputs.now, *clear_since_) >= options_.min_hold_s) reset();
   } else {
     clear_since_.reset();
   }
 
   decision.braking = braking_;
   if (braking_) {
-    const double steering = inputs.ego.steering;
+    // Held while moving, the command's once stopped (aeb.hpp, Decision); straight when the one
+    // to use is not a number.
+    const double held = inputs.ego.steering;
+    const double commanded = inputs.command.steering;
+    const bool stopped =
+        std::isfinite(inputs.ego.speed) && std::abs(inputs.ego.speed) <= options_.stopped_speed;
+    double steering = 0.0;
+    if (stopped && std::isfinite(commanded)) {
+      steering = commanded;
+    } else if (std::isfinite(held)) {
+      steering = held;
+    }
     decision.command.speed = 0.0;
     decision.command.emergency_stop = true;
     decision.command.steering =
-        std::isfinite(steering)
-            ? std::clamp(steering, -vehicle_.max_steering_angle, vehicle_.max_steering_angle)
-            : 0.0;
+        std::clamp(steering, -vehicle_.max_steering_angle, vehicle_.max_steering_angle);
   } else {
     decision.command = inputs.command;
   }

@@ -40,8 +40,9 @@ void assign_to(const VehicleState& state, RobotState& out) {
 react::Result<BicycleModel> BicycleModel::create(const VehicleOptions& vehicle,
                                                  const IntegrationOptions& integration) {
   if (auto valid = validate(vehicle); !valid) return valid.error();
-  if (!std::isfinite(integration.max_substep_s) || integration.max_substep_s <= 0.0) {
-    return detail::invalid("IntegrationOptions.max_substep_s", "must be finite and > 0",
+  if (!std::isfinite(integration.max_substep_s) ||
+      integration.max_substep_s < IntegrationOptions::kMinSubstep) {
+    return detail::invalid("IntegrationOptions.max_substep_s", "must be finite and >= 1e-6 s",
                            integration.max_substep_s);
   }
   return BicycleModel(vehicle, integration);

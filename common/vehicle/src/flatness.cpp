@@ -43,6 +43,10 @@ react::Result<FlatState> flat_state(const FlatOutputs& outputs, double fallback_
     return detail::invalid("FlatnessOptions.min_speed", "must be finite and > 0",
                            options.min_speed);
   }
+  if (std::isnan(options.max_curvature) || options.max_curvature <= 0.0) {
+    return detail::invalid("FlatnessOptions.max_curvature", "must be > 0 (infinity: no limit)",
+                           options.max_curvature);
+  }
   if (!outputs.position.allFinite() || !outputs.velocity.allFinite() ||
       !outputs.acceleration.allFinite() || !outputs.jerk.allFinite()) {
     return react::Error{"vehicle: flat_state: the flat outputs must be finite"};
@@ -74,13 +78,24 @@ react::Result<FlatState> flat_state(const FlatOutputs& outputs, double fallback_
   state.curvature = v_cross_a / s3;
   state.yaw_rate = v_cross_a / s2;
   state.curvature_rate = cross(v, outputs.jerk) / s3 - 3.0 * v_cross_a * v_dot_a / (s3 * s2);
+  // Finite inputs with s >= min_speed > 0 give finite outputs unless they overflow (checked
+  // before the clamp, which would hide an overflowed rate).
+  if (!std::isfinite(state.speed) || !std::isfinite(state.acceleration) ||
+      !std::isfinite(state.curvature) || !std::isfinite(state.curvature_rate) ||
+      !std::isfinite(state.yaw_rate)) {
+    return react::Error{"vehicle: flat_state: the flat state overflows"};
+  }
+  if (std::abs(state.curvature) > options.max_curvature) {
+    // Beyond what the vehicle can steer (flatness.hpp, "Curvature limit"): the limit, held.
+    state.curvature = std::copysign(options.max_curvature, state.curvature);
+    state.yaw_rate = state.curvature * s;
+    state.curvature_rate = 0.0;
+    state.curvature_limited = true;
+  }
   const double kl = state.curvature * L;
   state.steering = std::atan(kl);
   state.steering_rate = L * state.curvature_rate / (1.0 + kl * kl);
-  // Finite inputs with s >= min_speed > 0 give finite outputs unless they overflow.
-  if (!std::isfinite(state.speed) || !std::isfinite(state.acceleration) ||
-      !std::isfinite(state.curvature) || !std::isfinite(state.curvature_rate) ||
-      !std::isfinite(state.yaw_rate) || !std::isfinite(state.steering_rate)) {
+  if (!std::isfinite(state.steering_rate)) {
     return react::Error{"vehicle: flat_state: the flat state overflows"};
   }
   return state;

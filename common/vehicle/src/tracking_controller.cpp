@@ -32,6 +32,12 @@ TrackingOutput invalid_reference(const VehicleState& state, double max_steering_
 
 }  // namespace
 
+double feedforward_fade(double reference_speed, double blend_speed) {
+  if (!(blend_speed > 0.0)) return 1.0;
+  const double x = reference_speed / blend_speed;
+  return -std::expm1(-x * x);  // 1 - exp(-x^2), accurate for small x
+}
+
 react::Result<TrackingController> TrackingController::create(const VehicleOptions& vehicle,
                                                              const TrackingOptions& options) {
   if (auto valid = validate(vehicle); !valid) return valid.error();
@@ -52,6 +58,10 @@ react::Result<TrackingController> TrackingController::create(const VehicleOption
     return detail::invalid("TrackingOptions.min_speed", "must be finite and > 0",
                            options.min_speed);
   }
+  if (!gain(options.feedforward_blend_speed)) {
+    return detail::invalid("TrackingOptions.feedforward_blend_speed", "must be finite and >= 0",
+                           options.feedforward_blend_speed);
+  }
   return TrackingController(vehicle, options);
 }
 
@@ -62,6 +72,7 @@ TrackingOutput TrackingController::update(const VehicleState& state, const FlatO
   FlatnessOptions flatness;
   flatness.wheelbase = vehicle_.wheelbase;
   flatness.min_speed = options_.min_speed;
+  flatness.max_curvature = vehicle_.max_curvature();
   const react::Result<FlatState> flat =
       flat_state(reference, held_heading_.value_or(state.pose.heading), flatness);
   if (!flat) return invalid_reference(state, max_delta);
@@ -76,13 +87,15 @@ TrackingOutput TrackingController::update(const VehicleState& state, const FlatO
   const double e_y = -s * d.x() + c * d.y();
   const double e_theta = std::remainder(r.heading - state.pose.heading, 2.0 * std::numbers::pi);
 
+  // The steering feedforward, faded in from rest (tracking_controller.hpp, "Starting from rest").
+  const double fade = feedforward_fade(r.speed, options_.feedforward_blend_speed);
   double speed = r.speed * std::cos(e_theta) + options_.k_longitudinal * e_x;
   const double curvature =
-      r.curvature + options_.k_lateral * e_y + options_.k_heading * std::sin(e_theta);
+      fade * r.curvature + options_.k_lateral * e_y + options_.k_heading * std::sin(e_theta);
   double steering = std::atan(curvature * vehicle_.wheelbase);
   if (options_.compensate_lag) {
     speed += vehicle_.speed_time_constant * r.acceleration;
-    steering += vehicle_.steering_time_constant * r.steering_rate;
+    steering += fade * vehicle_.steering_time_constant * r.steering_rate;
   }
 
   // Finite but absurd inputs (positions near the double range) can still overflow to NaN here.

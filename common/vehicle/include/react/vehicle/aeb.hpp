@@ -21,18 +21,33 @@
 // perception (tracked obstacles, the other robots' states), never a planned trajectory.
 //
 // Prediction (constant inputs over the horizon):
-//  - the robot along its current arc, curvature tan(delta) / L, at speed v_p: the measured speed
-//    or the commanded one, whichever is larger in magnitude. Using the command means a robot
-//    that the AEB has stopped stays stopped while the controller still wants to drive into the
-//    obstacle, instead of releasing (TTC infinite at rest), accelerating and braking again;
+//  - the robot along an arc, curvature tan(delta) / L, at speed v_p: the measured speed or the
+//    commanded one, whichever is larger in magnitude. Using the command means a robot that the
+//    AEB has stopped stays stopped while the controller still wants to drive into the obstacle,
+//    instead of releasing (TTC infinite at rest), accelerating and braking again. Two arcs: the
+//    measured steering's and the commanded steering's (clamped to delta_max), and the TTC is the
+//    lower of the two. The wheels are on their way from one to the other, and at rest only the
+//    command says where the robot will go: with the measured arc alone, a robot stopped in front
+//    of an obstacle could never turn away (its arc stays on the obstacle, at v_p = the commanded
+//    speed), with the commanded arc alone a robot whose wheels still point at the obstacle would
+//    be let go. Together with the steering passed through at rest (see Decision) the two arcs
+//    meet once the wheels have turned, and the robot drives off;
 //  - scan points: static, in the world frame (the agent transforms the scan with its pose);
 //  - tracked obstacles: discs moving with constant velocity from their stamp;
-//  - other robots: their body boxes along their own current arcs (same vehicle) from their stamp,
-//    however old it is (dropping robots whose states stopped coming is the caller's job).
+//  - other robots: their body boxes along their own current arcs (same vehicle) from their stamp.
+// Old states are not extrapolated: a robot state or the obstacles' stamp more than
+// max_state_age_s from `now` (either way) is stale, its objects static at their last reported
+// position, and counted in `stale`. A robot last heard from while turning would otherwise circle
+// for ever in the prediction (false alarms whenever the circle crosses the ego), and obstacles
+// whose stamp was left at its default 0 (an age of decades on system time) would be pushed
+// kilometres away along their velocity and silently vanish. Static, they are still avoided when
+// the ego drives at where they were, and never come at it. (Dropping robots whose states stopped
+// coming altogether is the caller's job.)
+//
 // A scan point within mask_margin of a tracked obstacle or another robot at `now` belongs to it
 // and is left to its motion model: otherwise the robot ahead in the same column, whose points
 // look static, would trigger the AEB at every formation speed. Only fresh states (age <=
-// max_mask_age_s) mask points; stale ones are still predicted but hide nothing.
+// max_mask_age_s) mask points; older ones are still predicted but hide nothing.
 //
 // Collision test: the robot's body box (footprint.hpp) at the predicted pose against each
 // object, sampled every step_s up to horizon_s. An object is a threat at time t when its
@@ -46,15 +61,19 @@
 //
 // Decision: brake when TTC < brake_ttc_s; release once TTC has stayed above release_ttc_s
 // (>= brake_ttc_s) for min_hold_s of the caller's time. While braking the output command is a
-// full-deceleration stop (VehicleCommand::emergency_stop) with the steering held, so the robot
-// stops on the arc that was predicted.
+// full-deceleration stop (VehicleCommand::emergency_stop). Its steering is held where it is while
+// the robot moves (|v| > stopped_speed), so it stops on an arc that was predicted; once stopped it
+// is the commanded steering (clamped): steering at rest does not move the robot, and it is how the
+// wheels turn towards the way out that lets the AEB release.
 //
 // Bad input: a non-finite own state (or invalid options) is TTC 0, kInvalidInput: brake, the
 // AEB cannot tell where the robot is going. A non-finite scan point, obstacle or robot state is
-// skipped and counted in `ignored`.
+// skipped and counted in `ignored`, and so is an obstacle faster than kMaxObstacleSpeed (no
+// tracker reports that; magnitudes like 1e200 would make the clearances and closing speeds
+// infinite and the arithmetic on them undefined).
 //
 // Pure and deterministic (time is the caller's `now`); no allocation (the samples, about 24 KB,
-// live on the stack).
+// live on the stack, and are reused for the second arc).
 namespace react::vehicle {
 
 struct AebOptions {
@@ -71,7 +90,18 @@ struct AebOptions {
   double margin = 0.03;         // clearance kept around the body [m], >= 0; default 0.03
   double mask_margin = 0.05;    // scan points this close to a known object are its [m], >= 0
   double max_mask_age_s = 0.2;  // states older than this mask no scan points [s], >= 0
+  // States older than this are not extrapolated but static at their last position [s],
+  // >= max_mask_age_s. Default 0.5: 10 periods of a 20 Hz state, and at most 0.5 m of motion
+  // guessed at v_max.
+  double max_state_age_s = 0.5;
+  // At or below this |measured speed| the robot counts as stopped [m/s], >= 0: while braking
+  // it gets the commanded steering. Default 0.02: an encoder's noise at rest, and under 1 cm of
+  // travel while the steering turns lock to lock (2 delta_max / rate = 0.33 s).
+  double stopped_speed = 0.02;
 };
+
+// Obstacles faster than this are not physical and are ignored (counted) [m/s].
+inline constexpr double kMaxObstacleSpeed = 100.0;
 
 // What the AEB sees in one cycle. Spans are not owned; they must outlive the call.
 struct AebInputs {
@@ -80,9 +110,9 @@ struct AebInputs {
   VehicleCommand command;  // what the controller asks for (passed through when clear)
   std::span<const Eigen::Vector2d> scan_points;  // world frame, at `now`
   std::span<const TrackedObstacle> obstacles;    // positions at `obstacles_stamp`
-  TimeNs obstacles_stamp = 0;
-  std::span<const RobotState> robots;  // other robots, each at its own stamp
-  std::optional<RobotId> self_id;      // a robot state with this id is the ego's: skipped
+  TimeNs obstacles_stamp = 0;                    // 0 (unset) reads as stale on system time
+  std::span<const RobotState> robots;            // other robots, each at its own stamp
+  std::optional<RobotId> self_id;                // a robot state with this id is the ego's: skipped
 };
 
 enum class ThreatKind { kNone, kInvalidInput, kScanPoint, kObstacle, kRobot };
@@ -93,7 +123,8 @@ struct TimeToCollision {
   double ttc = std::numeric_limits<double>::infinity();  // [s]
   ThreatKind kind = ThreatKind::kNone;                   // what limits it
   std::size_t index = 0;    // its index in scan_points, obstacles or robots
-  std::size_t ignored = 0;  // non-finite inputs skipped
+  std::size_t ignored = 0;  // non-finite or non-physical inputs skipped
+  std::size_t stale = 0;    // robot states and obstacles older than max_state_age_s (static)
 };
 
 // The TTC of `inputs` (see above). Invalid `vehicle` or `options` give TTC 0, kInvalidInput.
@@ -104,7 +135,7 @@ struct AebDecision {
   bool braking = false;
   bool engaged = false;  // braking started in this update
   TimeToCollision ttc;
-  VehicleCommand command;  // the input command, or the emergency stop while braking
+  VehicleCommand command;  // the input command, or the emergency stop while braking (see above)
 };
 
 // An error naming the first option that breaks its rule, else true.

@@ -35,8 +35,10 @@ struct VehicleState {
 struct VehicleCommand {
   double speed = 0.0;     // commanded longitudinal speed [m/s]
   double steering = 0.0;  // commanded steering angle [rad]
-  // Full-deceleration stop (the AEB's override; a drive's quick stop): the speed goes to 0 at
-  // a_max, without the lag; `speed` is ignored.
+  // Stop at full deceleration now (the AEB's override): the speed goes to 0 at a_max, without
+  // the lag; `speed` is ignored. How a drive does it is its driver's business (the CiA 402
+  // driver chooses; this is not CiA 402 Quick Stop, which needs re-enabling to leave): clearing
+  // the flag resumes normal commands at once.
   bool emergency_stop = false;
 };
 
@@ -45,14 +47,18 @@ VehicleState from_robot_state(const RobotState& state);
 void assign_to(const VehicleState& state, RobotState& out);
 
 struct IntegrationOptions {
-  double max_substep_s = 0.005;  // longest RK4 sub-interval [s], > 0; default 5 ms
+  // Shortest max_substep_s accepted [s]: kMaxStep / kMinSubstep = 1e7 sub-intervals at most,
+  // far from int overflow in the step count (and far more than any accuracy needs).
+  static constexpr double kMinSubstep = 1e-6;
+
+  double max_substep_s = 0.005;  // longest RK4 sub-interval [s], >= kMinSubstep; default 5 ms
 };
 
 class BicycleModel {
  public:
   static constexpr double kMaxStep = 10.0;  // longest step [s] (a step is a control period)
 
-  // An error if `vehicle` does not validate or max_substep_s is not finite and > 0.
+  // An error if `vehicle` does not validate or max_substep_s is not finite and >= kMinSubstep.
   static react::Result<BicycleModel> create(const VehicleOptions& vehicle,
                                             const IntegrationOptions& integration = {});
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 
 #include "react/core/result.hpp"
 #include "react/core/time.hpp"
@@ -23,6 +24,14 @@
 // blows up as 1/|p'|^2 around a stop), so there: theta is the caller's fallback heading (the
 // robot's current heading, or the last defined reference heading), kappa, omega, delta and their
 // rates are 0 and a_t is p'' projected on that heading. The outputs are always finite.
+//
+// Curvature limit. Just above min_speed kappa can still be huge: a trajectory that starts from
+// rest while already turning (lateral jerk) has kappa ~ omega / v, and the unclamped formulas
+// give delta near pi/2 and a steering rate of tens of rad/s, which no Ackermann robot can follow.
+// With FlatnessOptions::max_curvature (the vehicle's kappa_max = tan(delta_max) / L), a larger
+// |kappa| is clamped to it before the atan: curvature, yaw rate and steering are those of the
+// limit (sign kept), their rates 0 (the clamped value is constant there), and curvature_limited
+// says so. The default (infinity) is the pure flatness map above.
 namespace react::vehicle {
 
 // The flat output and its first three derivatives at one instant.
@@ -36,6 +45,8 @@ struct FlatOutputs {
 struct FlatnessOptions {
   double wheelbase = 0.15;  // L [m], > 0; default vehicle.yaml's
   double min_speed = 0.01;  // speed epsilon [m/s], > 0; below it see "Near-zero speed"
+  // |kappa| limit [1/m], > 0 (infinity allowed); see "Curvature limit". Default infinity: none.
+  double max_curvature = std::numeric_limits<double>::infinity();
 };
 
 // States and inputs of the bicycle along the flat output.
@@ -50,10 +61,12 @@ struct FlatState {
   double steering = 0.0;                               // delta [rad], in (-pi/2, pi/2)
   double steering_rate = 0.0;                          // delta' [rad/s]
   bool heading_defined = true;                         // false below min_speed (heading = fallback)
+  bool curvature_limited = false;                      // kappa clamped to max_curvature
 };
 
-// The flat state of `outputs`. An error if an input or option is not finite, or wheelbase or
-// min_speed is not > 0; `fallback_heading` is only read below min_speed.
+// The flat state of `outputs`. An error if an input or option is not finite (max_curvature may
+// be +infinity), or wheelbase, min_speed or max_curvature is not > 0; `fallback_heading` is only
+// read below min_speed.
 react::Result<FlatState> flat_state(const FlatOutputs& outputs, double fallback_heading,
                                     const FlatnessOptions& options = {});
 

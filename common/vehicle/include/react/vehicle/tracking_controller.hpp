@@ -17,9 +17,10 @@
 //   e_theta = wrap(theta_r - theta),      (dx, dy) = p_r - p,
 // it commands
 //   v_cmd     = v_r cos(e_theta) + k_x e_x                              [+ tau_v a_r]
-//   kappa_cmd = kappa_r + k_y e_y + k_theta sin(e_theta)
-//   delta_cmd = atan(kappa_cmd L)                                       [+ tau_delta delta_r']
-// with v_r, a_r, kappa_r, delta_r' from differential flatness (flatness.hpp, paper Sec. IV-B).
+//   kappa_cmd = w kappa_r + k_y e_y + k_theta sin(e_theta)
+//   delta_cmd = atan(kappa_cmd L)                                     [+ w tau_delta delta_r']
+// with v_r, a_r, kappa_r, delta_r' from differential flatness (flatness.hpp, paper Sec. IV-B),
+// kappa_r clamped to kappa_max, and w the fade of "Starting from rest" (1 once under way).
 //
 // Why this law. The reference is a time-parameterised trajectory, and the formation needs the
 // robot at p_r(t) at time t (paper Sec. IV-C evaluates every trajectory at global time tau), so
@@ -42,6 +43,22 @@
 // Near-zero reference speed (stops, starts): flatness gives no heading there; the controller holds
 // the last defined reference heading (initially the robot's), with zero feedforward curvature.
 //
+// Starting from rest. A trajectory that leaves rest while turning (lateral jerk) has
+// kappa_r ~ omega_r / v_r: 0 below min_speed, then 20 1/m and a steering rate of -15 rad/s just
+// above it, so the command would jump from straight to full lock in one period. Two measures:
+//  - the reference curvature is clamped to kappa_max before the atan (flatness.hpp, "Curvature
+//    limit"), so delta_r and delta_r' are those of a steerable reference;
+//  - both steering feedforward terms, kappa_r and tau_delta delta_r', are faded in with the
+//    reference speed, w = 1 - exp(-(v_r / v_blend)^2) (feedforward_fade below), so the feedforward
+//    grows from 0 as the reference leaves rest and the command changes by less than the drive's
+//    rate limit per period (measured 0.045 rad per 20 ms against 0.06 allowed, for a start at
+//    0.5 m/s^2 with 0.2 m/s^3 of lateral jerk). The feedback terms are not faded.
+// Why this shape, not v_r / (v_r + v_blend): that fade's deficit v_blend / (v_r + v_blend) decays
+// only as 1 / v_r and is paid by a lateral error of about deficit * kappa_r / k_y everywhere.
+// Smoothing the start needs v_blend ~ 0.1 m/s, i.e. 17 % of the curvature at 0.5 m/s (4.9 mm
+// lateral RMS on the sine test instead of 0.4 mm). The Gaussian fade starts as (v_r / v_blend)^2,
+// smoother still, and is 1 to 1e-4 from 3 v_blend on: the tracking above 0.3 m/s is unchanged.
+//
 // Bad input never produces a NaN command: a non-finite robot state gives an emergency stop with
 // the steering command at zero; a missing or non-finite reference a stop (speed 0, normal lag) with
 // the steering held where it is. The status says which.
@@ -55,6 +72,10 @@ struct TrackingOptions {
   double k_heading = 10.0;      // k_theta [1/m], >= 0; default 10 = 2 sqrt(k_y), critical
   bool compensate_lag = true;   // add tau_v a_r and tau_delta delta_r' (see above); default on
   double min_speed = 0.01;      // flatness speed epsilon [m/s], > 0; default 0.01
+  // v_blend [m/s], >= 0, 0: no fade. The steering feedforward is faded in with the reference
+  // speed (see "Starting from rest"). Default 0.1: a start at 0.5 m/s^2 passes v_blend in 0.2 s,
+  // longer than the drive needs to steer to full lock (0.17 s at 3 rad/s).
+  double feedforward_blend_speed = 0.1;
 };
 
 enum class TrackingStatus {
@@ -72,10 +93,14 @@ struct TrackingOutput {
   double heading_error = 0.0;       // e_theta [rad]
 };
 
+// The feedforward fade w = 1 - exp(-(v_r / v_blend)^2) in [0, 1] (see "Starting from rest");
+// 1 for v_blend <= 0.
+double feedforward_fade(double reference_speed, double blend_speed);
+
 class TrackingController {
  public:
-  // An error if `vehicle` does not validate or a gain is negative or not finite or min_speed is
-  // not > 0.
+  // An error if `vehicle` does not validate, a gain or feedforward_blend_speed is negative or not
+  // finite, or min_speed is not > 0.
   static react::Result<TrackingController> create(const VehicleOptions& vehicle,
                                                   const TrackingOptions& options = {});
 
