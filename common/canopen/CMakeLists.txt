@@ -19,4 +19,5 @@ react_library(react_canopen
     src/driver.cpp
     src/virtual_drive.cpp
     src/virtual_drive_sdo.cpp
-  DEPS react_can react_core)
+    src/fleet_options.cpp
+  DEPS react_can react_config react_core)

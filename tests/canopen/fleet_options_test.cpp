@@ -2,7 +2,7 @@
 // the driver's own defaults (the file says its values are the defaults, and the two libraries
 // document the same ones), and a robot with other drives is driven accordingly.
 
-#include "fleet_options.hpp"
+#include "react/canopen/fleet_options.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,15 +1,8 @@
-#pragma once
+#include "react/canopen/fleet_options.hpp"
 
-// From a robot of the fleet file (react_config) to the options of its CiA 402 driver
-// (react_canopen). react_config does not know react_canopen; this is the conversion the robot
-// agent will do, kept here until the agent exists.
+namespace react::canopen {
 
-#include "react/canopen/driver.hpp"
-#include "react/config/fleet.hpp"
-
-namespace react::canopen::test {
-
-inline Cia402DriverOptions driver_options(const config::RobotConfig& robot) {
+Cia402DriverOptions driver_options(const config::RobotConfig& robot) {
   constexpr TimeNs kNsPerMs = 1'000'000;
   const config::DriveConfig& d = robot.drives;
   Cia402DriverOptions o;
@@ -34,4 +27,4 @@ inline Cia402DriverOptions driver_options(const config::RobotConfig& robot) {
   return o;
 }
 
-}  // namespace react::canopen::test
+}  // namespace react::canopen
