@@ -1,0 +1,135 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "react/assignment/tcf_r2t.hpp"
+#include "react/core/formation.hpp"
+#include "react/core/ids.hpp"
+#include "react/core/obstacles.hpp"
+#include "react/core/occupancy_grid.hpp"
+#include "react/core/result.hpp"
+#include "react/core/time.hpp"
+#include "react/formation/column_selector.hpp"
+#include "react/formation/interlaced.hpp"
+#include "react/manager/navigable_width.hpp"
+#include "react/manager/route_reference.hpp"
+
+// The manager's logic (issue 6, react_manager), pure: no DDS, threads or clock; the caller
+// passes time in. Each update() measures the navigable width along the route around and ahead
+// of the formation, decides the column count with hysteresis (paper Sec. II-B,
+// formation::ColumnSelector), and when it changes generates the interlaced structure and solves
+// the trajectory-conflict-free robot-to-target assignment TCF-R2T (paper Sec. III) from the
+// robots' current positions.
+//
+// Frames and choices:
+//  - The targets are the slot offsets about the virtual centre at `now`. TCF-R2T is solved in
+//    the route-aligned frame at the virtual centre (robots rotated about it into x forward,
+//    y left), i.e. in the frame moving with the formation, where the targets stand still.
+//  - Seed path waypoint k (at time now + k * seed_step) is that grid path point mapped to the
+//    world through the virtual centre's pose at that time; the longitudinal alignment shift of
+//    make_grid_problem (targets moved to the robots' minimum x) is removed linearly over the
+//    makespan, so waypoint 0 is the robot's (grid-rounded) position and the last waypoint its
+//    target. Every step moves all waypoints by one common rigid motion, so the paths stay
+//    conflict-free.
+//  - seed_step defaults to the time the formation needs to travel one longitudinal cell,
+//    cell_x / reference speed.
+//  - The profile given to the selector starts beside the formation (from its back, relative
+//    s = -length) and ends `lookahead` ahead of its front, so widening waits until the whole
+//    formation has left a narrow part.
+namespace react::manager {
+
+struct ManagerOptions {
+  double lateral_spacing = 0.6;       // between columns [m], > 0; default 0.6 (scenario)
+  double longitudinal_spacing = 0.3;  // between interlaced rows [m], > 0; default 0.3
+  double safety_margin = 0.1;         // on each side when fitting columns [m], >= 0; default 0.1
+  // The robot's size across the route [m], > 0. Default 0.29: the diagonal of the 0.22 m x
+  // 0.19 m footprint (vehicle.yaml), what a robot covers across the route at any heading
+  // during a transition. With it three columns need 1.69 m, so the transition scenario's 1.6 m
+  // passage takes two.
+  double robot_size = 0.29;
+  // Cap on the column count, >= 1. Default none: initial_columns, so the formation narrows
+  // and widens back but never grows beyond what it started with (paper Fig. exp-transition:
+  // three, two, three; a 2.4 m corridor would otherwise hold four columns).
+  std::optional<int> max_columns;
+  int initial_columns = 3;      // the first formation's columns, clamped to [1, min(N, max)]; 3
+  double lookahead = 2.5;       // profile length ahead of the front [m]; default 2.5 (at least
+                                //   the widening window: longest formation + 0.5 m)
+  double sampling_step = 0.1;   // profile sample spacing [m], > 0; default 0.1
+  double widening_band = 0.05;  // ColumnSelectorOptions::widening_band [m]; default 0.05
+  // TCF-R2T grid cells [m], > 0; default none: one interlaced row along x
+  // (longitudinal_spacing), one column along y (lateral_spacing).
+  std::optional<double> cell_x;
+  std::optional<double> cell_y;
+  int grid_margin = 1;  // free cells around the robots' and targets' box, >= 0; default 1
+  // When two robots round to one grid cell, the cells are halved and the problem rebuilt up
+  // to this many times, >= 0; default 2.
+  int max_grid_refinements = 2;
+  // Time per seed waypoint [s], > 0; default none: cell_x / reference speed.
+  std::optional<double> seed_step;
+  NavigableWidthOptions width;  // how the width is measured
+  assignment::TcfR2tOptions tcf;
+};
+
+// Error naming the first bad option, or nothing.
+std::optional<Error> validate(const ManagerOptions& options);
+
+// The formation::ColumnSelector (and InterlacedGenerator) options these manager options mean.
+formation::ColumnSelectorOptions selector_options(const ManagerOptions& options);
+
+// What one update() decided.
+struct ManagerDecision {
+  bool publish = false;               // a new formation: publish `formation` on react/formation
+  Formation formation;                // the new one if publish, else the current one
+  formation::ColumnDecision columns;  // the selector's decision (kKeep on the first call)
+  double min_width = 0.0;             // narrowest width of the profile [m]
+  // Of the new formation's assignment (only when publish):
+  int makespan = 0;
+  int column_changes = 0;
+  int grid_refinements = 0;
+};
+
+class FormationManager {
+ public:
+  // robots: the fleet's ids, non-empty, unique, at most kMaxRobots. Errors: those and bad
+  // options.
+  static Result<FormationManager> create(const ManagerOptions& options, RouteReference route,
+                                         std::vector<RobotId> robots);
+
+  // One decision at time `now` from every robot's current world position (exactly the robots of
+  // create()). The first call publishes the initial formation; later ones publish when the
+  // column count changes. grid and obstacles may be null. Errors (state unchanged): unknown or
+  // missing robot ids, non-finite positions, a too narrow passage, TCF-R2T failure.
+  Result<ManagerDecision> update(TimeNs now, const std::map<RobotId, Eigen::Vector2d>& positions,
+                                 const OccupancyGrid* grid, const TrackedObstacles* obstacles);
+
+  // The last published formation, if any.
+  const std::optional<Formation>& current() const { return current_; }
+  const RouteReference& route() const { return route_; }
+  const ManagerOptions& options() const { return options_; }
+  const std::vector<RobotId>& robots() const { return robots_; }
+
+  // The formation of `columns` columns at `now` (does not publish it: current() unchanged).
+  Result<ManagerDecision> make_formation(TimeNs now,
+                                         const std::map<RobotId, Eigen::Vector2d>& positions,
+                                         int columns) const;
+
+ private:
+  FormationManager(const ManagerOptions& options, RouteReference route,
+                   std::vector<RobotId> robots);
+
+  std::optional<Error> check_positions(const std::map<RobotId, Eigen::Vector2d>& positions) const;
+
+  ManagerOptions options_;
+  RouteReference route_;
+  std::vector<RobotId> robots_;  // sorted
+  formation::InterlacedGenerator generator_;
+  formation::ColumnSelector selector_;
+  NavigableWidth width_;
+  std::optional<Formation> current_;
+  std::uint32_t next_id_ = 1;
+};
+
+}  // namespace react::manager

@@ -1,0 +1,30 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "react/core/ids.hpp"
+#include "react/manager/formation_manager.hpp"
+
+namespace react::config {
+struct ScenarioConfig;
+}
+
+// The manager's inputs from a scenario file (the only part of react_manager_core that knows
+// react_config; the header only forward-declares it).
+namespace react::manager {
+
+struct ManagerSetup {
+  ManagerOptions options;
+  std::vector<Eigen::Vector2d> route;  // scenario route.waypoints
+  double speed = 0.0;                  // scenario route.speed
+  std::vector<RobotId> robots;         // scenario robots, in file order
+};
+
+// formation.* spacing, margin and initial_columns into `base`; static circles as discs, boxes
+// as the disc circumscribing them (conservative). Dynamic obstacles are not copied: the manager
+// sees them as tracked obstacles.
+ManagerSetup setup_from_scenario(const config::ScenarioConfig& scenario,
+                                 const ManagerOptions& base = {});
+
+}  // namespace react::manager

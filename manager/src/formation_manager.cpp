@@ -1,0 +1,242 @@
+#include "react/manager/formation_manager.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "react/assignment/conflict_checker.hpp"
+#include "react/assignment/grid_problem.hpp"
+
+namespace react::manager {
+namespace {
+
+std::string num(double v) { return std::to_string(v); }
+
+bool positive(double v) { return std::isfinite(v) && v > 0.0; }
+
+// "manager: too_narrow: formation: ..." (the formation library's code and message).
+Error from_formation(const formation::Error& e) {
+  return Error{"manager: " + std::string(formation::to_string(e.code)) + ": " + e.message};
+}
+
+}  // namespace
+
+std::optional<Error> validate(const ManagerOptions& o) {
+  if (!positive(o.robot_size)) {
+    return Error{"manager: robot_size must be finite and > 0, got " + num(o.robot_size)};
+  }
+  if (o.initial_columns < 1) {
+    return Error{"manager: initial_columns must be >= 1, got " + std::to_string(o.initial_columns)};
+  }
+  if (!positive(o.lookahead)) {
+    return Error{"manager: lookahead must be finite and > 0, got " + num(o.lookahead)};
+  }
+  if (!positive(o.sampling_step)) {
+    return Error{"manager: sampling_step must be finite and > 0, got " + num(o.sampling_step)};
+  }
+  if ((o.cell_x && !positive(*o.cell_x)) || (o.cell_y && !positive(*o.cell_y))) {
+    return Error{"manager: cell_x and cell_y must be finite and > 0"};
+  }
+  if (o.grid_margin < 0 || o.max_grid_refinements < 0) {
+    return Error{"manager: grid_margin and max_grid_refinements must be >= 0"};
+  }
+  if (o.seed_step && !positive(*o.seed_step)) {
+    return Error{"manager: seed_step must be finite and > 0, got " + num(*o.seed_step)};
+  }
+  if (auto e = formation::validate(selector_options(o))) return from_formation(*e);
+  return std::nullopt;
+}
+
+formation::ColumnSelectorOptions selector_options(const ManagerOptions& o) {
+  formation::ColumnSelectorOptions s;
+  s.layout.lateral_spacing = o.lateral_spacing;
+  s.layout.longitudinal_spacing = o.longitudinal_spacing;
+  s.layout.robot_width = o.robot_size;
+  s.layout.safety_margin = o.safety_margin;
+  s.layout.max_columns = o.max_columns.value_or(std::max(1, o.initial_columns));
+  s.widening_band = o.widening_band;
+  return s;
+}
+
+FormationManager::FormationManager(const ManagerOptions& options, RouteReference route,
+                                   std::vector<RobotId> robots)
+    : options_(options),
+      route_(std::move(route)),
+      robots_(std::move(robots)),
+      generator_(selector_options(options).layout),
+      selector_(selector_options(options)),
+      width_(route_, options.width) {}
+
+Result<FormationManager> FormationManager::create(const ManagerOptions& options,
+                                                  RouteReference route,
+                                                  std::vector<RobotId> robots) {
+  if (auto e = validate(options)) return *e;
+  if (robots.empty()) return Error{"manager: the fleet has no robots"};
+  if (robots.size() > kMaxRobots) {
+    return Error{"manager: " + std::to_string(robots.size()) + " robots, more than " +
+                 std::to_string(kMaxRobots)};
+  }
+  std::sort(robots.begin(), robots.end());
+  const auto dup = std::adjacent_find(robots.begin(), robots.end());
+  if (dup != robots.end()) {
+    return Error{"manager: robot id " + std::to_string(*dup) + " is listed twice"};
+  }
+  return FormationManager(options, std::move(route), std::move(robots));
+}
+
+std::optional<Error> FormationManager::check_positions(
+    const std::map<RobotId, Eigen::Vector2d>& positions) const {
+  if (positions.empty()) return Error{"manager: no robot positions"};
+  for (const auto& [id, p] : positions) {
+    if (!std::binary_search(robots_.begin(), robots_.end(), id)) {
+      return Error{"manager: unknown robot id " + std::to_string(id)};
+    }
+    if (!p.allFinite()) {
+      return Error{"manager: the position of robot " + std::to_string(id) + " is not finite"};
+    }
+  }
+  for (RobotId id : robots_) {
+    if (positions.find(id) == positions.end()) {
+      return Error{"manager: no position for robot " + std::to_string(id)};
+    }
+  }
+  return std::nullopt;
+}
+
+Result<ManagerDecision> FormationManager::make_formation(
+    TimeNs now, const std::map<RobotId, Eigen::Vector2d>& positions, int columns) const {
+  if (auto e = check_positions(positions)) return *e;
+  const int n = static_cast<int>(robots_.size());
+  const formation::Result<formation::InterlacedLayout> layout = generator_.layout(n, columns);
+  if (!layout) return from_formation(layout.error());
+
+  // Sec. III: robots and targets in the route-aligned frame at the virtual centre.
+  const Pose2 centre = route_.pose_at(now);
+  const Eigen::Rotation2Dd to_route(-centre.heading);
+  std::vector<Eigen::Vector2d> starts;
+  std::vector<Eigen::Vector2d> targets;
+  for (RobotId id : robots_) starts.push_back(to_route * (positions.at(id) - centre.position));
+  for (const formation::InterlacedSlot& slot : layout->slots) targets.push_back(slot.offset);
+
+  assignment::GridOptions grid;
+  grid.cell_x = options_.cell_x.value_or(options_.longitudinal_spacing);
+  grid.cell_y = options_.cell_y.value_or(options_.lateral_spacing);
+  grid.margin = options_.grid_margin;
+  int refinements = 0;
+  Result<assignment::GridInstance> instance = assignment::make_grid_problem(starts, targets, grid);
+  while (!instance && refinements < options_.max_grid_refinements) {
+    // Most often two robots rounded into one cell: halve the cells (slots stay on the grid).
+    ++refinements;
+    grid.cell_x /= 2.0;
+    grid.cell_y /= 2.0;
+    instance = assignment::make_grid_problem(starts, targets, grid);
+  }
+  if (!instance) return Error{"manager: TCF-R2T grid: " + instance.error().message};
+
+  assignment::TcfR2tSolver solver(options_.tcf);
+  const Result<assignment::TcfR2tResult> solved = solver.solve(instance->problem);
+  if (!solved) return Error{"manager: TCF-R2T failed: " + solved.error().message};
+  const assignment::GridSolution& solution = solved->solution;
+  const assignment::ConflictReport report = assignment::check_solution(instance->problem, solution);
+  if (!report.ok()) {
+    return Error{"manager: TCF-R2T solution rejected by the conflict checker: " +
+                 report.problems.front()};
+  }
+  const int makespan = solution.makespan;
+  if (static_cast<std::size_t>(makespan) + 1 > Formation::kMaxSeedWaypoints) {
+    return Error{"manager: the transition takes " + std::to_string(makespan) +
+                 " grid steps, more than a seed path holds"};
+  }
+
+  ManagerDecision decision;
+  decision.makespan = makespan;
+  decision.column_changes = solution.column_changes;
+  decision.grid_refinements = refinements;
+  Formation& f = decision.formation;
+  f.stamp = now;
+  f.columns = columns;
+  f.reference_path = route_.points();
+  f.reference_speed = route_.speed();
+  f.reference_time = now;
+  f.reference_arc_length = route_.arc_length_at(now);
+  f.seed_step = options_.seed_step.value_or(grid.cell_x / route_.speed());
+
+  // slots in layout order; robot i (sorted ids) took target assignment[i].
+  f.slots.resize(layout->slots.size());
+  for (std::size_t j = 0; j < layout->slots.size(); ++j)
+    f.slots[j].offset = layout->slots[j].offset;
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    f.slots[static_cast<std::size_t>(solution.assignment[i])].robot_id = robots_[i];
+  }
+
+  const std::vector<std::vector<Eigen::Vector2d>> metric =
+      assignment::metric_paths(instance->frame, solution);
+  const double shift = instance->frame.target_shift_x;
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    SeedPath& seed = f.seed_paths.emplace_back();
+    seed.robot_id = robots_[i];
+    for (int k = 0; k <= makespan; ++k) {
+      const double fraction = makespan > 0 ? static_cast<double>(k) / makespan : 1.0;
+      const Eigen::Vector2d relative =
+          metric[i][static_cast<std::size_t>(k)] - Eigen::Vector2d(fraction * shift, 0.0);
+      const Pose2 pose = route_.pose_at(now + from_seconds(k * f.seed_step));
+      seed.waypoints.push_back(pose.position + Eigen::Rotation2Dd(pose.heading) * relative);
+    }
+  }
+  return decision;
+}
+
+Result<ManagerDecision> FormationManager::update(
+    TimeNs now, const std::map<RobotId, Eigen::Vector2d>& positions, const OccupancyGrid* grid,
+    const TrackedObstacles* obstacles) {
+  if (auto e = check_positions(positions)) return *e;
+  const int n = static_cast<int>(robots_.size());
+  const int cap = std::min(n, selector_.options().layout.max_columns);
+  const int current_columns =
+      current_ ? current_->columns : std::clamp(options_.initial_columns, 1, cap);
+
+  // Sec. II-B: the width profile from beside the formation to `lookahead` ahead of its front.
+  const formation::Result<double> length = generator_.length(n, current_columns);
+  if (!length) return from_formation(length.error());
+  ProfileRequest request;
+  request.front = route_.arc_length_at(now) + 0.5 * *length;
+  request.from = -*length;
+  request.to = options_.lookahead;
+  request.step = options_.sampling_step;
+  request.now = now;
+  request.speed = route_.speed();
+  const Result<std::vector<formation::WidthSample>> profile =
+      width_.profile(request, grid, obstacles);
+  if (!profile) return profile.error();
+  double min_width = profile->front().width;
+  for (const formation::WidthSample& w : *profile) min_width = std::min(min_width, w.width);
+
+  formation::ColumnDecision columns;
+  columns.columns = current_columns;
+  if (current_) {
+    const formation::Result<formation::ColumnDecision> decided =
+        selector_.decide(current_columns, n, *profile);
+    if (!decided) return from_formation(decided.error());
+    columns = *decided;
+  }
+  if (current_ && columns.columns == current_columns) {
+    ManagerDecision keep;
+    keep.formation = *current_;
+    keep.columns = columns;
+    keep.min_width = min_width;
+    return keep;
+  }
+  Result<ManagerDecision> made = make_formation(now, positions, columns.columns);
+  if (!made) return made;
+  ManagerDecision decision = std::move(made).value();
+  decision.publish = true;
+  decision.columns = columns;
+  decision.min_width = min_width;
+  decision.formation.id = next_id_++;
+  current_ = decision.formation;
+  return decision;
+}
+
+}  // namespace react::manager

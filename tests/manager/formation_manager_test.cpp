@@ -1,0 +1,241 @@
+#include "react/manager/formation_manager.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <set>
+
+#include "corridor.hpp"
+#include "react/config/scenario.hpp"
+#include "react/manager/from_config.hpp"
+
+namespace react::manager {
+namespace {
+
+using Positions = std::map<RobotId, Eigen::Vector2d>;
+
+// 20 m x 5 m map, route along y = 2.5 from x = 1 at 0.5 m/s. 2.4 m wide, except a 1.6 m
+// narrowing for x in [8, 11], a short wide part [11, 12], 1.6 m again [12, 13], wide beyond.
+OccupancyGrid transition_grid() {
+  return test::corridor_grid(20.0, 5.0, 0.05,
+                             {{0.0, 8.0, 1.3, 3.7},
+                              {8.0, 11.0, 1.7, 3.3},
+                              {11.0, 12.0, 1.3, 3.7},
+                              {12.0, 13.0, 1.7, 3.3},
+                              {13.0, 20.0, 1.3, 3.7}});
+}
+
+RouteReference route() { return RouteReference::create({{1.0, 2.5}, {19.0, 2.5}}, 0.5, 0).value(); }
+
+FormationManager manager(const ManagerOptions& options = {}) {
+  return FormationManager::create(options, route(), {1, 2, 3, 4, 5, 6, 7}).value();
+}
+
+// Scattered starts around the route start, inside the corridor.
+Positions scattered() {
+  return {{1, {0.3, 2.0}}, {2, {0.9, 3.3}}, {3, {1.5, 1.6}}, {4, {2.1, 2.9}},
+          {5, {0.6, 1.5}}, {6, {1.8, 2.2}}, {7, {1.2, 3.0}}};
+}
+
+// Every robot exactly on its slot of `f` about the virtual centre at t.
+Positions on_slots(const Formation& f, const RouteReference& r, TimeNs t) {
+  const Pose2 c = r.pose_at(t);
+  Positions p;
+  for (const FormationSlot& slot : f.slots) {
+    p[slot.robot_id] = c.position + Eigen::Rotation2Dd(c.heading) * slot.offset;
+  }
+  return p;
+}
+
+TEST(FormationManager, InitialFormationIsTheInterlacedLayoutWithConflictFreeSeeds) {
+  FormationManager m = manager();
+  const OccupancyGrid grid = transition_grid();
+  const Positions starts = scattered();
+  const ManagerDecision d = m.update(0, starts, &grid, nullptr).value();
+  ASSERT_TRUE(d.publish);
+  const Formation& f = d.formation;
+  EXPECT_EQ(f.id, 1u);
+  EXPECT_EQ(f.stamp, 0);
+  EXPECT_EQ(f.columns, 3);
+
+  formation::InterlacedGenerator generator(selector_options(m.options()).layout);
+  const formation::InterlacedLayout layout = generator.layout(7, 3).value();
+  ASSERT_EQ(f.slots.size(), layout.slots.size());
+  std::set<RobotId> assigned;
+  for (std::size_t j = 0; j < f.slots.size(); ++j) {
+    EXPECT_EQ(f.slots[j].offset, layout.slots[j].offset) << "slot " << j;
+    assigned.insert(f.slots[j].robot_id);
+  }
+  EXPECT_EQ(assigned, (std::set<RobotId>{1, 2, 3, 4, 5, 6, 7}));  // each exactly once
+
+  EXPECT_EQ(f.reference_path, m.route().points());
+  EXPECT_EQ(f.reference_speed, 0.5);
+  EXPECT_EQ(f.reference_time, 0);
+  EXPECT_EQ(f.reference_arc_length, 0.0);
+  EXPECT_NEAR(f.seed_step, 0.3 / 0.5, 1e-12);  // one row per step at the reference speed
+
+  // Seeds: one per robot, equally long, from the robot (to within half a cell) to its target,
+  // and no two robots ever on one cell (the rigid motion of the frame keeps the grid's
+  // separation: >= the smaller cell edge).
+  ASSERT_EQ(f.seed_paths.size(), 7u);
+  const std::size_t length = f.seed_paths.front().waypoints.size();
+  EXPECT_EQ(static_cast<int>(length), d.makespan + 1);
+  const double half_cell = std::hypot(0.15, 0.3) + 1e-9;
+  for (const SeedPath& seed : f.seed_paths) {
+    ASSERT_EQ(seed.waypoints.size(), length);
+    EXPECT_LE((seed.waypoints.front() - starts.at(seed.robot_id)).norm(), half_cell)
+        << "robot " << seed.robot_id;
+    const TimeNs arrival = from_seconds(d.makespan * f.seed_step);
+    const Positions targets = on_slots(f, m.route(), arrival);
+    EXPECT_LE((seed.waypoints.back() - targets.at(seed.robot_id)).norm(), half_cell)
+        << "robot " << seed.robot_id;
+  }
+  for (std::size_t k = 0; k < length; ++k) {
+    for (std::size_t a = 0; a < 7; ++a) {
+      for (std::size_t b = a + 1; b < 7; ++b) {
+        EXPECT_GE((f.seed_paths[a].waypoints[k] - f.seed_paths[b].waypoints[k]).norm(), 0.3 - 1e-9)
+            << "step " << k;
+      }
+    }
+  }
+  EXPECT_TRUE(m.current().has_value());
+}
+
+TEST(FormationManager, ThreeToTwoThroughTheNarrowingAndBackWhenTheWidePartIsLong) {
+  FormationManager m = manager();
+  const OccupancyGrid grid = transition_grid();
+  ManagerDecision first = m.update(0, scattered(), &grid, nullptr).value();
+  ASSERT_TRUE(first.publish);
+
+  struct Change {
+    double centre_x;
+    int columns;
+    std::uint32_t id;
+  };
+  std::vector<Change> changes;
+  Formation current = first.formation;
+  for (double t = 0.5; t <= 36.0; t += 0.5) {  // 2 Hz, the centre moving 0.25 m per update
+    const TimeNs now = from_seconds(t);
+    const auto d = m.update(now, on_slots(current, m.route(), now), &grid, nullptr);
+    ASSERT_TRUE(d) << "t = " << t << ": " << d.error().message;
+    if (d->publish) {
+      changes.push_back(
+          {m.route().pose_at(now).position.x(), d->formation.columns, d->formation.id});
+      EXPECT_GT(d->formation.id, current.id);
+      EXPECT_EQ(d->formation.stamp, now);
+      EXPECT_NEAR(d->formation.reference_arc_length, m.route().arc_length_at(now), 1e-12);
+      current = d->formation;
+    } else {
+      EXPECT_EQ(d->formation, current);
+    }
+  }
+  // Exactly two changes: 3 -> 2 when the narrowing (x = 8) comes within the lookahead of the
+  // front (centre + 0.6 + 2.5), and 2 -> 3 only once the whole two-column formation (1.8 m
+  // long) has left the second narrow part (x = 13): the 1 m wide gap at [11, 12] is too short.
+  ASSERT_EQ(changes.size(), 2u);
+  EXPECT_EQ(changes[0].columns, 2);
+  EXPECT_GE(changes[0].centre_x, 4.9 - 0.25);
+  EXPECT_LE(changes[0].centre_x, 4.9 + 0.25);
+  EXPECT_EQ(changes[1].columns, 3);
+  EXPECT_GE(changes[1].centre_x, 13.9 - 1e-9);
+  EXPECT_LE(changes[1].centre_x, 13.9 + 0.35);
+  EXPECT_EQ(changes[0].id, 2u);
+  EXPECT_EQ(changes[1].id, 3u);
+}
+
+TEST(FormationManager, NoFlappingWhileTheWidthStays) {
+  FormationManager m = manager();
+  const OccupancyGrid grid = transition_grid();
+  ASSERT_TRUE(m.update(0, scattered(), &grid, nullptr));
+  // Hold the centre where the narrowing is just within the lookahead: one change, then none.
+  const TimeNs at = from_seconds(8.0);  // centre x = 5
+  Formation f = m.update(at, on_slots(*m.current(), m.route(), at), &grid, nullptr)->formation;
+  ASSERT_EQ(f.columns, 2);
+  for (int i = 0; i < 20; ++i) {
+    const auto d = m.update(at, on_slots(f, m.route(), at), &grid, nullptr);
+    ASSERT_TRUE(d);
+    EXPECT_FALSE(d->publish);
+    EXPECT_EQ(d->formation.columns, 2);
+  }
+}
+
+TEST(FormationManager, RefusesBadInput) {
+  FormationManager m = manager();
+  const OccupancyGrid grid = transition_grid();
+  Positions unknown = scattered();
+  unknown[99] = {1.0, 2.5};
+  auto d = m.update(0, unknown, &grid, nullptr);
+  ASSERT_FALSE(d);
+  EXPECT_NE(d.error().message.find("unknown robot id 99"), std::string::npos);
+
+  Positions nan = scattered();
+  nan[3].x() = std::numeric_limits<double>::quiet_NaN();
+  d = m.update(0, nan, &grid, nullptr);
+  ASSERT_FALSE(d);
+  EXPECT_NE(d.error().message.find("robot 3 is not finite"), std::string::npos);
+
+  d = m.update(0, {}, &grid, nullptr);
+  ASSERT_FALSE(d);
+  EXPECT_NE(d.error().message.find("no robot positions"), std::string::npos);
+
+  Positions missing = scattered();
+  missing.erase(5);
+  d = m.update(0, missing, &grid, nullptr);
+  ASSERT_FALSE(d);
+  EXPECT_NE(d.error().message.find("no position for robot 5"), std::string::npos);
+  EXPECT_FALSE(m.current().has_value());  // nothing published by failed calls
+
+  EXPECT_FALSE(FormationManager::create({}, route(), {}));
+  EXPECT_FALSE(FormationManager::create({}, route(), {1, 2, 2}));
+  ManagerOptions bad;
+  bad.sampling_step = 0.0;
+  EXPECT_FALSE(FormationManager::create(bad, route(), {1}));
+}
+
+TEST(FormationManager, TooNarrowIsAnError) {
+  FormationManager m = manager();
+  // 0.3 m wide everywhere: not even one column (0.29 + 2 * 0.1).
+  const OccupancyGrid grid = test::corridor_grid(20.0, 5.0, 0.05, {{0.0, 20.0, 2.35, 2.65}});
+  ASSERT_TRUE(m.update(0, scattered(), &grid, nullptr));  // the initial formation is published
+  const auto d = m.update(from_seconds(1.0), scattered(), &grid, nullptr);
+  ASSERT_FALSE(d);
+  EXPECT_NE(d.error().message.find("too_narrow"), std::string::npos) << d.error().message;
+}
+
+TEST(FormationManager, RobotsInOneCellAreResolvedByFinerCells) {
+  FormationManager m = manager();
+  Positions close = scattered();
+  close[1] = {1.0, 2.5};
+  close[6] = {1.02, 2.55};  // same 0.3 m x 0.6 m cell as robot 1
+  const auto d = m.update(0, close, nullptr, nullptr);
+  ASSERT_TRUE(d) << d.error().message;
+  EXPECT_GE(d->grid_refinements, 1);
+  EXPECT_EQ(d->formation.seed_paths.size(), 7u);
+}
+
+TEST(FormationManager, SetupFromTheTransitionScenario) {
+  const config::ScenarioConfig scenario =
+      config::load_scenario(std::string(REACT_SOURCE_DIR) + "/config/scenarios/transition.yaml");
+  const ManagerSetup setup = setup_from_scenario(scenario);
+  EXPECT_EQ(setup.robots.size(), 7u);
+  EXPECT_EQ(setup.options.initial_columns, 3);
+  EXPECT_EQ(setup.speed, 0.25);
+  auto r = RouteReference::create(setup.route, setup.speed, 0);
+  ASSERT_TRUE(r);
+  auto created = FormationManager::create(setup.options, r.value(), setup.robots);
+  ASSERT_TRUE(created) << created.error().message;
+  FormationManager m = std::move(created).value();
+  Positions starts;
+  for (const config::ScenarioRobot& robot : scenario.robots) starts[robot.id] = robot.pose.position;
+  const auto d = m.update(0, starts, nullptr, nullptr);
+  ASSERT_TRUE(d) << d.error().message;
+  EXPECT_EQ(d->formation.columns, 3);
+  // The scenario's starts are the three-column layout about the route start: nobody moves.
+  EXPECT_EQ(d->makespan, 0);
+}
+
+}  // namespace
+}  // namespace react::manager
