@@ -1,0 +1,10 @@
+# react_sim_tests: the simulator core (map loading, scripted obstacles, LiDAR, metrics) against
+# hand computation on synthetic grids and the example map.
+react_test(react_sim_tests
+  SOURCES
+    map_test.cpp
+    scripted_obstacles_test.cpp
+    lidar_test.cpp
+    metrics_test.cpp
+  DEPS react_sim_core PNG::PNG
+  LABELS sim)
