@@ -1,0 +1,6 @@
+# react_experiment_tests: the in-process harness runs a paper scenario end to end, in simulated
+# time (deterministic, so the assertions are on the scenario's metrics, never on speed).
+react_test(react_experiment_tests
+  SOURCES experiment_test.cpp
+  DEPS react_experiment_core react_config
+  LABELS experiment)
