@@ -8,8 +8,9 @@ react_library(react_config
     src/vehicle.cpp
     src/planner.cpp
     src/planner_options.cpp
+    src/vehicle_options.cpp
     src/map.cpp
     src/scenario.cpp
     src/system.cpp
-  DEPS react_core react_formation react_planning
+  DEPS react_core react_formation react_planning react_vehicle
   PRIVATE_DEPS yaml-cpp)

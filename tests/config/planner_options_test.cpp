@@ -7,6 +7,8 @@
 
 #include <filesystem>
 
+#include "react/config/vehicle_options.hpp"
+
 namespace react::config {
 namespace {
 
@@ -99,6 +101,35 @@ limits: {max_speed: 1.5, max_acceleration: 3.0, max_steering_angle: 0.4}
   EXPECT_DOUBLE_EQ(o.safety.max_speed, 1.5);
   EXPECT_DOUBLE_EQ(o.safety.max_curvature, std::tan(0.4) / 0.2);
   EXPECT_DOUBLE_EQ(o.safety.check_step_s, 0.05);
+}
+
+TEST(VehicleOptions, EveryVehicleKeyReachesTheVehicleLibrary) {
+  const VehicleConfig vehicle = parse_vehicle(R"(
+dimensions: {length: 0.3, width: 0.2, height: 0.1}
+wheelbase: 0.2
+limits: {max_speed: 1.5, max_acceleration: 3.0, max_steering_angle: 0.4, max_steering_rate: 2.0}
+actuators: {speed_time_constant: 0.2, steering_time_constant: 0.03}
+)",
+                                              "v.yaml");
+  const vehicle::VehicleOptions o = vehicle_options(vehicle);
+  EXPECT_DOUBLE_EQ(o.length, 0.3);
+  EXPECT_DOUBLE_EQ(o.width, 0.2);
+  EXPECT_DOUBLE_EQ(o.wheelbase, 0.2);
+  EXPECT_DOUBLE_EQ(o.max_speed, 1.5);
+  EXPECT_DOUBLE_EQ(o.max_acceleration, 3.0);
+  EXPECT_DOUBLE_EQ(o.max_steering_angle, 0.4);
+  EXPECT_DOUBLE_EQ(o.max_steering_rate, 2.0);
+  EXPECT_DOUBLE_EQ(o.speed_time_constant, 0.2);
+  EXPECT_DOUBLE_EQ(o.steering_time_constant, 0.03);
+  EXPECT_DOUBLE_EQ(o.max_curvature(), vehicle.max_curvature());
+  EXPECT_TRUE(vehicle::validate(o).ok());
+  // The example file gives the library's defaults.
+  const vehicle::VehicleOptions defaults =
+      vehicle_options(load_vehicle(kConfigDir / "vehicle.yaml"));
+  EXPECT_DOUBLE_EQ(defaults.wheelbase, vehicle::VehicleOptions{}.wheelbase);
+  EXPECT_DOUBLE_EQ(defaults.max_steering_rate, vehicle::VehicleOptions{}.max_steering_rate);
+  EXPECT_DOUBLE_EQ(defaults.steering_time_constant,
+                   vehicle::VehicleOptions{}.steering_time_constant);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "react/agent/controller.hpp"
 #include "react/config/map.hpp"
 #include "react/config/planner_options.hpp"
+#include "react/config/vehicle_options.hpp"
 #include "react/manager/formation_manager.hpp"
 #include "react/manager/from_config.hpp"
 #include "react/manager/route_reference.hpp"
@@ -28,20 +29,6 @@ namespace {
 constexpr double kRobotMask = 0.05;  // scan points this close to another robot's body are its [m]
 
 TimeNs period_of(double rate_hz) { return from_seconds(1.0 / rate_hz); }
-
-vehicle::VehicleOptions vehicle_options(const config::VehicleConfig& c) {
-  vehicle::VehicleOptions o;
-  o.wheelbase = c.wheelbase;
-  o.length = c.dimensions.length;
-  o.width = c.dimensions.width;
-  o.max_speed = c.limits.max_speed;
-  o.max_acceleration = c.limits.max_acceleration;
-  o.max_steering_angle = c.limits.max_steering_angle;
-  o.max_steering_rate = c.limits.max_steering_rate;
-  o.speed_time_constant = c.actuators.speed_time_constant;
-  o.steering_time_constant = c.actuators.steering_time_constant;
-  return o;
-}
 
 Eigen::Vector2d rotate(double heading, const Eigen::Vector2d& v) {
   const double c = std::cos(heading);
@@ -83,7 +70,7 @@ void flat_state(const vehicle::VehicleState& s, double wheelbase, Eigen::Vector2
 
 Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
                                         const ExperimentOptions& options) {
-  const vehicle::VehicleOptions vehicle = vehicle_options(options.vehicle);
+  const vehicle::VehicleOptions vehicle = config::vehicle_options(options.vehicle);
   const double wheelbase = vehicle.wheelbase;
 
   // The world: the map with the static obstacles burned in, the scripted obstacles.
