@@ -45,6 +45,22 @@ TEST(Experiment, ConvergenceReachesTheGoalInFormationWithoutCollisions) {
   EXPECT_EQ(second->safety_fallbacks, r.safety_fallbacks);
 }
 
+// Sec. V-C 4: three columns to two through the 1.6 m narrowing and back to three, with the
+// crossing obstacle. Both transitions happen, conflict-free, and nobody touches anybody or
+// anything. (Not yet asserted: goal_reached. At the end a robot ahead of its new slot cannot
+// back up, the controller never reverses, so not every robot gets within the tolerance.)
+TEST(Experiment, TransitionChangesColumnsTwiceWithoutCollisions) {
+  const config::ScenarioConfig scenario =
+      config::load_scenario(kConfig / "scenarios" / "transition.yaml");
+  const Result<ExperimentResult> result = run_experiment(scenario, options());
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  EXPECT_EQ(result->formation_changes, 2);
+  EXPECT_EQ(result->assignment_conflicts, 0);
+  EXPECT_EQ(result->collisions, 0);
+  EXPECT_GT(result->min_robot_distance, 0.3);
+  EXPECT_GT(result->min_obstacle_clearance, 0.0);
+}
+
 TEST(Experiment, ABadScenarioIsAnErrorNotACrash) {
   config::ScenarioConfig scenario =
       config::load_scenario(kConfig / "scenarios" / "convergence.yaml");
