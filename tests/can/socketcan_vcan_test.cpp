@@ -530,23 +530,7 @@ TEST_F(Vcan, WakeEndsAReceiveWithoutDeadline) {
   auto a = open(first());
   auto b = open(first());
   Watchdog watchdog("receive(nanoseconds::max()) on SocketCAN");
-  // now + nanoseconds::max() would overflow; it means "no deadline": a frame ends it...
-  std::thread sender([&] {
-    std::this_thread::sleep_for(20ms);
-    EXPECT_TRUE(a->send(marker()).ok());
-  });
-  Received received = b->receive(std::chrono::nanoseconds::max());
-  sender.join();
-  ASSERT_NE(received.frame(), nullptr);
-  EXPECT_EQ(*received.frame(), marker());
-  // ...and so does wake() from another thread.
-  std::thread waker([&] {
-    std::this_thread::sleep_for(20ms);
-    b->wake();
-  });
-  received = b->receive(std::chrono::nanoseconds::max());
-  waker.join();
-  EXPECT_TRUE(received.woken);
+  const Received received = receive_without_deadline_ends_by_frame_then_wake(*a, *b);
   EXPECT_TRUE(received.timed_out());
   EXPECT_FALSE(b->receive(0ms).woken);  // taken
   // Also while the interface is down, where receive() polls the interface flags.

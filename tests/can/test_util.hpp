@@ -3,6 +3,7 @@
 // Helpers shared by the CAN tests.
 
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -173,5 +174,29 @@ inline std::optional<BusEvent> next_event(CanBus& bus,
 // A marker frame tests send last: once it arrives, everything sent before it by the same sender
 // has arrived too (frames from one sender keep their order).
 inline CanFrame marker(std::uint8_t n = 0) { return make_frame(0x7FE, {0x4D, n}).value(); }
+
+// receive(nanoseconds::max()) means "no deadline" (now + max would overflow): a frame that `a`
+// sends from another thread ends it, and so does b.wake() from another thread. Returns what the
+// woken receive() gave.
+inline Received receive_without_deadline_ends_by_frame_then_wake(CanBus& a, CanBus& b) {
+  std::thread sender([&] {
+    std::this_thread::sleep_for(20ms);
+    EXPECT_TRUE(a.send(marker()).ok());
+  });
+  Received received = b.receive(std::chrono::nanoseconds::max());
+  sender.join();
+  EXPECT_NE(received.frame(), nullptr);
+  if (received.frame() != nullptr) {
+    EXPECT_EQ(*received.frame(), marker());
+  }
+  std::thread waker([&] {
+    std::this_thread::sleep_for(20ms);
+    b.wake();
+  });
+  received = b.receive(std::chrono::nanoseconds::max());
+  waker.join();
+  EXPECT_TRUE(received.woken);
+  return received;
+}
 
 }  // namespace react::can::test

@@ -603,23 +603,7 @@ TEST(UdpBus, UnboundedTimeoutWaitsForAFrameOrAWake) {
   auto a = open_or_die(udp_options(name));
   auto b = open_or_die(udp_options(name));
   Watchdog watchdog("receive(nanoseconds::max())");
-  // now + nanoseconds::max() would overflow; it means "no deadline".
-  std::thread sender([&] {
-    std::this_thread::sleep_for(20ms);
-    EXPECT_TRUE(a->send(marker()).ok());
-  });
-  Received received = b->receive(std::chrono::nanoseconds::max());
-  sender.join();
-  ASSERT_NE(received.frame(), nullptr);
-  EXPECT_EQ(*received.frame(), marker());
-
-  std::thread waker([&] {
-    std::this_thread::sleep_for(20ms);
-    b->wake();
-  });
-  received = b->receive(std::chrono::nanoseconds::max());
-  waker.join();
-  EXPECT_TRUE(received.woken);
+  receive_without_deadline_ends_by_frame_then_wake(*a, *b);
   // Other huge timeouts too.
   b->wake();
   EXPECT_TRUE(b->receive(std::chrono::hours(24 * 365 * 1000)).woken);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "react/core/statistics.hpp"
 #include "react/formation/formation_error.hpp"
 #include "react/formation/interlaced.hpp"
 #include "react/planning/planner.hpp"
@@ -24,14 +25,6 @@ constexpr TimeNs kCycle = 50'000'000;    // 20 Hz
 constexpr TimeNs kSample = 10'000'000;   // executed-path sampling step
 constexpr double kSpeed = 0.3;           // formation speed along +x [m/s]
 constexpr double kObstacleRadius = 0.1;  // the obstacles: discs sampled as points [m]
-
-double percentile(std::vector<double> samples, double q) {
-  if (samples.empty()) return 0.0;
-  std::sort(samples.begin(), samples.end());
-  const auto n = static_cast<double>(samples.size());
-  const auto k = static_cast<std::size_t>(std::clamp(std::ceil(q * n) - 1.0, 0.0, n - 1.0));
-  return samples[k];
-}
 
 double median(std::vector<double> samples) { return percentile(std::move(samples), 0.5); }
 

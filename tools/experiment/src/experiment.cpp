@@ -13,6 +13,7 @@
 #include "react/config/map.hpp"
 #include "react/config/planner_options.hpp"
 #include "react/config/vehicle_options.hpp"
+#include "react/core/statistics.hpp"
 #include "react/manager/formation_manager.hpp"
 #include "react/manager/from_config.hpp"
 #include "react/manager/route_reference.hpp"
@@ -34,14 +35,6 @@ Eigen::Vector2d rotate(double heading, const Eigen::Vector2d& v) {
   const double c = std::cos(heading);
   const double s = std::sin(heading);
   return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
-}
-
-double percentile(std::vector<double> samples, double q) {
-  if (samples.empty()) return 0.0;
-  std::sort(samples.begin(), samples.end());
-  const auto n = static_cast<double>(samples.size());
-  const auto k = static_cast<std::size_t>(std::clamp(std::ceil(q * n) - 1.0, 0.0, n - 1.0));
-  return samples[k];
 }
 
 // One robot: its planner (20 Hz), controller (50 Hz) and simulated body.
