@@ -27,6 +27,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(LEMON REQUIRED NAMES lemon)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 enable_testing()

@@ -7,5 +7,18 @@ react_library(react_sim_core
     src/scripted_obstacles.cpp
     src/lidar.cpp
     src/metrics.cpp
-  DEPS react_core react_config react_vehicle react_formation Eigen3::Eigen
-  PRIVATE_DEPS PNG::PNG)
+    src/run_recorder.cpp
+    src/run_summary.cpp
+  DEPS react_core react_config react_vehicle react_formation react_render Eigen3::Eigen
+  PRIVATE_DEPS PNG::PNG nlohmann_json::nlohmann_json)
+# react_sim_bridge_node: the simulator core wired to DDS and to the robots' CAN buses (the
+# process's object); react_sim_bridge: the thin main.
+react_library(react_sim_bridge_node
+  SOURCES src/sim_bridge.cpp
+  DEPS react_sim_core react_dds react_render
+  PRIVATE_DEPS react_can react_canopen react_vehicle spdlog::spdlog)
+react_executable(react_sim_bridge
+  SOURCES main.cpp
+  DEPS react_sim_bridge_node react_render react_app react_config spdlog::spdlog CLI11::CLI11)
+
+add_subdirectory(render)

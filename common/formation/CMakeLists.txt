@@ -1,6 +1,7 @@
 # react_formation: the graph-based formation description (Laplacians, the formation error f_e
 # and its gradient) and the interlaced formation structure with its column-count hysteresis
-# (paper Sec. II, IV-C). Pure: Eigen and the core types only.
+# (paper Sec. II, IV-C), and the formation reference (the virtual centre along the route, the
+# slots moving with it). Pure: Eigen and the core types only.
 react_library(react_formation
   SOURCES
     src/result.cpp
@@ -8,4 +9,6 @@ react_library(react_formation
     src/formation_error.cpp
     src/interlaced.cpp
     src/column_selector.cpp
+    src/route_reference.cpp
+    src/moving_formation.cpp
   DEPS react_core Eigen3::Eigen)

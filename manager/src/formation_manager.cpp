@@ -159,8 +159,10 @@ Result<ManagerDecision> FormationManager::make_formation(
   f.columns = columns;
   f.reference_path = route_.points();
   f.reference_speed = route_.speed();
-  f.reference_time = now;
-  f.reference_arc_length = route_.arc_length_at(now);
+  // Before the reference starts, its start (the centre waits at arc length 0 until then): a
+  // receiver extrapolates from (reference_time, reference_arc_length) at reference_speed.
+  f.reference_time = std::max(now, route_.start_time());
+  f.reference_arc_length = route_.arc_length_at(f.reference_time);
   f.seed_step = options_.seed_step.value_or(grid.cell_x / route_.speed());
 
   // slots in layout order; robot i (sorted ids) took target assignment[i].

@@ -227,19 +227,4 @@ LaserScan Lidar2D::scan(RobotId robot_id, const Pose2& robot_pose, TimeNs stamp,
   return out;
 }
 
-std::vector<Eigen::Vector2d> scan_points(const LaserScan& scan) {
-  std::vector<Eigen::Vector2d> points;
-  points.reserve(scan.ranges.size());
-  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
-    const float range = scan.ranges[i];
-    if (!std::isfinite(range) || range < scan.range_min || range > scan.range_max) continue;
-    const double angle = scan.sensor_pose.heading + static_cast<double>(scan.angle_min) +
-                         static_cast<double>(i) * static_cast<double>(scan.angle_increment);
-    points.push_back(scan.sensor_pose.position +
-                     static_cast<double>(range) *
-                         Eigen::Vector2d(std::cos(angle), std::sin(angle)));
-  }
-  return points;
-}
-
 }  // namespace react::sim

@@ -194,4 +194,30 @@ std::size_t rasterize(OccupancyGrid& grid, std::span<const config::StaticObstacl
   return changed;
 }
 
+Result<OccupancyGrid> world_grid(const config::ScenarioConfig& scenario) {
+  OccupancyGrid grid;
+  if (scenario.map_file) {
+    try {
+      Result<OccupancyGrid> loaded =
+          load_occupancy_grid(config::load_map_metadata(*scenario.map_file));
+      if (!loaded.ok()) return loaded.error();
+      grid = std::move(loaded).value();
+    } catch (const std::exception& e) {
+      return Error{scenario.map_file->string() + ": " + e.what()};
+    }
+  } else {
+    Eigen::Vector2d lo = scenario.route.waypoints.front();
+    Eigen::Vector2d hi = lo;
+    for (const Eigen::Vector2d& p : scenario.route.waypoints) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    Result<OccupancyGrid> free = make_free_grid(lo.array() - 5.0, hi.array() + 5.0, 0.05);
+    if (!free.ok()) return free.error();
+    grid = std::move(free).value();
+  }
+  rasterize(grid, scenario.static_obstacles);
+  return grid;
+}
+
 }  // namespace react::sim

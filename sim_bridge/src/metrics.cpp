@@ -152,6 +152,7 @@ void GroundTruthMetrics::add_step(TimeNs stamp, std::span<const RobotState> robo
   }
   contacts_ = std::move(now);
 
+  summary_.last_formation_error.reset();
   if (formation_) {
     bool complete = true;
     for (std::size_t k = 0; k < formation_ids_.size() && complete; ++k) {
@@ -168,6 +169,7 @@ void GroundTruthMetrics::add_step(TimeNs stamp, std::span<const RobotState> robo
       const double error = formation_->value(positions_);
       ++summary_.formation_steps;
       formation_error_sum_ += error;
+      summary_.last_formation_error = error;
       summary_.max_formation_error = std::max(summary_.max_formation_error, error);
       summary_.mean_formation_error =
           formation_error_sum_ / static_cast<double>(summary_.formation_steps);

@@ -7,5 +7,6 @@ react_test(react_formation_tests
     no_allocation_test.cpp
     interlaced_test.cpp
     column_selector_test.cpp
+    route_reference_test.cpp
   DEPS react_formation react_allocation_counter
   LABELS formation)

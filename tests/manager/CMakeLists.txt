@@ -1,8 +1,7 @@
-# react_manager_tests: the manager's logic with simulated time: the route reference, the
+# react_manager_tests: the manager's logic with simulated time: the
 # navigable width over a synthetic corridor, the column decision and TCF-R2T into a formation.
 react_test(react_manager_tests
   SOURCES
-    route_reference_test.cpp
     navigable_width_test.cpp
     formation_manager_test.cpp
   DEPS react_manager_core react_assignment react_config

@@ -3,9 +3,8 @@
 # command line.
 react_library(react_experiment_core
   SOURCES src/experiment.cpp
-  DEPS react_config react_core
-  PRIVATE_DEPS react_agent_core react_manager_core react_sim_core react_planning react_vehicle
-               nlohmann_json::nlohmann_json)
+  DEPS react_config react_core react_sim_core react_render
+  PRIVATE_DEPS react_agent_core react_manager_core react_planning react_vehicle)
 react_executable(react_experiment
   SOURCES main.cpp
-  DEPS react_experiment_core react_config CLI11::CLI11)
+  DEPS react_experiment_core react_render react_config CLI11::CLI11)

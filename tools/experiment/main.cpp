@@ -1,14 +1,15 @@
 // react_experiment: the in-process harness (simulated time, no DDS), for one scenario.
-//   react_experiment run SCENARIO [--json] [--config-dir DIR] [--max-duration S]
+//   react_experiment run SCENARIO [--json] [--render DIR] [--config-dir DIR] [--max-duration S]
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
-#include <iomanip>
 #include <iostream>
 
 #include "react/config/error.hpp"
 #include "react/core/version.hpp"
 #include "react/experiment/experiment.hpp"
+#include "react/render/render.hpp"
+#include "react/sim/run_summary.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"REACT fleet in-process experiments: a scenario in simulated time, no DDS"};
@@ -27,10 +28,15 @@ int main(int argc, char** argv) {
   run->add_option("--max-duration", max_duration, "stop after this many simulated seconds")
       ->check(CLI::NonNegativeNumber);
   run->add_flag("--json", json, "print JSON instead of the table");
+  std::filesystem::path render_dir;
+  run->add_option("--render", render_dir,
+                  "write DIR/demo.mp4 (top-down video), DIR/demo.png (snapshots) and "
+                  "DIR/formation_error.png");
   CLI11_PARSE(app, argc, argv);
 
   react::experiment::ExperimentOptions options;
   options.max_duration_s = max_duration;
+  options.record = !render_dir.empty();
   react::config::ScenarioConfig scenario;
   try {
     options.planner = react::config::load_planner(config_dir / "planner.yaml");
@@ -45,26 +51,19 @@ int main(int argc, char** argv) {
     std::cerr << "react_experiment: " << scenario.name << ": " << result.error().message << "\n";
     return 1;
   }
-  if (json) {
-    std::cout << react::experiment::to_json(*result) << "\n";
-    return 0;
+  if (!render_dir.empty()) {
+    auto written = react::render::render_run(*result->record, render_dir);
+    if (!written.ok()) {
+      std::cerr << "react_experiment: --render: " << written.error().message << "\n";
+      return 1;
+    }
+    for (const auto& file : *written)
+      std::cerr << "react_experiment: wrote " << file.string() << "\n";
   }
-  const auto& r = *result;
-  std::cout << std::fixed << std::setprecision(3) << "scenario " << scenario.name << " ("
-            << r.simulated_s << " s simulated)\n"
-            << "  formation error f_e    max " << r.max_formation_error << "  mean "
-            << r.mean_formation_error << "\n"
-            << "  min robot distance     " << r.min_robot_distance << " m\n"
-            << "  min obstacle clearance " << r.min_obstacle_clearance << " m\n"
-            << "  collisions             " << r.collisions << "\n"
-            << "  goal reached           " << (r.goal_reached ? "yes" : "no") << " at "
-            << r.time_to_goal_s << " s\n"
-            << "  formation changes      " << r.formation_changes << " (assignment conflicts "
-            << r.assignment_conflicts << ")\n"
-            << "  AEB triggers           " << r.aeb_triggers << "\n"
-            << "  safety fallbacks       " << r.safety_fallbacks << " of " << r.planning_cycles
-            << " plans\n"
-            << "  plan time              median " << r.plan_ms.median << " ms  p99 "
-            << r.plan_ms.p99 << " ms\n";
+  if (json) {
+    std::cout << react::sim::to_json(*result) << "\n";
+  } else {
+    std::cout << react::sim::to_text(*result, scenario.name);
+  }
   return 0;
 }

@@ -14,8 +14,8 @@
 #include "react/core/time.hpp"
 #include "react/formation/column_selector.hpp"
 #include "react/formation/interlaced.hpp"
+#include "react/formation/route_reference.hpp"
 #include "react/manager/navigable_width.hpp"
-#include "react/manager/route_reference.hpp"
 
 // The manager's logic (issue 6, react_manager), pure: no DDS, threads or clock; the caller
 // passes time in. Each update() measures the navigable width along the route around and ahead

@@ -10,7 +10,7 @@
 #include "react/core/result.hpp"
 #include "react/core/time.hpp"
 #include "react/formation/column_selector.hpp"
-#include "react/manager/route_reference.hpp"
+#include "react/formation/route_reference.hpp"
 
 // The navigable width across the route (paper Sec. II-B: the formation structure follows "the
 // navigable area"). At arc length s the line through the route point perpendicular to the
@@ -22,6 +22,10 @@
 // free run on the line (so that an obstacle on the centre line leaves the wider side). Its
 // bounds lie half a sample beyond the last free samples, so the width is exact to one sample.
 namespace react::manager {
+
+// The formation reference lives with the formation (the agents and the simulator read it from
+// react/formation too); the manager owns the one that moves.
+using formation::RouteReference;
 
 // A static obstacle: a disc (radius 0 for a point).
 struct DiscObstacle {

@@ -108,8 +108,4 @@ class Lidar2D {
   std::mt19937_64 noise_;
 };
 
-// The world-frame points of a scan's returns (finite ranges in [range_min, range_max]), in ray
-// order: the static obstacle points the agent's planner uses.
-std::vector<Eigen::Vector2d> scan_points(const LaserScan& scan);
-
 }  // namespace react::sim

@@ -59,4 +59,9 @@ inline bool is_occupied(std::uint8_t value, std::uint8_t threshold = OccupancyGr
 // Parts outside the grid are clipped. Returns the number of cells that changed.
 std::size_t rasterize(OccupancyGrid& grid, std::span<const config::StaticObstacle> obstacles);
 
+// The scenario's world as the simulator and the harness see it: its map (or, without one, a
+// free grid 5 m around the route's bounding box at 0.05 m) with the static obstacles burned in.
+// Errors: the map cannot be loaded (naming the file).
+Result<OccupancyGrid> world_grid(const config::ScenarioConfig& scenario);
+
 }  // namespace react::sim

@@ -40,9 +40,10 @@ struct MetricsSummary {
   static constexpr double kNone = std::numeric_limits<double>::infinity();
 
   std::size_t steps = 0;
-  std::size_t formation_steps = 0;    // steps with a desired formation and all its robots
-  double max_formation_error = 0.0;   // max f_e over formation_steps (0 if none)
-  double mean_formation_error = 0.0;  // mean f_e over formation_steps (0 if none)
+  std::size_t formation_steps = 0;             // steps with a desired formation and all its robots
+  double max_formation_error = 0.0;            // max f_e over formation_steps (0 if none)
+  double mean_formation_error = 0.0;           // mean f_e over formation_steps (0 if none)
+  std::optional<double> last_formation_error;  // f_e of the last step, if it was measured
   // Smallest distance between two robots' reference points (rear-axle centres, the positions of
   // react/robot_state) [m]; kNone with fewer than two robots.
   double min_robot_distance = kNone;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
 
@@ -25,5 +26,10 @@ struct LaserScan {
 
   bool operator==(const LaserScan&) const = default;
 };
+
+// The world-frame points of a scan's returns (finite ranges in [range_min, range_max]), in ray
+// order: the static obstacle points the planner and the AEB use. The second form reuses `out`.
+std::vector<Eigen::Vector2d> scan_points(const LaserScan& scan);
+void scan_points(const LaserScan& scan, std::vector<Eigen::Vector2d>& out);
 
 }  // namespace react

@@ -14,8 +14,9 @@ namespace react::log {
 // The names accepted by --log-level, most verbose first.
 inline constexpr std::string_view kLevelNames = "trace, debug, info, warn, error, critical, off";
 
-// Sets the default logger's level from its name (one of kLevelNames) and a pattern that names
-// the process. Returns false (and leaves the logger as it was) if the name is unknown.
+// Makes the default logger write to stderr (stdout carries results), sets its level from its
+// name (one of kLevelNames) and a pattern that names the process. Returns false (and leaves the
+// logger as it was) if the name is unknown.
 bool configure(std::string_view level_name, std::string_view process_name = {});
 
 // Lets one message through per `interval` and counts the ones it held back, so a log line can

@@ -1,4 +1,4 @@
-#include "react/manager/route_reference.hpp"
+#include "react/formation/route_reference.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,26 +8,27 @@
 
 #include "react/core/formation.hpp"
 
-namespace react::manager {
+namespace react::formation {
 
-Result<RouteReference> RouteReference::create(std::vector<Eigen::Vector2d> points, double speed,
-                                              TimeNs start_time) {
+react::Result<RouteReference> RouteReference::create(std::vector<Eigen::Vector2d> points,
+                                                     double speed, TimeNs start_time) {
   if (points.size() < 2) {
-    return Error{"manager: the route needs at least 2 points, got " +
-                 std::to_string(points.size())};
+    return react::Error{"route: the route needs at least 2 points, got " +
+                        std::to_string(points.size())};
   }
   if (points.size() > Formation::kMaxReferencePoints) {
-    return Error{"manager: the route has " + std::to_string(points.size()) + " points, more than " +
-                 std::to_string(Formation::kMaxReferencePoints)};
+    return react::Error{"route: the route has " + std::to_string(points.size()) +
+                        " points, more than " + std::to_string(Formation::kMaxReferencePoints)};
   }
   if (!std::isfinite(speed) || speed <= 0.0) {
-    return Error{"manager: the route speed must be finite and > 0, got " + std::to_string(speed)};
+    return react::Error{"route: the route speed must be finite and > 0, got " +
+                        std::to_string(speed)};
   }
   RouteReference route;
   route.cumulative_.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!points[i].allFinite()) {
-      return Error{"manager: route point " + std::to_string(i) + " is not finite"};
+      return react::Error{"route: route point " + std::to_string(i) + " is not finite"};
     }
     if (i == 0) {
       route.cumulative_.push_back(0.0);
@@ -35,8 +36,8 @@ Result<RouteReference> RouteReference::create(std::vector<Eigen::Vector2d> point
     }
     const double segment = (points[i] - points[i - 1]).norm();
     if (!(segment > 0.0)) {
-      return Error{"manager: route points " + std::to_string(i - 1) + " and " + std::to_string(i) +
-                   " are equal"};
+      return react::Error{"route: route points " + std::to_string(i - 1) + " and " +
+                          std::to_string(i) + " are equal"};
     }
     route.cumulative_.push_back(route.cumulative_.back() + segment);
   }
@@ -44,6 +45,26 @@ Result<RouteReference> RouteReference::create(std::vector<Eigen::Vector2d> point
   route.speed_ = speed;
   route.start_time_ = start_time;
   return route;
+}
+
+react::Result<RouteReference> RouteReference::from_formation(const Formation& formation) {
+  const double speed = formation.reference_speed;
+  if (!(std::isfinite(speed) && speed > 0.0)) {
+    return react::Error{"route: formation " + std::to_string(formation.id) +
+                        " has reference speed " + std::to_string(speed) + ", must be > 0"};
+  }
+  // Start at time 0 first to learn the length, then shift so that s(reference_time) is right.
+  react::Result<RouteReference> route = create(formation.reference_path, speed, 0);
+  if (!route.ok()) return route;
+  const double s = formation.reference_arc_length;
+  if (!(std::isfinite(s) && s >= 0.0 && s <= route->length() + 1e-9)) {
+    return react::Error{"route: formation " + std::to_string(formation.id) +
+                        " has reference arc length " + std::to_string(s) + " outside [0, " +
+                        std::to_string(route->length()) + "]"};
+  }
+  RouteReference shifted = std::move(route).value();
+  shifted.start_time_ = formation.reference_time - from_seconds(s / speed);
+  return shifted;
 }
 
 TimeNs RouteReference::end_time() const { return start_time_ + from_seconds(length() / speed_); }
@@ -111,4 +132,4 @@ double RouteReference::closest_arc_length(const Eigen::Vector2d& p) const {
   return best_s;
 }
 
-}  // namespace react::manager
+}  // namespace react::formation

@@ -1,4 +1,4 @@
-#include "react/manager/route_reference.hpp"
+#include "react/formation/route_reference.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <limits>
 #include <numbers>
 
-namespace react::manager {
+namespace react::formation {
 namespace {
 
 constexpr double kEps = 1e-9;
@@ -87,5 +87,37 @@ TEST(RouteReference, RefusesBadRoutes) {
   EXPECT_NE(bad.error().message.find("not finite"), std::string::npos) << bad.error().message;
 }
 
+TEST(RouteReference, FromFormationReproducesTheManagersReference) {
+  const RouteReference route = l_route();
+  Formation f;
+  f.id = 4;
+  f.reference_path = route.points();
+  f.reference_speed = route.speed();
+  f.reference_time = from_seconds(15.0);
+  f.reference_arc_length = route.arc_length_at(f.reference_time);
+  const Result<RouteReference> copy = RouteReference::from_formation(f);
+  ASSERT_TRUE(copy.ok()) << copy.error().message;
+  EXPECT_EQ(copy->start_time(), route.start_time());
+  for (double t : {0.0, 10.0, 12.5, 21.0, 30.0}) {
+    const TimeNs tn = from_seconds(t);
+    EXPECT_NEAR((copy->pose_at(tn).position - route.pose_at(tn).position).norm(), 0.0, kEps);
+  }
+}
+
+TEST(RouteReference, FromFormationRefusesAStandingOrInconsistentReference) {
+  Formation f;
+  f.id = 2;
+  f.reference_path = {{0.0, 0.0}, {1.0, 0.0}};
+  f.reference_speed = 0.0;
+  const Result<RouteReference> standing = RouteReference::from_formation(f);
+  ASSERT_FALSE(standing.ok());
+  EXPECT_NE(standing.error().message.find("formation 2"), std::string::npos);
+  f.reference_speed = 0.5;
+  f.reference_arc_length = 1.5;  // beyond the 1 m path
+  EXPECT_FALSE(RouteReference::from_formation(f).ok());
+  f.reference_arc_length = 0.5;
+  EXPECT_TRUE(RouteReference::from_formation(f).ok());
+}
+
 }  // namespace
-}  // namespace react::manager
+}  // namespace react::formation

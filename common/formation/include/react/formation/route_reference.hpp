@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "react/core/formation.hpp"
 #include "react/core/geometry.hpp"
 #include "react/core/result.hpp"
 #include "react/core/time.hpp"
@@ -11,14 +12,19 @@
 // polyline route at a constant speed from a start time. Before the start it waits at the first
 // point, after the end it stops at the last one. Pure and exact for polylines: positions are
 // linear interpolations along the segments, the heading is the tangent of the segment.
-namespace react::manager {
+namespace react::formation {
 
 class RouteReference {
  public:
   // Errors: fewer than 2 points, more than Formation::kMaxReferencePoints, a non-finite point,
   // two consecutive points equal, speed not finite and > 0.
-  static Result<RouteReference> create(std::vector<Eigen::Vector2d> points, double speed,
-                                       TimeNs start_time);
+  static react::Result<RouteReference> create(std::vector<Eigen::Vector2d> points, double speed,
+                                              TimeNs start_time);
+
+  // The reference a react/formation message describes: its reference_path travelled at
+  // reference_speed, at arc length reference_arc_length at reference_time. Errors: those of
+  // create(), reference_speed not > 0, reference_arc_length outside [0, path length].
+  static react::Result<RouteReference> from_formation(const Formation& formation);
 
   const std::vector<Eigen::Vector2d>& points() const { return points_; }
   double speed() const { return speed_; }  // [m/s]
@@ -60,4 +66,4 @@ class RouteReference {
   TimeNs start_time_ = 0;
 };
 
-}  // namespace react::manager
+}  // namespace react::formation

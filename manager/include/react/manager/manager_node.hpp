@@ -1,0 +1,63 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "react/config/scenario.hpp"
+#include "react/core/time.hpp"
+#include "react/dds/participant.hpp"
+#include "react/manager/formation_manager.hpp"
+#include "react/manager/from_config.hpp"
+
+// The react_manager process's object (core class / node wrapper / thin main): FormationManager
+// wired to DDS. It reads react/robot_state, react/map and react/obstacles, and publishes
+// react/formation (reliable, transient-local: late joiners get the current one).
+//
+// Start in any order: the formation reference (the virtual centre) starts moving only once
+// every robot of the scenario has reported its state and the map has arrived, `start_delay`
+// after that, so the agents have the formation before it moves. Until then tick() says what it
+// waits for.
+namespace react::manager {
+
+struct ManagerNodeOptions {
+  double rate_hz = 2.0;        // formation decisions per second, > 0; default 2
+  double start_delay_s = 2.0;  // from "everything heard" to the centre moving [s], >= 0; 2
+  // A robot state older than this is stale: decisions wait (and say so) [s]; default 1.
+  double state_timeout_s = 1.0;
+  bool wait_for_map = true;  // the map on react/map before the first formation; default true
+};
+
+// What one tick did, for the log and tests.
+struct ManagerTick {
+  bool started = false;        // the reference is running (a formation exists)
+  bool published = false;      // a new formation went out
+  std::string waiting_for;     // non-empty while not started: what is missing
+  std::optional<Error> error;  // the manager refused this tick's input (state unchanged)
+  std::uint32_t formation_id = 0;
+  int columns = 0;
+};
+
+class ManagerNode {
+ public:
+  // Errors (DdsError, std::invalid_argument): DDS entities cannot be created, bad options.
+  ManagerNode(dds::Participant& participant, const config::ScenarioConfig& scenario,
+              const ManagerNodeOptions& options = {});
+  ~ManagerNode();
+  ManagerNode(const ManagerNode&) = delete;
+  ManagerNode& operator=(const ManagerNode&) = delete;
+
+  // One decision at `now` (system time).
+  ManagerTick tick(TimeNs now);
+
+  const ManagerNodeOptions& options() const { return options_; }
+
+ private:
+  struct Io;
+  ManagerNodeOptions options_;
+  ManagerSetup setup_;
+  std::unique_ptr<Io> io_;
+  std::optional<FormationManager> manager_;
+};
+
+}  // namespace react::manager

@@ -1,0 +1,115 @@
+#include "react/manager/manager_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <map>
+#include <stdexcept>
+
+#include "react/dds/publisher.hpp"
+#include "react/dds/subscriber.hpp"
+
+namespace react::manager {
+
+struct ManagerNode::Io {
+  Io(dds::Participant& participant, const dds::RobotRoster& roster)
+      : states(participant, {roster, {}, {}, kNanosecondsPerSecond}),
+        map(participant),
+        obstacles(participant),
+        formation(participant, {roster, {}}) {}
+
+  dds::Subscriber<dds::RobotStateTopic> states;
+  dds::Subscriber<dds::MapTopic> map;
+  dds::Subscriber<dds::ObstaclesTopic> obstacles;
+  dds::Publisher<dds::FormationTopic> formation;
+  std::optional<OccupancyGrid> grid;
+};
+
+ManagerNode::ManagerNode(dds::Participant& participant, const config::ScenarioConfig& scenario,
+                         const ManagerNodeOptions& options)
+    : options_(options), setup_(setup_from_scenario(scenario)) {
+  if (!(options.rate_hz > 0.0) || !(options.start_delay_s >= 0.0) ||
+      !(options.state_timeout_s > 0.0)) {
+    throw std::invalid_argument("manager: rate must be > 0, start delay >= 0, state timeout > 0");
+  }
+  if (const auto error = validate(setup_.options)) throw std::invalid_argument(error->message);
+  io_ = std::make_unique<Io>(participant, dds::RobotRoster(setup_.robots));
+}
+
+ManagerNode::~ManagerNode() = default;
+
+ManagerTick ManagerNode::tick(TimeNs now) {
+  ManagerTick tick;
+  // The robots' positions: every robot, and fresh.
+  std::map<RobotId, Eigen::Vector2d> positions;
+  std::string missing;
+  for (RobotId id : setup_.robots) {
+    const std::optional<RobotState> state = io_->states.latest(id);
+    if (!state) {
+      missing += (missing.empty() ? "" : ", ") + std::string("robot ") + std::to_string(id);
+    } else if (now - state->stamp > from_seconds(options_.state_timeout_s)) {
+      missing +=
+          (missing.empty() ? "" : ", ") + std::string("fresh state of robot ") + std::to_string(id);
+    } else {
+      positions[id] = state->pose.position;
+    }
+  }
+  if (const std::optional<OccupancyGrid> grid = io_->map.latest();
+      grid && (!io_->grid || grid->stamp != io_->grid->stamp)) {
+    io_->grid = *grid;
+    spdlog::info("map {} ({} x {} cells at {} m)", grid->map_id, grid->width, grid->height,
+                 grid->resolution);
+  }
+  if (options_.wait_for_map && !io_->grid) {
+    missing += (missing.empty() ? "" : ", ") + std::string("the map on react/map");
+  }
+  if (!missing.empty()) {
+    tick.started = manager_.has_value();
+    tick.waiting_for = missing;
+    return tick;
+  }
+
+  if (!manager_) {
+    const TimeNs start = now + from_seconds(options_.start_delay_s);
+    Result<RouteReference> route = RouteReference::create(setup_.route, setup_.speed, start);
+    if (!route.ok()) {
+      tick.error = route.error();
+      return tick;
+    }
+    Result<FormationManager> created =
+        FormationManager::create(setup_.options, std::move(route).value(), setup_.robots);
+    if (!created.ok()) {
+      tick.error = created.error();
+      return tick;
+    }
+    manager_.emplace(std::move(created).value());
+    spdlog::info("all {} robots heard: the formation reference starts in {} s",
+                 setup_.robots.size(), options_.start_delay_s);
+  }
+  tick.started = true;
+
+  const std::optional<TrackedObstacles> obstacles = io_->obstacles.latest();
+  Result<ManagerDecision> decision = manager_->update(
+      now, positions, io_->grid ? &*io_->grid : nullptr, obstacles ? &*obstacles : nullptr);
+  if (!decision.ok()) {
+    tick.error = decision.error();
+    return tick;
+  }
+  tick.formation_id = decision->formation.id;
+  tick.columns = decision->formation.columns;
+  if (decision->publish) {
+    if (const auto refused = io_->formation.publish(decision->formation)) {
+      tick.error = Error{"formation " + std::to_string(decision->formation.id) +
+                         " refused by the publisher: " + refused->detail};
+      return tick;
+    }
+    tick.published = true;
+    spdlog::info(
+        "formation {}: {} columns (narrowest width {:.2f} m), makespan {}, {} column "
+        "changes",
+        decision->formation.id, decision->formation.columns, decision->min_width,
+        decision->makespan, decision->column_changes);
+  }
+  return tick;
+}
+
+}  // namespace react::manager

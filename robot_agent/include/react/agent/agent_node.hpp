@@ -1,0 +1,73 @@
+#pragma once
+
+#include <memory>
+
+#include "react/can/bus.hpp"
+#include "react/canopen/driver.hpp"
+#include "react/core/agent_status.hpp"
+#include "react/dds/participant.hpp"
+#include "react/dds/validation.hpp"
+#include "react/planning/planner.hpp"
+#include "react/vehicle/options.hpp"
+
+// The react_agent process's object (DESIGN "robot_agent"): one robot's FormationPlanner and
+// Controller wired to DDS and to its drives. Two threads:
+//  - planner, `planner_rate_hz` (20 Hz): the latest formation, own state, the others'
+//    trajectories, the own scan and the tracked obstacles -> JSTP (with the solver's time cap),
+//    the safety check -> react/trajectory, and the chosen trajectory to the controller;
+//  - control, `control_rate_hz` (50 Hz), which also owns the CAN bus: the CiA 402 driver is
+//    pumped between control steps (one thread: the driver needs no lock); tracking + AEB +
+//    DriveSupervisor -> the drives; react/agent_status at `status_rate_hz` and on every change
+//    of mode or faults.
+// Inputs come from the subscribers' latest-sample caches, so neither loop waits on the network.
+// The own state older than `state_timeout_s` brakes the robot (fault bit STATE_STALE).
+namespace react::agent {
+
+struct AgentNodeOptions {
+  RobotId robot_id = 0;
+  dds::RobotRoster roster = dds::RobotRoster::any();  // the fleet's ids
+  planning::RobotPlannerOptions planner;              // robot_planner_options(planner.yaml)
+  vehicle::VehicleOptions vehicle;                    // vehicle_options(vehicle.yaml)
+  can::BusOptions bus;                                // bus_options(fleet.yaml robot can:)
+  canopen::Cia402DriverOptions driver;                // driver_options(fleet.yaml robot)
+  double planner_rate_hz = 20.0;                      // > 0; default 20 (planner.yaml rate_hz)
+  double control_rate_hz = 50.0;                      // > 0; default 50
+  double status_rate_hz = 5.0;                        // > 0; default 5
+  double state_timeout_s = 0.3;  // own state older than this: brake [s], > 0; default 0.3
+};
+
+// Counters since start, for the log at shutdown and for benchmarks.
+struct AgentCounters {
+  std::uint64_t planning_cycles = 0;
+  std::uint64_t planning_deadline_misses = 0;  // cycles that started a period or more late
+  std::uint64_t safety_fallbacks = 0;          // plans that were not the optimised candidate
+  std::uint64_t control_cycles = 0;
+  std::uint64_t control_overruns = 0;  // control steps a period or more late
+  std::uint64_t aeb_engagements = 0;
+  std::uint64_t formations = 0;          // formations taken
+  std::uint64_t formations_refused = 0;  // formations without our slot or with a bad reference
+};
+
+class AgentNode {
+ public:
+  // Opens the bus and creates the DDS entities. Throws (dds::DdsError, std::runtime_error) with
+  // a message naming what failed: a bad option, the bus, DDS.
+  AgentNode(dds::Participant& participant, const AgentNodeOptions& options);
+  ~AgentNode();  // stop()s
+  AgentNode(const AgentNode&) = delete;
+  AgentNode& operator=(const AgentNode&) = delete;
+
+  // Starts the drives' bring-up and both loops.
+  void start();
+  // Brakes, brings the drives down, publishes mode STOPPED and joins the loops. Idempotent.
+  void stop();
+
+  AgentStatus status() const;  // the last one published
+  AgentCounters counters() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace react::agent

@@ -1,0 +1,77 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "react/core/formation.hpp"
+#include "react/core/obstacles.hpp"
+#include "react/core/result.hpp"
+#include "react/core/trajectory.hpp"
+#include "react/formation/moving_formation.hpp"
+#include "react/planning/planner.hpp"
+#include "react/vehicle/bicycle_model.hpp"
+
+// The agent's 20 Hz planning step around planning::RobotPlanner (DESIGN: "keeps the latest
+// formation ... runs JSTP"): it holds the formation the manager published and turns the latest
+// snapshot of the robot's inputs into the planner's input, the same way in the process (over
+// DDS) and in the in-process harness:
+//  - goal: the robot's slot at now + horizon, moving with the virtual centre (paper Sec. IV-C);
+//  - initial (p, v, a) from the measured state through the bicycle model's flatness;
+//  - P_form over the slots of the formation, with the others' latest trajectories by slot;
+//  - after a new formation, the first cycle seeds the optimisation with the robot's TCF-R2T
+//    path (paper Sec. III).
+//
+// Pure: the caller passes time and inputs. Not thread-safe (one per robot).
+namespace react::agent {
+
+// One cycle's snapshot. Spans and pointers are not owned; null = none.
+struct PlanningInputs {
+  TimeNs now = 0;
+  vehicle::VehicleState state;                // own, measured, at `now`
+  std::span<const PlannedTrajectory> others;  // the other robots' latest plans (own skipped)
+  const std::vector<Eigen::Vector2d>* static_points = nullptr;  // scan returns, world frame
+  const TrackedObstacles* obstacles = nullptr;
+};
+
+class FormationPlanner {
+ public:
+  // wheelbase: the vehicle's L (for the initial acceleration). Errors: the planner refuses its
+  // options, L not > 0.
+  static Result<FormationPlanner> create(const planning::RobotPlannerOptions& options,
+                                         double wheelbase);
+
+  // A formation from react/formation. Returns true if it is now the one followed, false if it
+  // is not newer than the current one (ignored). Errors (current one kept): the robot has no
+  // slot in it, its reference is unusable.
+  Result<bool> set_formation(const Formation& formation);
+  const std::optional<formation::MovingFormation>& formation() const { return formation_; }
+
+  // One planning cycle. Errors: no formation yet, or the planner refused the input (non-finite
+  // state). A failed solve is not an error (the output carries the safety fallback).
+  Result<planning::PlannerOutput> plan(const PlanningInputs& inputs);
+
+  RobotId robot_id() const { return planner_->options().robot_id; }
+  const planning::RobotPlanner& planner() const { return *planner_; }
+
+ private:
+  FormationPlanner(std::unique_ptr<planning::RobotPlanner> planner, double wheelbase)
+      : planner_(std::move(planner)), wheelbase_(wheelbase) {}
+
+  std::unique_ptr<planning::RobotPlanner> planner_;  // held by pointer: not movable
+  double wheelbase_;
+  std::optional<formation::MovingFormation> formation_;
+  bool seed_pending_ = false;
+  // Reused from cycle to cycle.
+  std::vector<PlannedTrajectory> others_;
+  std::vector<const PlannedTrajectory*> by_slot_;
+};
+
+// The flat outputs' derivatives at a measured state: v along the heading, a = v' t + v^2 kappa n
+// with kappa = tan(delta) / L.
+void flat_derivatives(const vehicle::VehicleState& state, double wheelbase, Eigen::Vector2d& v,
+                      Eigen::Vector2d& a);
+
+}  // namespace react::agent

@@ -1,0 +1,415 @@
+#include "react/agent/agent_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "react/agent/controller.hpp"
+#include "react/agent/formation_planner.hpp"
+#include "react/agent/perception.hpp"
+#include "react/canopen/node.hpp"
+#include "react/core/scan.hpp"
+#include "react/dds/publisher.hpp"
+#include "react/dds/subscriber.hpp"
+#include "react/log/logging.hpp"
+#include "react/vehicle/bicycle_model.hpp"
+
+namespace react::agent {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The drivers' time base: steady (protocol timeouts must not jump with the system clock).
+TimeNs steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+      .count();
+}
+
+TimeNs system_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+Clock::duration period_of(double rate_hz) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
+}
+
+// Advances `next` by one period; if the loop woke a period or more late, it skips the missed
+// cycles (no burst of catch-up cycles) and returns true.
+bool advance(Clock::time_point& next, Clock::duration period) {
+  const Clock::time_point now = Clock::now();
+  bool missed = false;
+  if (now - next >= period) {
+    next = now;
+    missed = true;
+  }
+  next += period;
+  return missed;
+}
+
+std::unique_ptr<can::CanBus> open_bus_or_throw(const can::BusOptions& options, RobotId id) {
+  auto bus = can::open_bus(options);
+  if (!bus.ok()) {
+    throw std::runtime_error("robot " + std::to_string(id) + ": CAN bus " + options.interface +
+                             ": " + bus.error().message);
+  }
+  return std::move(bus).value();
+}
+
+void check_options(const AgentNodeOptions& o) {
+  if (o.robot_id == 0 || !o.roster.contains(o.robot_id)) {
+    throw std::invalid_argument("agent: robot id " + std::to_string(o.robot_id) +
+                                " is not in the fleet");
+  }
+  if (!(o.planner_rate_hz > 0.0) || !(o.control_rate_hz > 0.0) || !(o.status_rate_hz > 0.0) ||
+      !(o.state_timeout_s > 0.0)) {
+    throw std::invalid_argument("agent: rates and the state timeout must be > 0");
+  }
+  if (Result<bool> valid = canopen::validate(o.driver); !valid.ok()) {
+    throw std::invalid_argument("agent: drives: " + valid.error().message);
+  }
+}
+
+}  // namespace
+
+struct AgentNode::Impl {
+  Impl(dds::Participant& participant, const AgentNodeOptions& o)
+      : options(o),
+        formation_sub(participant, {o.roster, {}, {}, kNanosecondsPerSecond}),
+        state_sub(participant, {o.roster, {}, {}, kNanosecondsPerSecond}),
+        trajectory_sub(participant, {o.roster, {}, {}, kNanosecondsPerSecond}),
+        scan_sub(participant, {o.roster, {}, {}, kNanosecondsPerSecond}),
+        obstacle_sub(participant, {o.roster, {}, {}, kNanosecondsPerSecond}),
+        trajectory_pub(participant, {o.roster, {}}),
+        status_pub(participant, {o.roster, {}}),
+        bus(open_bus_or_throw(o.bus, o.robot_id)),
+        driver(*bus, o.driver),
+        planner(make_planner(o)),
+        controller(make_controller(o)),
+        plan_failure_log(5 * kNanosecondsPerSecond),
+        formation_log(kNanosecondsPerSecond) {}
+
+  static FormationPlanner make_planner(const AgentNodeOptions& o) {
+    planning::RobotPlannerOptions planner = o.planner;
+    planner.robot_id = o.robot_id;
+    Result<FormationPlanner> created = FormationPlanner::create(planner, o.vehicle.wheelbase);
+    if (!created.ok()) throw std::invalid_argument(created.error().message);
+    return std::move(created).value();
+  }
+  static Controller make_controller(const AgentNodeOptions& o) {
+    Result<Controller> created = Controller::create(o.vehicle);
+    if (!created.ok()) throw std::invalid_argument("agent: " + created.error().message);
+    return std::move(created).value();
+  }
+
+  void planner_loop();
+  void plan_once(TimeNs now);
+  void take_formation();
+  void control_loop();
+  void control_once(TimeNs now, TimeNs steady_now);
+  void publish_status(AgentStatus status);
+
+  AgentNodeOptions options;
+  dds::Subscriber<dds::FormationTopic> formation_sub;
+  dds::Subscriber<dds::RobotStateTopic> state_sub;
+  dds::Subscriber<dds::TrajectoryTopic> trajectory_sub;
+  dds::Subscriber<dds::ScanTopic> scan_sub;
+  dds::Subscriber<dds::ObstaclesTopic> obstacle_sub;
+  dds::Publisher<dds::TrajectoryTopic> trajectory_pub;
+  dds::Publisher<dds::AgentStatusTopic> status_pub;
+  std::unique_ptr<can::CanBus> bus;
+  canopen::Cia402Driver driver;  // control thread only
+  FormationPlanner planner;      // planner thread only
+  Controller controller;         // control thread only
+
+  std::atomic<bool> running{false};
+  std::thread planner_thread;
+  std::thread control_thread;
+
+  // Planner thread -> control thread and status.
+  mutable std::mutex shared_mutex;
+  std::shared_ptr<const PlannedTrajectory> chosen;
+  std::uint32_t formation_id = 0;
+  std::uint64_t trajectory_seq = 0;
+  double plan_time_ms = 0.0;
+  std::uint32_t iterations = 0;
+  bool planner_failed = false;
+  std::string planner_detail;
+  AgentCounters counters;
+  AgentStatus last_status;
+
+  // Planner thread's reused buffers.
+  std::vector<Eigen::Vector2d> plan_points;
+  std::vector<PlannedTrajectory> others;
+  LaserScan plan_scan;
+  std::uint64_t published_seq = 0;
+  log::RateLimiter plan_failure_log;
+  log::RateLimiter formation_log;
+
+  // Control thread's.
+  std::vector<Eigen::Vector2d> control_points;
+  LaserScan control_scan;
+  std::uint64_t control_scan_seq = 0;
+  bool ever_had_state = false;
+  TimeNs next_status = 0;
+  std::uint64_t status_seq = 0;
+};
+
+void AgentNode::Impl::take_formation() {
+  const std::optional<Formation> latest = formation_sub.latest();
+  if (!latest) return;
+  if (planner.formation() && latest->id <= planner.formation()->id()) return;
+  const Result<bool> taken = planner.set_formation(*latest);
+  std::lock_guard lock(shared_mutex);
+  if (!taken.ok()) {
+    ++counters.formations_refused;
+    if (formation_log.allow(system_ns())) {
+      spdlog::error("formation {} refused: {}", latest->id, taken.error().message);
+    }
+    return;
+  }
+  if (*taken) {
+    ++counters.formations;
+    formation_id = latest->id;
+    spdlog::info("formation {}: {} columns, slot {}", latest->id, latest->columns,
+                 *planner.formation()->slot_index(options.robot_id));
+  }
+}
+
+void AgentNode::Impl::plan_once(TimeNs now) {
+  take_formation();
+  if (!planner.formation()) return;  // idle until the manager speaks
+  const RobotId self = options.robot_id;
+  RobotState own;
+  if (!state_sub.latest(self, own) || now - own.stamp > from_seconds(options.state_timeout_s)) {
+    return;  // the control loop brakes and reports the stale state
+  }
+  const std::vector<RobotState> states = state_sub.latest_per_key();
+  others.clear();
+  for (PlannedTrajectory& t : trajectory_sub.latest_per_key()) {
+    if (t.robot_id != self) others.push_back(std::move(t));
+  }
+  plan_points.clear();
+  if (scan_sub.latest(self, plan_scan)) {
+    scan_points(plan_scan, plan_points);
+    mask_robot_returns(plan_points, states, self, options.vehicle);
+  }
+  const std::optional<TrackedObstacles> obstacles = obstacle_sub.latest();
+
+  PlanningInputs inputs;
+  inputs.now = now;
+  inputs.state = vehicle::from_robot_state(own);
+  inputs.others = others;
+  inputs.static_points = &plan_points;
+  inputs.obstacles = obstacles ? &*obstacles : nullptr;
+  const Clock::time_point start = Clock::now();
+  Result<planning::PlannerOutput> out = planner.plan(inputs);
+  const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  if (!out.ok()) {
+    if (plan_failure_log.allow(now)) spdlog::error("planning failed: {}", out.error().message);
+    std::lock_guard lock(shared_mutex);
+    planner_failed = true;
+    planner_detail = out.error().message;
+    return;
+  }
+  PlannedTrajectory trajectory = std::move(out.value().plan.trajectory);
+  // A kept previous plan is the one already on the wire (same seq): not sent again.
+  const bool is_new = trajectory.seq > published_seq;
+  if (is_new) {
+    trajectory.stamp = now;
+    published_seq = trajectory.seq;
+  }
+  if (const auto refused = is_new ? trajectory_pub.publish(trajectory) : std::nullopt) {
+    if (plan_failure_log.allow(now)) {
+      spdlog::error("trajectory {} refused by the publisher: {}", trajectory.seq, refused->detail);
+    }
+  }
+  std::lock_guard lock(shared_mutex);
+  ++counters.planning_cycles;
+  if (out->plan.outcome != planning::PlanOutcome::kOptimized) ++counters.safety_fallbacks;
+  trajectory_seq = trajectory.seq;
+  chosen = std::make_shared<const PlannedTrajectory>(std::move(trajectory));
+  plan_time_ms = ms;
+  iterations = static_cast<std::uint32_t>(out->solver.iterations);
+  planner_failed = false;
+  planner_detail.clear();
+}
+
+void AgentNode::Impl::planner_loop() {
+  const Clock::duration period = period_of(options.planner_rate_hz);
+  Clock::time_point next = Clock::now();
+  while (running.load()) {
+    std::this_thread::sleep_until(next);
+    if (!running.load()) break;
+    if (advance(next, period)) {
+      std::lock_guard lock(shared_mutex);
+      ++counters.planning_deadline_misses;
+    }
+    plan_once(system_ns());
+  }
+}
+
+void AgentNode::Impl::publish_status(AgentStatus status) {
+  status.robot_id = options.robot_id;
+  status.seq = ++status_seq;
+  if (status.detail.size() > AgentStatus::kMaxDetailLength) {
+    status.detail.resize(AgentStatus::kMaxDetailLength);
+  }
+  if (const auto refused = status_pub.publish(status)) {
+    spdlog::error("agent status refused by the publisher: {}", refused->detail);
+  }
+  std::lock_guard lock(shared_mutex);
+  last_status = std::move(status);
+}
+
+void AgentNode::Impl::control_once(TimeNs now, TimeNs steady_now) {
+  const RobotId self = options.robot_id;
+  RobotState own;
+  const bool have_state = state_sub.latest(self, own);
+  const bool fresh = have_state && now - own.stamp <= from_seconds(options.state_timeout_s);
+  ever_had_state = ever_had_state || have_state;
+  const std::vector<RobotState> states = state_sub.latest_per_key();
+  if (scan_sub.latest(self, control_scan) && control_scan.seq != control_scan_seq) {
+    control_scan_seq = control_scan.seq;
+    scan_points(control_scan, control_points);
+    mask_robot_returns(control_points, states, self, options.vehicle);
+  }
+  const std::optional<TrackedObstacles> obstacles = obstacle_sub.latest();
+  std::shared_ptr<const PlannedTrajectory> trajectory;
+  AgentStatus status;
+  bool planner_failed_now = false;
+  std::string planner_why;
+  {
+    std::lock_guard lock(shared_mutex);
+    trajectory = chosen;
+    status.formation_id = formation_id;
+    status.trajectory_seq = trajectory_seq;
+    status.plan_time_ms = plan_time_ms;
+    status.iterations = iterations;
+    planner_failed_now = planner_failed;
+    planner_why = planner_detail;
+  }
+
+  ControlInputs inputs;
+  inputs.now = now;
+  inputs.state = vehicle::from_robot_state(own);
+  // Without a fresh state the controller is told to stop where it is.
+  inputs.trajectory = fresh && trajectory ? trajectory.get() : nullptr;
+  inputs.scan_points = control_points;
+  if (obstacles) {
+    inputs.obstacles = obstacles->obstacles;
+    inputs.obstacles_stamp = obstacles->stamp;
+  }
+  inputs.robots = states;
+  inputs.self_id = self;
+  inputs.driver = &driver.status();
+  const ControlOutput out = controller.step(inputs);
+  driver.command(fresh ? out.command.speed : 0.0, out.command.steering, steady_now);
+
+  status.stamp = now;
+  status.mode = out.command.mode;
+  status.faults = out.command.faults;
+  status.aeb_active = out.command.aeb_active;
+  status.detail = out.command.detail;
+  if (!fresh) {
+    if (ever_had_state) {
+      status.mode = AgentMode::kFault;
+      status.faults |= kFaultStateStale;
+      status.detail = "no fresh react/robot_state for this robot";
+    } else if (status.mode != AgentMode::kFault) {
+      status.mode = AgentMode::kStarting;
+      status.detail = "waiting for react/robot_state";
+    }
+  } else if (status.mode == AgentMode::kFollowing && status.formation_id == 0) {
+    status.mode = AgentMode::kIdle;
+    status.detail = "waiting for react/formation";
+  }
+  if (planner_failed_now) {
+    status.faults |= kFaultPlannerFailed;
+    if (status.detail.empty()) status.detail = planner_why;
+  }
+  {
+    std::lock_guard lock(shared_mutex);
+    ++counters.control_cycles;
+    if (out.aeb.engaged) ++counters.aeb_engagements;
+  }
+  const bool changed = status.mode != last_status.mode || status.faults != last_status.faults ||
+                       status.aeb_active != last_status.aeb_active ||
+                       status.formation_id != last_status.formation_id;
+  if (changed || now >= next_status) {
+    if (changed && status.mode != last_status.mode) {
+      spdlog::info("mode {}{}{}", to_string(status.mode), status.detail.empty() ? "" : ": ",
+                   status.detail);
+    }
+    next_status = now + from_seconds(1.0 / options.status_rate_hz);
+    publish_status(std::move(status));
+  }
+}
+
+void AgentNode::Impl::control_loop() {
+  const Clock::duration period = period_of(options.control_rate_hz);
+  const auto max_wait = std::chrono::milliseconds(2);  // the driver's PDOs are due every 10 ms
+  driver.start(steady_ns());
+  Clock::time_point next = Clock::now();
+  while (running.load()) {
+    const auto wait =
+        std::clamp<Clock::duration>(next - Clock::now(), Clock::duration::zero(), max_wait);
+    canopen::pump(*bus, driver, wait, steady_ns);
+    if (Clock::now() < next) continue;
+    if (advance(next, period)) {
+      std::lock_guard lock(shared_mutex);
+      ++counters.control_overruns;
+    }
+    control_once(system_ns(), steady_ns());
+  }
+  // Orderly stop: wheel speed 0 for a moment (the drives ramp down), then the drives down.
+  const Clock::time_point until = Clock::now() + std::chrono::milliseconds(200);
+  while (Clock::now() < until) {
+    driver.command(0.0, 0.0, steady_ns());
+    canopen::pump(*bus, driver, std::chrono::milliseconds(5), steady_ns);
+  }
+  driver.stop(steady_ns());
+  canopen::pump(*bus, driver, std::chrono::milliseconds(5), steady_ns);
+}
+
+AgentNode::AgentNode(dds::Participant& participant, const AgentNodeOptions& options) {
+  check_options(options);
+  impl_ = std::make_unique<Impl>(participant, options);
+}
+
+AgentNode::~AgentNode() { stop(); }
+
+void AgentNode::start() {
+  if (impl_->running.exchange(true)) return;
+  impl_->control_thread = std::thread([this] { impl_->control_loop(); });
+  impl_->planner_thread = std::thread([this] { impl_->planner_loop(); });
+}
+
+void AgentNode::stop() {
+  if (!impl_ || !impl_->running.exchange(false)) return;
+  if (impl_->planner_thread.joinable()) impl_->planner_thread.join();
+  if (impl_->control_thread.joinable()) impl_->control_thread.join();
+  AgentStatus stopped = status();
+  stopped.stamp = system_ns();
+  stopped.mode = AgentMode::kStopped;
+  stopped.aeb_active = false;
+  stopped.detail = "shut down";
+  impl_->publish_status(std::move(stopped));
+}
+
+AgentStatus AgentNode::status() const {
+  std::lock_guard lock(impl_->shared_mutex);
+  return impl_->last_status;
+}
+
+AgentCounters AgentNode::counters() const {
+  std::lock_guard lock(impl_->shared_mutex);
+  return impl_->counters;
+}
+
+}  // namespace react::agent

@@ -1,0 +1,87 @@
+#include "react/agent/formation_planner.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace react::agent {
+
+void flat_derivatives(const vehicle::VehicleState& s, double wheelbase, Eigen::Vector2d& v,
+                      Eigen::Vector2d& a) {
+  const Eigen::Vector2d t(std::cos(s.pose.heading), std::sin(s.pose.heading));
+  const Eigen::Vector2d n(-t.y(), t.x());
+  const double kappa = std::tan(s.steering) / wheelbase;
+  v = s.speed * t;
+  a = s.acceleration * t + s.speed * s.speed * kappa * n;
+}
+
+Result<FormationPlanner> FormationPlanner::create(const planning::RobotPlannerOptions& options,
+                                                  double wheelbase) {
+  if (!(std::isfinite(wheelbase) && wheelbase > 0.0)) {
+    return Error{"agent: wheelbase must be > 0, got " + std::to_string(wheelbase)};
+  }
+  try {
+    return FormationPlanner(std::make_unique<planning::RobotPlanner>(options), wheelbase);
+  } catch (const std::exception& e) {
+    return Error{"agent: robot " + std::to_string(options.robot_id) + ": " + e.what()};
+  }
+}
+
+Result<bool> FormationPlanner::set_formation(const Formation& formation) {
+  if (formation_ && formation.id <= formation_->id()) return false;
+  Result<formation::MovingFormation> moving = formation::MovingFormation::create(formation);
+  if (!moving.ok()) return moving.error();
+  if (!moving->slot_index(robot_id())) {
+    return Error{"agent: robot " + std::to_string(robot_id()) + " has no slot in formation " +
+                 std::to_string(formation.id)};
+  }
+  formation_ = std::move(moving).value();
+  seed_pending_ = true;
+  return true;
+}
+
+Result<planning::PlannerOutput> FormationPlanner::plan(const PlanningInputs& in) {
+  if (!formation_) return Error{"agent: no formation yet"};
+  const formation::MovingFormation& f = *formation_;
+  const std::size_t slot = *f.slot_index(robot_id());
+
+  others_.assign(in.others.begin(), in.others.end());
+  by_slot_.assign(f.formation().slots.size(), nullptr);
+  for (const PlannedTrajectory& other : others_) {
+    if (const auto k = f.slot_index(other.robot_id); k && other.robot_id != robot_id()) {
+      by_slot_[*k] = &other;
+    }
+  }
+
+  const TimeNs goal_time = in.now + from_seconds(planner_->options().horizon_s);
+  planning::PlannerInput input;
+  input.now = in.now;
+  input.position = in.state.pose.position;
+  flat_derivatives(in.state, wheelbase_, input.velocity, input.acceleration);
+  input.goal_position = f.slot_position(slot, goal_time);
+  input.goal_velocity = f.slot_velocity(goal_time);
+  input.others = &others_;
+  input.static_points = in.static_points;
+  if (in.obstacles != nullptr) {
+    input.obstacles = &in.obstacles->obstacles;
+    input.obstacles_stamp = in.obstacles->stamp;
+  }
+  input.formation_offsets = &f.offsets();
+  input.formation_index = static_cast<int>(slot);
+  input.formation_trajectories = by_slot_;
+  if (seed_pending_) {
+    for (const SeedPath& seed : f.formation().seed_paths) {
+      if (seed.robot_id == robot_id() && seed.waypoints.size() > 1) {
+        input.seed_path = &seed.waypoints;
+        input.seed_step_s = f.formation().seed_step;
+      }
+    }
+    seed_pending_ = false;
+  }
+  Result<planning::PlannerOutput> out = planner_->plan(input);
+  if (!out.ok()) return out;
+  planning::PlannerOutput output = std::move(out).value();
+  output.plan.trajectory.formation_id = f.id();
+  return output;
+}
+
+}  // namespace react::agent
