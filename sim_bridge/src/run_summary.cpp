@@ -32,7 +32,9 @@ std::string to_json(const RunSummary& r) {
                             {"plan_ms", {{"median", r.plan_ms.median}, {"p99", r.plan_ms.p99}}},
                             {"simulated_s", r.simulated_s},
                             {"planning_cycles", r.planning_cycles},
-                            {"safety_fallbacks", r.safety_fallbacks}};
+                            {"safety_fallbacks", r.fallbacks_observed
+                                                     ? nlohmann::json(r.safety_fallbacks)
+                                                     : nlohmann::json(nullptr)}};
   return j.dump(2);
 }
 
@@ -50,8 +52,13 @@ std::string to_text(const RunSummary& r, std::string_view scenario) {
       << "  formation changes      " << r.formation_changes << " (assignment conflicts "
       << r.assignment_conflicts << ")\n"
       << "  AEB triggers           " << r.aeb_triggers << "\n"
-      << "  safety fallbacks       " << r.safety_fallbacks << " of " << r.planning_cycles
-      << " plans\n"
+      << "  safety fallbacks       ";
+  if (r.fallbacks_observed) {
+    out << r.safety_fallbacks << " of " << r.planning_cycles << " plans\n";
+  } else {
+    out << "not observed (" << r.planning_cycles << " plans)\n";
+  }
+  out
       << "  plan time              median " << r.plan_ms.median << " ms  p99 " << r.plan_ms.p99
       << " ms\n";
   return out.str();

@@ -472,6 +472,7 @@ RunPhase SimBridge::phase() const { return impl_->phase; }
 RunSummary SimBridge::summary() const {
   const Impl& m = *impl_;
   RunSummary s = m.summary;
+  s.fallbacks_observed = false;
   take_ground_truth(m.metrics.summary(), s);
   s.goal_reached = m.goal_time.has_value();
   s.time_to_goal_s = m.goal_time ? to_seconds(*m.goal_time - m.run_start) : s.simulated_s;

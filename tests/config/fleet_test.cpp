@@ -46,6 +46,25 @@ robots:
   EXPECT_EQ(fleet.find_robot(3), nullptr);
 }
 
+TEST(Fleet, UdpAddressCarriesTheUserSpaceBusBeyondThisHost) {
+  const FleetConfig fleet = parse_fleet(R"(name: lab
+robots:
+  - {id: 1, can: {bus: udp, interface: b1, udp_address: 10.77.0.255}}
+  - {id: 2, can: {bus: udp, interface: b2}}
+)",
+                                        "fleet.yaml");
+  EXPECT_EQ(fleet.robots[0].can.udp_address, "10.77.0.255");
+  EXPECT_FALSE(fleet.robots[1].can.udp_address.has_value());
+  EXPECT_NE(fleet_error("name: lab\nrobots:\n  - {id: 1, can: {bus: udp, interface: b, "
+                        "udp_address: ten.0.0.255}}\n")
+                .find("robots[0].can.udp_address: must be an IPv4 address"),
+            std::string::npos);
+  EXPECT_NE(fleet_error("name: lab\nrobots:\n  - {id: 1, can: {interface: can0, "
+                        "udp_address: 10.0.0.255}}\n")
+                .find("robots[0].can.udp_address: is only for bus: udp"),
+            std::string::npos);
+}
+
 TEST(Fleet, BusNames) {
   EXPECT_EQ(to_string(CanBusKind::kSocketCan), "socketcan");
   EXPECT_EQ(to_string(CanBusKind::kUdp), "udp");

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
@@ -26,8 +27,17 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv,
   posix_spawn_file_actions_addclose(&actions, fds[0]);
   posix_spawn_file_actions_addclose(&actions, fds[1]);
 
+  // extra_env overrides: a variable it sets is dropped from the inherited environment (getenv
+  // returns the first match, so appending alone would not override e.g. REACT_DOMAIN_ID).
+  const auto name_of = [](const std::string& entry) { return entry.substr(0, entry.find('=')); };
   std::vector<std::string> env_storage;
-  for (char** e = environ; *e != nullptr; ++e) env_storage.emplace_back(*e);
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    const bool overridden = std::any_of(extra_env.begin(), extra_env.end(), [&](const std::string& x) {
+      return name_of(x) == name_of(entry);
+    });
+    if (!overridden) env_storage.push_back(entry);
+  }
   for (const std::string& e : extra_env) env_storage.push_back(e);
   std::vector<char*> env;
   for (std::string& e : env_storage) env.push_back(e.data());
@@ -96,16 +106,16 @@ void ChildProcess::signal(int signal_number) {
 std::optional<int> ChildProcess::wait(std::chrono::milliseconds timeout) {
   if (exit_code_) return exit_code_;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < deadline) {
+  while (true) {  // looks at least once, also with a zero timeout
     int status = 0;
     const pid_t done = waitpid(pid_, &status, WNOHANG);
     if (done == pid_) {
       exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
       return exit_code_;
     }
+    if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  return std::nullopt;
 }
 
 int test_domain_id() { return 1 + static_cast<int>(getpid() % 200); }

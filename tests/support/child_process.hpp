@@ -13,7 +13,8 @@ namespace react::test {
 
 class ChildProcess {
  public:
-  // Starts `argv[0]` with `argv` and the current environment plus `extra_env` ("NAME=value").
+  // Starts `argv[0]` with `argv` and the current environment plus `extra_env` ("NAME=value",
+  // overriding an inherited NAME).
   ChildProcess(const std::vector<std::string>& argv, const std::vector<std::string>& extra_env);
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;

@@ -2,12 +2,15 @@
 //
 //   react_bench assignment [--sizes 8,16,...] [--repeat 20] [--json] [--dump FILE]
 //   react_bench jstp [--robots 7] [--cycles 200] [--spatial] [--json]
+//   react_bench system [--robots 7,15,30] [--seconds 30] [--warmup 5] [--json] [--bin DIR]
+//                      [--config-dir DIR] [--keep DIR]
 
 #include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "assignment_bench.hpp"
 #include "jstp_bench.hpp"
+#include "system_bench.hpp"
 #include "react/core/version.hpp"
 #include "react/log/logging.hpp"
 
@@ -53,9 +56,40 @@ int main(int argc, char** argv) {
   jstp_cmd->add_flag("--spatial", jstp.spatial, "JSTP-Spatial: durations fixed");
   jstp_cmd->add_flag("--json", jstp.json, "print JSON instead of the table");
 
+  react::bench::SystemBenchOptions system;
+  CLI::App* system_cmd = app.add_subcommand(
+      "system",
+      "the multi-process simulation (react_sim_bridge, react_manager, N react_agent over Fast "
+      "DDS): CPU and memory per process, missed planning cycles, react/trajectory latency");
+  system_cmd->add_option("--robots", system.robots, "fleet sizes N (1..100), one run each")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  system_cmd->add_option("--seconds", system.seconds, "measurement window per run [s]")
+      ->check(CLI::Range(1.0, 3600.0))
+      ->capture_default_str();
+  system_cmd
+      ->add_option("--warmup", system.warmup,
+                   "from every robot planning and the formation moving to the window [s]")
+      ->check(CLI::Range(0.0, 600.0))
+      ->capture_default_str();
+  system_cmd->add_flag("--json", system.json, "print JSON instead of the table");
+  system_cmd->add_option("--bin", system.bin_dir,
+                         "directory of react_agent, react_manager, react_sim_bridge (default: "
+                         "this executable's, " +
+                             react::bench::default_bench_bin_dir().string() + ")");
+  system_cmd->add_option("--config-dir", system.config_dir,
+                         "the repository's config/: its react.yaml names the vehicle, planner "
+                         "and DDS profile the runs use (default " +
+                             react::bench::default_bench_config_dir().string() + ")");
+  system_cmd->add_option("--keep", system.keep_dir,
+                         "write the generated files and the processes' logs to DIR/n<N>/ and "
+                         "keep them (default: a temporary directory, removed)");
+
   CLI11_PARSE(app, argc, argv);
   if (!react::log::configure(log_level, "react_bench")) return 2;
   if (*assignment_cmd) return react::bench::run_assignment_bench(assignment, std::cout);
   if (*jstp_cmd) return react::bench::run_jstp_bench(jstp, std::cout);
+  if (*system_cmd) return react::bench::run_system_bench(system, std::cout);
   return 2;
 }

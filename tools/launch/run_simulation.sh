@@ -13,6 +13,12 @@
 #   --config FILE      react.yaml (default: config/react.yaml of this repository)
 #   --max-duration S   end the run after S seconds (default: the scenario's duration)
 #   --log-level L      every process's log level (default info)
+#   --netns PREFIX     run every process in its own network namespace (needs root and `ip`),
+#                      joined by veth pairs to one bridge on PREFIX.0/24 (e.g. 10.77.0), with
+#                      UDP only between them: the topology of docker's bridge network, as
+#                      separate hosts. Then the DDS profile must be UDP-only
+#                      (config/dds/udp_only.xml) and every robot's UDP CAN bus in the fleet
+#                      file must have udp_address: PREFIX.255 (the bridge's broadcast).
 #
 # It ends when the sim_bridge ends the run (goal reached and settled, or out of time), stops the
 # other processes with SIGTERM and exits with the sim_bridge's code. Ctrl-C stops everything.
@@ -21,7 +27,7 @@ set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 die() { printf 'run_simulation: error: %s\n' "$*" >&2; exit 2; }
-usage() { sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "${BASH_SOURCE[0]}"; }
 
 scenario=""
 out="out"
@@ -31,6 +37,7 @@ bin="$ROOT/build/bin"
 config="$ROOT/config/react.yaml"
 max_duration=0
 log_level=info
+netns=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     -h|--help) usage; exit 0 ;;
@@ -41,6 +48,7 @@ while [[ $# -gt 0 ]]; do
     --config) config="${2:?--config needs a file}"; shift 2 ;;
     --max-duration) max_duration="${2:?--max-duration needs seconds}"; shift 2 ;;
     --log-level) log_level="${2:?--log-level needs a level}"; shift 2 ;;
+    --netns) netns="${2:?--netns needs a subnet prefix like 10.77.0}"; shift 2 ;;
     -*) die "unknown option $1 (see --help)" ;;
     *) [[ -z "$scenario" ]] || die "one scenario only (got '$scenario' and '$1')"; scenario="$1"; shift ;;
   esac
@@ -52,9 +60,49 @@ for exe in react_sim_bridge react_manager react_agent; do
   [[ -x "$bin/$exe" ]] || die "$bin/$exe is missing: build first (./react build)"
 done
 
+if [[ -n "$netns" ]]; then
+  [[ "$netns" =~ ^[0-9]{1,3}\.[0-9]{1,3}\.[0-9]{1,3}$ ]] || die "--netns wants A.B.C, got '$netns'"
+  [[ "$(id -u)" -eq 0 ]] || die "--netns needs root (network namespaces)"
+  command -v ip >/dev/null || die "--netns needs ip (iproute2)"
+fi
+
 mkdir -p "$out/logs"
 robots="$("$bin/react_sim_bridge" --scenario "$scenario" --print-robots)"
 pids=()
+namespaces=()
+tag="r$(( $$ % 100000 ))"
+
+# One namespace per process, joined to the bridge br0 in a switch namespace of their own.
+add_host() {  # NAME INDEX -> prints the namespace
+  local name="$1" index="$2" ns="$tag-$1"
+  ip netns add "$ns"
+  namespaces+=("$ns")
+  ip link add "${tag}a$index" type veth peer name "${tag}b$index"
+  ip link set "${tag}a$index" netns "$ns"
+  ip -n "$ns" link set "${tag}a$index" name eth0
+  ip -n "$ns" addr add "$netns.$((index + 1))/24" dev eth0
+  ip -n "$ns" link set eth0 up
+  ip -n "$ns" link set lo up
+  ip -n "$ns" route add default dev eth0
+  ip link set "${tag}b$index" netns "$tag-sw"
+  ip -n "$tag-sw" link set "${tag}b$index" master br0 up
+}
+setup_network() {
+  ip netns add "$tag-sw"
+  namespaces+=("$tag-sw")
+  ip -n "$tag-sw" link add br0 type bridge
+  ip -n "$tag-sw" link set br0 up
+  local index=1 id
+  add_host sim "$index"
+  index=$((index + 1)); add_host manager "$index"
+  for id in $robots; do index=$((index + 1)); add_host "agent$id" "$index"; done
+}
+# Runs "$@" in the host NAME's namespace (or here without --netns).
+on_host() {
+  local name="$1"; shift
+  if [[ -n "$netns" ]]; then ip netns exec "$tag-$name" "$@"; else "$@"; fi
+}
+
 cleanup() {
   local pid
   for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
@@ -66,23 +114,29 @@ cleanup() {
   done
   for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
   wait 2>/dev/null || true
+  local ns
+  for ns in "${namespaces[@]}"; do ip netns del "$ns" 2>/dev/null || true; done
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
+[[ -z "$netns" ]] || setup_network
 
 common=(--config "$config" --log-level "$log_level")
 for id in $robots; do
-  "$bin/react_agent" "${common[@]}" --robot-id "$id" >"$out/logs/agent_$id.log" 2>&1 &
+  on_host "agent$id" "$bin/react_agent" "${common[@]}" --robot-id "$id" \
+    >"$out/logs/agent_$id.log" 2>&1 &
   pids+=($!)
 done
-"$bin/react_manager" "${common[@]}" --scenario "$scenario" >"$out/logs/manager.log" 2>&1 &
+on_host manager "$bin/react_manager" "${common[@]}" --scenario "$scenario" \
+  >"$out/logs/manager.log" 2>&1 &
 pids+=($!)
 
-bridge=("$bin/react_sim_bridge" "${common[@]}" --scenario "$scenario" --output "$out"
+bridge=(on_host sim "$bin/react_sim_bridge" "${common[@]}" --scenario "$scenario" --output "$out"
         --max-duration "$max_duration")
 [[ $render -eq 1 ]] && bridge+=(--render "$out")
 [[ $json -eq 1 ]] && bridge+=(--json)
-printf 'run_simulation: %s with robots %s (logs in %s/logs)\n' "$scenario" "$robots" "$out" >&2
+printf 'run_simulation: %s with robots %s%s (logs in %s/logs)\n' "$scenario" "$robots" \
+  "${netns:+, one network namespace each on $netns.0/24}" "$out" >&2
 set +e
 "${bridge[@]}" 2>"$out/logs/sim_bridge.log"
 code=$?

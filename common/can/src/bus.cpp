@@ -49,6 +49,10 @@ BusOptions bus_options(const config::CanConfig& config) {
   BusOptions options;
   options.kind = config.bus == config::CanBusKind::kUdp ? BusKind::kUdp : BusKind::kSocketCan;
   options.interface = config.interface;
+  if (config.udp_address) {
+    options.udp.address = *config.udp_address;
+    options.udp.allow_non_loopback = true;  // the fleet file asked for it by name
+  }
   return options;
 }
 

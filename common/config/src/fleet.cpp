@@ -1,5 +1,7 @@
 #include "react/config/fleet.hpp"
 
+#include <arpa/inet.h>
+
 #include <algorithm>
 #include <cctype>
 #include <numbers>
@@ -69,6 +71,16 @@ CanConfig read_can(MapReader& can, const std::vector<RobotConfig>& earlier) {
   }
   check_node_unique(can, "traction_node", config.traction_node, config, earlier);
   check_node_unique(can, "steering_node", config.steering_node, config, earlier);
+  can.optional("udp_address", config.udp_address, [](const std::string& address) {
+    in_addr parsed{};
+    if (inet_pton(AF_INET, address.c_str(), &parsed) != 1) {
+      return std::optional<std::string>("must be an IPv4 address (a.b.c.d), got '" + address + "'");
+    }
+    return std::optional<std::string>();
+  });
+  if (config.udp_address && config.bus != CanBusKind::kUdp) {
+    can.fail_at("udp_address", "is only for bus: udp");
+  }
   can.finish();
   return config;
 }

@@ -31,6 +31,9 @@ struct RunSummary {
   double simulated_s = 0.0;  // the run's length [s]
   int planning_cycles = 0;
   int safety_fallbacks = 0;
+  // Whether safety_fallbacks was observed: the agents do not report it over DDS (their plans'
+  // outcomes stay inside them), so the sim_bridge's runs print it as null / "not observed".
+  bool fallbacks_observed = true;
 };
 
 // Copies the ground-truth part (formation error, distances, clearance, collisions).

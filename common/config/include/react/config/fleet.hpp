@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -37,6 +38,11 @@ struct CanConfig {
                                             //   1..127; default 1
   std::uint8_t steering_node = 2;           // steering_node: CANopen node id of the steering drive,
                                             //   1..127, != traction_node; default 2
+  // udp_address: only for bus udp, an IPv4 broadcast (x.x.x.255) or multicast address the bus's
+  // datagrams go to; default none: loopback (127.255.255.255, this host only). Setting it is a
+  // deliberate choice to carry the bus between hosts, containers or network namespaces (a
+  // simulation whose sim_bridge and agents do not share a host).
+  std::optional<std::string> udp_address;
 
   bool operator==(const CanConfig&) const = default;
 };

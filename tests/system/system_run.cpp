@@ -1,0 +1,115 @@
+#include "system_run.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "child_process.hpp"
+#include "react/config/scenario.hpp"
+
+namespace react::test {
+namespace {
+
+const std::filesystem::path kSource = REACT_SOURCE_DIR;
+const std::filesystem::path kBinary = REACT_BINARY_DIR;
+
+void write(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream out(file);
+  out << text;
+}
+
+// The paper's seven robots, each on a user-space bus named for this test process.
+std::string fleet_yaml(const std::string& stem, const std::string& udp_address) {
+  std::ostringstream y;
+  y << "name: system-test\nrobots:\n";
+  for (int id = 1; id <= 7; ++id) {
+    y << "  - {id: " << id << ", can: {bus: udp, interface: " << stem << "-can" << id
+      << (udp_address.empty() ? std::string() : ", udp_address: " + udp_address)
+      << ", traction_node: 1, steering_node: 2}}\n";
+  }
+  return y.str();
+}
+
+std::string tail_of(const std::filesystem::path& file, std::size_t lines) {
+  std::ifstream in(file);
+  std::vector<std::string> all;
+  for (std::string line; std::getline(in, line);) all.push_back(line);
+  std::string out;
+  for (std::size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i) {
+    out += "  " + all[i] + "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+SystemRunResult run_system(const SystemRunOptions& options) {
+  const std::string stem = "systest-" + std::to_string(getpid());
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / (stem + "-" + options.scenario.stem().string());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  write(dir / "fleet.yaml", fleet_yaml(stem, options.can_udp_address));
+  const std::filesystem::path profile = options.dds_profile.empty()
+                                            ? kSource / "config/dds/default.xml"
+                                            : options.dds_profile;
+  write(dir / "react.yaml", "fleet_file: fleet.yaml\nvehicle_file: " +
+                                (kSource / "config/vehicle.yaml").string() +
+                                "\nplanner_file: " + (kSource / "config/planner.yaml").string() +
+                                "\ndds:\n  profiles_file: " + profile.string() + "\n");
+
+  SystemRunResult result;
+  result.out = dir / "out";
+  const std::filesystem::path launcher = options.launcher.empty()
+                                             ? kSource / "tools/launch/run_simulation.sh"
+                                             : options.launcher;
+  std::vector<std::string> argv = {"/bin/bash",
+                                   launcher.string(),
+                                   options.scenario.string(),
+                                   "--out",
+                                   result.out.string(),
+                                   "--bin",
+                                   (kBinary / "bin").string(),
+                                   "--config",
+                                   (dir / "react.yaml").string(),
+                                   "--json"};
+  argv.insert(argv.end(), options.extra_args.begin(), options.extra_args.end());
+  const config::ScenarioConfig scenario = config::load_scenario(options.scenario);
+  {
+    ChildProcess launcher_process(argv, {"REACT_DOMAIN_ID=" + std::to_string(test_domain_id())});
+    const auto limit = std::chrono::seconds(static_cast<int>(scenario.duration_s) + 120);
+    const std::optional<int> code = launcher_process.wait(limit);
+    if (code) {
+      result.exit_code = *code;
+    } else {
+      launcher_process.signal(SIGTERM);  // the launcher stops its processes
+      launcher_process.wait(std::chrono::seconds(10));
+    }
+  }
+  std::ifstream metrics(result.out / "metrics.json");
+  if (metrics) {
+    try {
+      result.metrics = nlohmann::json::parse(metrics);
+    } catch (const nlohmann::json::exception&) {
+    }
+  }
+  if (std::filesystem::exists(result.out / "logs")) {
+    for (const auto& log : std::filesystem::directory_iterator(result.out / "logs")) {
+      result.logs_tail += log.path().filename().string() + ":\n" + tail_of(log.path(), 5);
+    }
+  }
+  return result;
+}
+
+double metric(const nlohmann::json& metrics, const std::string& key) {
+  const nlohmann::json& v = metrics.at(key);
+  if (v.is_null()) return std::numeric_limits<double>::infinity();
+  if (v.is_boolean()) return v.get<bool>() ? 1.0 : 0.0;
+  return v.get<double>();
+}
+
+}  // namespace react::test
