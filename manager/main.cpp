@@ -31,7 +31,11 @@ int main(int argc, char** argv) {
                  "seconds from all robots heard to the formation moving")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  bool no_wait = false;
+  app.add_flag("--no-wait-for-agents", no_wait,
+               "start the formation without waiting for every agent to be ready");
   CLI11_PARSE(app, argc, argv);
+  options.wait_for_agents = !no_wait;
 
   const auto system = react::app::start_process("react_manager", common);
   if (!system) return 2;

@@ -13,11 +13,13 @@ namespace react::manager {
 struct ManagerNode::Io {
   Io(dds::Participant& participant, const dds::RobotRoster& roster)
       : states(participant, {roster, {}, {}, kNanosecondsPerSecond}),
+        agents(participant, {roster, {}, {}, kNanosecondsPerSecond}),
         map(participant),
         obstacles(participant),
         formation(participant, {roster, {}}) {}
 
   dds::Subscriber<dds::RobotStateTopic> states;
+  dds::Subscriber<dds::AgentStatusTopic> agents;
   dds::Subscriber<dds::MapTopic> map;
   dds::Subscriber<dds::ObstaclesTopic> obstacles;
   dds::Publisher<dds::FormationTopic> formation;
@@ -61,6 +63,17 @@ ManagerTick ManagerNode::tick(TimeNs now) {
   }
   if (options_.wait_for_map && !io_->grid) {
     missing += (missing.empty() ? "" : ", ") + std::string("the map on react/map");
+  }
+  if (options_.wait_for_agents && !manager_) {
+    for (RobotId id : setup_.robots) {
+      const std::optional<AgentStatus> status = io_->agents.latest(id);
+      const bool ready =
+          status && (status->mode == AgentMode::kIdle || status->mode == AgentMode::kFollowing);
+      if (!ready) {
+        missing += (missing.empty() ? "" : ", ") + std::string("agent ") + std::to_string(id) +
+                   (status ? std::string(" (") + std::string(to_string(status->mode)) + ")" : "");
+      }
+    }
   }
   if (!missing.empty()) {
     tick.started = manager_.has_value();

@@ -9,3 +9,12 @@ react_test(react_system_tests
   RESOURCE_LOCK dds_domain)
 # The processes the launcher starts.
 add_dependencies(react_system_tests react_agent react_manager react_sim_bridge)
+
+# react_cli_tests: every executable's --help, --version, --config and --log-level, and bad
+# command-line input refused with exit code 2 and a message naming it.
+react_test(react_cli_tests
+  SOURCES cli_test.cpp
+  DEPS react_test_support react_core
+  LABELS cli)
+add_dependencies(react_cli_tests react_agent react_manager react_sim_bridge react_inspect
+                 react_experiment react_bench)

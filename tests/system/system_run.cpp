@@ -54,19 +54,17 @@ SystemRunResult run_system(const SystemRunOptions& options) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   write(dir / "fleet.yaml", fleet_yaml(stem, options.can_udp_address));
-  const std::filesystem::path profile = options.dds_profile.empty()
-                                            ? kSource / "config/dds/default.xml"
-                                            : options.dds_profile;
-  write(dir / "react.yaml", "fleet_file: fleet.yaml\nvehicle_file: " +
-                                (kSource / "config/vehicle.yaml").string() +
-                                "\nplanner_file: " + (kSource / "config/planner.yaml").string() +
-                                "\ndds:\n  profiles_file: " + profile.string() + "\n");
+  const std::filesystem::path profile =
+      options.dds_profile.empty() ? kSource / "config/dds/default.xml" : options.dds_profile;
+  write(dir / "react.yaml",
+        "fleet_file: fleet.yaml\nvehicle_file: " + (kSource / "config/vehicle.yaml").string() +
+            "\nplanner_file: " + (kSource / "config/planner.yaml").string() +
+            "\ndds:\n  profiles_file: " + profile.string() + "\n");
 
   SystemRunResult result;
   result.out = dir / "out";
-  const std::filesystem::path launcher = options.launcher.empty()
-                                             ? kSource / "tools/launch/run_simulation.sh"
-                                             : options.launcher;
+  const std::filesystem::path launcher =
+      options.launcher.empty() ? kSource / "tools/launch/run_simulation.sh" : options.launcher;
   std::vector<std::string> argv = {"/bin/bash",
                                    launcher.string(),
                                    options.scenario.string(),

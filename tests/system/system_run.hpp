@@ -14,19 +14,19 @@
 namespace react::test {
 
 struct SystemRunOptions {
-  std::filesystem::path scenario;   // config/scenarios/NAME.yaml
-  std::filesystem::path launcher;   // default tools/launch/run_simulation.sh
-  std::filesystem::path dds_profile;  // default config/dds/default.xml
+  std::filesystem::path scenario;       // config/scenarios/NAME.yaml
+  std::filesystem::path launcher;       // default tools/launch/run_simulation.sh
+  std::filesystem::path dds_profile;    // default config/dds/default.xml
   std::vector<std::string> extra_args;  // passed to the launcher
   // The robots' UDP CAN buses go to this address (fleet.yaml can.udp_address); empty: loopback.
   std::string can_udp_address;
 };
 
 struct SystemRunResult {
-  int exit_code = -1;            // the launcher's (the sim_bridge's); -1: it did not end in time
-  std::filesystem::path out;     // its --out directory (logs/, metrics.json, ...)
+  int exit_code = -1;         // the launcher's (the sim_bridge's); -1: it did not end in time
+  std::filesystem::path out;  // its --out directory (logs/, metrics.json, ...)
   std::optional<nlohmann::json> metrics;  // metrics.json, if written and parseable
-  std::string logs_tail;         // the last lines of every log, for failure messages
+  std::string logs_tail;                  // the last lines of every log, for failure messages
 };
 
 // Writes the configuration into a fresh directory under the system temp dir and runs the

@@ -9,17 +9,16 @@
 // in simulated time), and says so.
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 
+#include "child_process.hpp"
 #include "react/config/planner.hpp"
 #include "react/config/scenario.hpp"
 #include "react/config/vehicle.hpp"
 #include "react/experiment/experiment.hpp"
-#include "child_process.hpp"
 #include "system_run.hpp"
 
 namespace react::test {
@@ -88,6 +87,23 @@ TEST_P(SystemTest, RunsAsSeparateProcessesOverDdsLikeTheHarness) {
   }
   EXPECT_NEAR(metric(m, "mean_formation_error"), harness.mean_formation_error,
               kFormationErrorSlack + 0.5 * harness.mean_formation_error);
+}
+
+// Start in any order: the sim_bridge and the manager first, the agents 5 s later; the manager
+// waits for every agent before the formation moves, so the run is as good as in order. The
+// launcher also checks that every process stops cleanly (exit 0 on SIGTERM).
+TEST(SystemStartOrder, AgentsJoiningLateStillReachTheGoal) {
+  SystemRunOptions options;
+  options.scenario = kConfig / "scenarios" / "convergence.yaml";
+  options.extra_args = {"--agents-late", "5"};
+  const SystemRunResult run = run_system(options);
+  ASSERT_EQ(run.exit_code, 0) << run.logs_tail;
+  ASSERT_TRUE(run.metrics.has_value()) << run.logs_tail;
+  const nlohmann::json& m = *run.metrics;
+  SCOPED_TRACE(m.dump(2));
+  EXPECT_EQ(metric(m, "collisions"), 0.0);
+  EXPECT_EQ(metric(m, "goal_reached"), 1.0);
+  EXPECT_GE(metric(m, "min_robot_distance"), kMinRobotDistance);
 }
 
 // The multi-host variant: the sim_bridge, the manager and each agent in its own network

@@ -7,4 +7,4 @@ react_library(react_experiment_core
   PRIVATE_DEPS react_agent_core react_manager_core react_planning react_vehicle)
 react_executable(react_experiment
   SOURCES main.cpp
-  DEPS react_experiment_core react_render react_config CLI11::CLI11)
+  DEPS react_experiment_core react_render react_app react_config CLI11::CLI11)

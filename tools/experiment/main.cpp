@@ -1,30 +1,30 @@
 // react_experiment: the in-process harness (simulated time, no DDS), for one scenario.
-//   react_experiment run SCENARIO [--json] [--render DIR] [--config-dir DIR] [--max-duration S]
+//   react_experiment run SCENARIO [--json] [--render DIR] [--max-duration S] [--config FILE]
+//                    [--log-level L]
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
 
+#include "react/app/process.hpp"
 #include "react/config/error.hpp"
-#include "react/core/version.hpp"
 #include "react/experiment/experiment.hpp"
 #include "react/render/render.hpp"
 #include "react/sim/run_summary.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"REACT fleet in-process experiments: a scenario in simulated time, no DDS"};
-  app.set_version_flag("--version", std::string(react::kVersion));
+  react::app::CommonOptions common;
+  react::app::add_common_options(app, common);
   app.require_subcommand(1);
+  app.fallthrough();  // the common options may follow the subcommand
   std::filesystem::path scenario_file;
-  std::filesystem::path config_dir = "config";
   bool json = false;
   double max_duration = 0.0;
   CLI::App* run = app.add_subcommand("run", "run one scenario and print its metrics");
   run->add_option("SCENARIO", scenario_file, "scenario file (config/scenarios/NAME.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
-  run->add_option("--config-dir", config_dir, "where planner.yaml and vehicle.yaml are")
-      ->check(CLI::ExistingDirectory);
   run->add_option("--max-duration", max_duration, "stop after this many simulated seconds")
       ->check(CLI::NonNegativeNumber);
   run->add_flag("--json", json, "print JSON instead of the table");
@@ -37,10 +37,12 @@ int main(int argc, char** argv) {
   react::experiment::ExperimentOptions options;
   options.max_duration_s = max_duration;
   options.record = !render_dir.empty();
+  const auto system = react::app::start_process("react_experiment", common);
+  if (!system) return 2;
+  options.planner = system->planner;
+  options.vehicle = system->vehicle;
   react::config::ScenarioConfig scenario;
   try {
-    options.planner = react::config::load_planner(config_dir / "planner.yaml");
-    options.vehicle = react::config::load_vehicle(config_dir / "vehicle.yaml");
     scenario = react::config::load_scenario(scenario_file);
   } catch (const react::config::ConfigError& e) {
     std::cerr << "react_experiment: " << e.what() << "\n";

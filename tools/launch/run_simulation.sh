@@ -13,6 +13,8 @@
 #   --config FILE      react.yaml (default: config/react.yaml of this repository)
 #   --max-duration S   end the run after S seconds (default: the scenario's duration)
 #   --log-level L      every process's log level (default info)
+#   --agents-late S    start the processes in the reverse order, the agents S seconds after the
+#                      sim_bridge and the manager (which waits for them)
 #   --netns PREFIX     run every process in its own network namespace (needs root and `ip`),
 #                      joined by veth pairs to one bridge on PREFIX.0/24 (e.g. 10.77.0), with
 #                      UDP only between them: the topology of docker's bridge network, as
@@ -21,7 +23,8 @@
 #                      file must have udp_address: PREFIX.255 (the bridge's broadcast).
 #
 # It ends when the sim_bridge ends the run (goal reached and settled, or out of time), stops the
-# other processes with SIGTERM and exits with the sim_bridge's code. Ctrl-C stops everything.
+# other processes with SIGTERM and exits with the sim_bridge's code, or 3 if another process did
+# not stop cleanly (exit 0 within 5 s of SIGTERM). Ctrl-C stops everything.
 # Set REACT_DOMAIN_ID to keep two runs on one host apart.
 set -euo pipefail
 
@@ -38,6 +41,7 @@ config="$ROOT/config/react.yaml"
 max_duration=0
 log_level=info
 netns=""
+agents_late=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     -h|--help) usage; exit 0 ;;
@@ -48,6 +52,7 @@ while [[ $# -gt 0 ]]; do
     --config) config="${2:?--config needs a file}"; shift 2 ;;
     --max-duration) max_duration="${2:?--max-duration needs seconds}"; shift 2 ;;
     --log-level) log_level="${2:?--log-level needs a level}"; shift 2 ;;
+    --agents-late) agents_late="${2:?--agents-late needs seconds}"; shift 2 ;;
     --netns) netns="${2:?--netns needs a subnet prefix like 10.77.0}"; shift 2 ;;
     -*) die "unknown option $1 (see --help)" ;;
     *) [[ -z "$scenario" ]] || die "one scenario only (got '$scenario' and '$1')"; scenario="$1"; shift ;;
@@ -97,10 +102,11 @@ setup_network() {
   index=$((index + 1)); add_host manager "$index"
   for id in $robots; do index=$((index + 1)); add_host "agent$id" "$index"; done
 }
-# Runs "$@" in the host NAME's namespace (or here without --netns).
+# Replaces the calling (background) subshell by "$@" in the host NAME's namespace (or here
+# without --netns), so that $! is the process itself and signals reach it.
 on_host() {
   local name="$1"; shift
-  if [[ -n "$netns" ]]; then ip netns exec "$tag-$name" "$@"; else "$@"; fi
+  if [[ -n "$netns" ]]; then exec ip netns exec "$tag-$name" "$@"; else exec "$@"; fi
 }
 
 cleanup() {
@@ -122,23 +128,62 @@ trap 'exit 130' INT TERM
 [[ -z "$netns" ]] || setup_network
 
 common=(--config "$config" --log-level "$log_level")
-for id in $robots; do
-  on_host "agent$id" "$bin/react_agent" "${common[@]}" --robot-id "$id" \
-    >"$out/logs/agent_$id.log" 2>&1 &
-  pids+=($!)
-done
-on_host manager "$bin/react_manager" "${common[@]}" --scenario "$scenario" \
-  >"$out/logs/manager.log" 2>&1 &
-pids+=($!)
-
+names=()  # names[k] is the process of pids[k]
+start_agents() {
+  local id
+  for id in $robots; do
+    on_host "agent$id" "$bin/react_agent" "${common[@]}" --robot-id "$id" \
+      >"$out/logs/agent_$id.log" 2>&1 &
+    pids+=($!); names+=("react_agent/$id")
+  done
+}
+start_manager() {
+  on_host manager "$bin/react_manager" "${common[@]}" --scenario "$scenario" \
+    >"$out/logs/manager.log" 2>&1 &
+  pids+=($!); names+=("react_manager")
+}
 bridge=(on_host sim "$bin/react_sim_bridge" "${common[@]}" --scenario "$scenario" --output "$out"
         --max-duration "$max_duration")
 [[ $render -eq 1 ]] && bridge+=(--render "$out")
 [[ $json -eq 1 ]] && bridge+=(--json)
 printf 'run_simulation: %s with robots %s%s (logs in %s/logs)\n' "$scenario" "$robots" \
   "${netns:+, one network namespace each on $netns.0/24}" "$out" >&2
+
+if [[ -z "$agents_late" ]]; then
+  start_agents
+  start_manager
+  "${bridge[@]}" 2>"$out/logs/sim_bridge.log" &
+  bridge_pid=$!
+else  # the reverse order, the agents last: the manager waits for them
+  "${bridge[@]}" 2>"$out/logs/sim_bridge.log" &
+  bridge_pid=$!
+  start_manager
+  sleep "$agents_late"
+  start_agents
+fi
 set +e
-"${bridge[@]}" 2>"$out/logs/sim_bridge.log"
+wait "$bridge_pid"
 code=$?
 set -e
+
+# Clean shutdown: SIGTERM, and every process must exit 0 on it within 5 s.
+for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
+unclean=0
+for k in "${!pids[@]}"; do
+  for _ in $(seq 50); do kill -0 "${pids[$k]}" 2>/dev/null || break; sleep 0.1; done
+  if kill -0 "${pids[$k]}" 2>/dev/null; then
+    printf 'run_simulation: %s did not stop within 5 s of SIGTERM\n' "${names[$k]}" >&2
+    unclean=1
+    continue
+  fi
+  set +e
+  wait "${pids[$k]}"
+  child=$?
+  set -e
+  if [[ $child -ne 0 ]]; then
+    printf 'run_simulation: %s exited with %d (see %s/logs)\n' "${names[$k]}" "$child" "$out" >&2
+    unclean=1
+  fi
+done
+if [[ $code -eq 0 && $unclean -ne 0 ]]; then code=3; fi
 exit $code

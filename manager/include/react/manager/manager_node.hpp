@@ -15,9 +15,10 @@
 // react/formation (reliable, transient-local: late joiners get the current one).
 //
 // Start in any order: the formation reference (the virtual centre) starts moving only once
-// every robot of the scenario has reported its state and the map has arrived, `start_delay`
-// after that, so the agents have the formation before it moves. Until then tick() says what it
-// waits for.
+// every robot of the scenario has reported its state, every robot's agent is ready and the map
+// has arrived, `start_delay` after that, so the agents have the formation before it moves.
+// Until then tick() says what it waits for. Once started it never waits again (an agent that
+// restarts catches up from the transient-local formation).
 namespace react::manager {
 
 struct ManagerNodeOptions {
@@ -26,6 +27,9 @@ struct ManagerNodeOptions {
   // A robot state older than this is stale: decisions wait (and say so) [s]; default 1.
   double state_timeout_s = 1.0;
   bool wait_for_map = true;  // the map on react/map before the first formation; default true
+  // Every robot's agent ready (react/agent_status mode idle or following: drives up, own state
+  // fresh) before the first formation; default true. Off: agents may join late.
+  bool wait_for_agents = true;
 };
 
 // What one tick did, for the log and tests.
