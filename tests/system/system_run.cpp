@@ -6,6 +6,7 @@
 #include <csignal>
 #include <fstream>
 #include <limits>
+#include <regex>
 #include <sstream>
 
 #include "child_process.hpp"
@@ -34,6 +35,16 @@ std::string fleet_yaml(const std::string& stem, const std::string& udp_address) 
   return y.str();
 }
 
+// The repository's planner.yaml with the solver's time cap at 45 ms of the 50 ms cycle: on a
+// loaded machine the default 20 ms cap would end solves by the clock rather than by their
+// iterations, and the run would depend on the machine's speed; this way the iterations end them.
+std::string planner_yaml() {
+  std::ifstream in(kSource / "config/planner.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  return std::regex_replace(text.str(), std::regex("time_cap_ms: *[0-9.]+"), "time_cap_ms: 45");
+}
+
 std::string tail_of(const std::filesystem::path& file, std::size_t lines) {
   std::ifstream in(file);
   std::vector<std::string> all;
@@ -56,10 +67,10 @@ SystemRunResult run_system(const SystemRunOptions& options) {
   write(dir / "fleet.yaml", fleet_yaml(stem, options.can_udp_address));
   const std::filesystem::path profile =
       options.dds_profile.empty() ? kSource / "config/dds/default.xml" : options.dds_profile;
+  write(dir / "planner.yaml", planner_yaml());
   write(dir / "react.yaml",
         "fleet_file: fleet.yaml\nvehicle_file: " + (kSource / "config/vehicle.yaml").string() +
-            "\nplanner_file: " + (kSource / "config/planner.yaml").string() +
-            "\ndds:\n  profiles_file: " + profile.string() + "\n");
+            "\nplanner_file: planner.yaml\ndds:\n  profiles_file: " + profile.string() + "\n");
 
   SystemRunResult result;
   result.out = dir / "out";
