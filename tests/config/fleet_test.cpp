@@ -112,7 +112,7 @@ TEST(Fleet, UnknownKeys) {
   EXPECT_EQ(fleet_error("name: lab\nrobots:\n  - id: 1\n    can:\n      interfce: can0\n"
                         "      interface: can0\n"),
             "config/fleet.yaml: robots[0].can.interfce: unknown key (expected one of: bus, "
-            "interface, traction_node, steering_node) (line 5, column 7)");
+            "interface, traction_node, steering_node, udp_address) (line 5, column 7)");
 }
 
 TEST(Fleet, RobotIdRange) {
