@@ -144,14 +144,19 @@ struct AgentNode::Impl {
   AgentStatus last_status;
 
   // Planner thread's reused buffers.
+  std::vector<RobotState> plan_states;
+  TrackedObstacles plan_obstacles;
   std::vector<Eigen::Vector2d> plan_points;
   std::vector<PlannedTrajectory> others;
   LaserScan plan_scan;
   std::uint64_t published_seq = 0;
+  std::uint64_t formations_seen = 0;  // formation_sub's accepted count at the last look
   log::RateLimiter plan_failure_log;
   log::RateLimiter formation_log;
 
   // Control thread's.
+  std::vector<RobotState> control_states;
+  TrackedObstacles control_obstacles;
   std::vector<Eigen::Vector2d> control_points;
   LaserScan control_scan;
   std::uint64_t control_scan_seq = 0;
@@ -161,6 +166,10 @@ struct AgentNode::Impl {
 };
 
 void AgentNode::Impl::take_formation() {
+  // Only when a new formation arrived (no copy of the formation every cycle).
+  const std::uint64_t accepted = formation_sub.statistics().accepted;
+  if (accepted == formations_seen) return;
+  formations_seen = accepted;
   const std::optional<Formation> latest = formation_sub.latest();
   if (!latest) return;
   if (planner.formation() && latest->id <= planner.formation()->id()) return;
@@ -189,24 +198,23 @@ void AgentNode::Impl::plan_once(TimeNs now) {
   if (!state_sub.latest(self, own) || now - own.stamp > from_seconds(options.state_timeout_s)) {
     return;  // the control loop brakes and reports the stale state
   }
-  const std::vector<RobotState> states = state_sub.latest_per_key();
-  others.clear();
-  for (PlannedTrajectory& t : trajectory_sub.latest_per_key()) {
-    if (t.robot_id != self) others.push_back(std::move(t));
-  }
+  state_sub.latest_per_key(plan_states);
+  const std::vector<RobotState>& states = plan_states;
+  trajectory_sub.latest_per_key(others);
+  std::erase_if(others, [self](const PlannedTrajectory& t) { return t.robot_id == self; });
   plan_points.clear();
   if (scan_sub.latest(self, plan_scan)) {
     scan_points(plan_scan, plan_points);
     mask_robot_returns(plan_points, states, self, options.vehicle);
   }
-  const std::optional<TrackedObstacles> obstacles = obstacle_sub.latest();
+  const bool have_obstacles = obstacle_sub.latest(0, plan_obstacles);
 
   PlanningInputs inputs;
   inputs.now = now;
   inputs.state = vehicle::from_robot_state(own);
   inputs.others = others;
   inputs.static_points = &plan_points;
-  inputs.obstacles = obstacles ? &*obstacles : nullptr;
+  inputs.obstacles = have_obstacles ? &plan_obstacles : nullptr;
   const Clock::time_point start = Clock::now();
   Result<planning::PlannerOutput> out = planner.plan(inputs);
   const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -273,13 +281,14 @@ void AgentNode::Impl::control_once(TimeNs now, TimeNs steady_now) {
   const bool have_state = state_sub.latest(self, own);
   const bool fresh = have_state && now - own.stamp <= from_seconds(options.state_timeout_s);
   ever_had_state = ever_had_state || have_state;
-  const std::vector<RobotState> states = state_sub.latest_per_key();
+  state_sub.latest_per_key(control_states);
+  const std::vector<RobotState>& states = control_states;
   if (scan_sub.latest(self, control_scan) && control_scan.seq != control_scan_seq) {
     control_scan_seq = control_scan.seq;
     scan_points(control_scan, control_points);
     mask_robot_returns(control_points, states, self, options.vehicle);
   }
-  const std::optional<TrackedObstacles> obstacles = obstacle_sub.latest();
+  const bool have_obstacles = obstacle_sub.latest(0, control_obstacles);
   std::shared_ptr<const PlannedTrajectory> trajectory;
   AgentStatus status;
   bool planner_failed_now = false;
@@ -301,9 +310,9 @@ void AgentNode::Impl::control_once(TimeNs now, TimeNs steady_now) {
   // Without a fresh state the controller is told to stop where it is.
   inputs.trajectory = fresh && trajectory ? trajectory.get() : nullptr;
   inputs.scan_points = control_points;
-  if (obstacles) {
-    inputs.obstacles = obstacles->obstacles;
-    inputs.obstacles_stamp = obstacles->stamp;
+  if (have_obstacles) {
+    inputs.obstacles = control_obstacles.obstacles;
+    inputs.obstacles_stamp = control_obstacles.stamp;
   }
   inputs.robots = states;
   inputs.self_id = self;

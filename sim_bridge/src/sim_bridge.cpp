@@ -262,6 +262,7 @@ struct SimBridge::Impl {
   TimeNs next_scan = 0;
   TimeNs next_obstacles = 0;
   std::uint64_t obstacle_seq = 0;
+  std::uint64_t formations_seen = 0;  // formation_sub's accepted count at the last look
   RunSummary summary;
 };
 
@@ -341,6 +342,10 @@ void SimBridge::Impl::publish_scans(TimeNs now, const TrackedObstacles& obstacle
 }
 
 void SimBridge::Impl::take_formation(TimeNs now) {
+  // Only when a new formation arrived (no copy of the formation every step).
+  const std::uint64_t accepted = formation_sub.statistics().accepted;
+  if (accepted == formations_seen) return;
+  formations_seen = accepted;
   const std::optional<Formation> latest = formation_sub.latest();
   if (!latest || (formation && latest->id <= formation->id())) return;
   Result<formation::MovingFormation> moving = formation::MovingFormation::create(*latest);

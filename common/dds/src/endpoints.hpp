@@ -418,6 +418,14 @@ std::vector<typename Subscriber<Topic>::Sample> Subscriber<Topic>::latest_per_ke
 }
 
 template <class Topic>
+void Subscriber<Topic>::latest_per_key(std::vector<Sample>& out) const {
+  std::lock_guard lock(impl_->mutex);
+  out.resize(impl_->cache.size());
+  std::size_t i = 0;
+  for (const auto& [key, sample] : impl_->cache) out[i++] = sample;  // reuses out's storage
+}
+
+template <class Topic>
 SubscriberStatistics Subscriber<Topic>::statistics() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->stats;

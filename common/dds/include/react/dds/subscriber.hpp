@@ -57,6 +57,9 @@ class Subscriber {
   bool latest(RobotId key, Sample& out) const;
   // The latest accepted sample of every key, ordered by key.
   std::vector<Sample> latest_per_key() const;
+  // Same, assigned into `out` (resized to the number of keys), so that a loop that calls it
+  // every cycle reuses its storage instead of allocating.
+  void latest_per_key(std::vector<Sample>& out) const;
 
   SubscriberStatistics statistics() const;
 
