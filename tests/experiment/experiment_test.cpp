@@ -46,19 +46,35 @@ TEST(Experiment, ConvergenceReachesTheGoalInFormationWithoutCollisions) {
 }
 
 // Sec. V-C 4: three columns to two through the 1.6 m narrowing and back to three, with the
-// crossing obstacle. Both transitions happen, conflict-free, and nobody touches anybody or
-// anything. (Not yet asserted: goal_reached. At the end a robot ahead of its new slot cannot
-// back up, the controller never reverses, so not every robot gets within the tolerance.)
-TEST(Experiment, TransitionChangesColumnsTwiceWithoutCollisions) {
+// crossing obstacle. Both transitions happen, conflict-free, nobody touches anybody or anything,
+// and the formation reaches the goal (robots that end up ahead of their new slots back up to
+// them: the tracking controller reverses along a trajectory that runs behind the robot).
+TEST(Experiment, TransitionChangesColumnsTwiceAndReachesTheGoalWithoutCollisions) {
   const config::ScenarioConfig scenario =
       config::load_scenario(kConfig / "scenarios" / "transition.yaml");
   const Result<ExperimentResult> result = run_experiment(scenario, options());
   ASSERT_TRUE(result.ok()) << result.error().message;
+  EXPECT_TRUE(result->goal_reached);
   EXPECT_EQ(result->formation_changes, 2);
   EXPECT_EQ(result->assignment_conflicts, 0);
   EXPECT_EQ(result->collisions, 0);
   EXPECT_GT(result->min_robot_distance, 0.3);
   EXPECT_GT(result->min_obstacle_clearance, 0.0);
+}
+
+// Sec. V-C 2: five robots through the dense obstacle field, seen only by their LiDARs. Robots
+// whose straight way is blocked get round along the guide path instead of stopping beside an
+// obstacle, and the formation reaches the goal without touching anything.
+TEST(Experiment, ObstacleRichReachesTheGoalWithoutCollisions) {
+  const config::ScenarioConfig scenario =
+      config::load_scenario(kConfig / "scenarios" / "obstacle_rich.yaml");
+  const Result<ExperimentResult> result = run_experiment(scenario, options());
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  EXPECT_TRUE(result->goal_reached);
+  EXPECT_EQ(result->collisions, 0);
+  EXPECT_GT(result->min_robot_distance, 0.3);
+  EXPECT_GT(result->min_obstacle_clearance, 0.0);
+  EXPECT_EQ(result->assignment_conflicts, 0);
 }
 
 TEST(Experiment, ABadScenarioIsAnErrorNotACrash) {

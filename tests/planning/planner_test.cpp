@@ -45,6 +45,9 @@ TEST(RobotPlanner, RejectsBadOptionsAndInput) {
   RobotPlannerOptions bad;
   bad.pieces = 1;
   EXPECT_THROW(RobotPlanner{bad}, std::invalid_argument);
+  bad = RobotPlannerOptions{};
+  bad.guide_cell = -0.1;
+  EXPECT_THROW(RobotPlanner{bad}, std::invalid_argument);
   RobotPlanner planner(test_options());
   PlannerInput input = road_input(0, {0.0, 0.0}, {kSpeed, 0.0}, {0.0, 0.0}, 4.0);
   input.position.x() = std::nan("");
@@ -131,6 +134,50 @@ TEST(RobotPlanner, PassesAnObstacleAheadWithClearance) {
   // explicit check rejects some candidates (kept previous); the robot must still keep moving.
   EXPECT_LT(fallbacks, 100) << fallbacks << " of 160 cycles fell back";
   RecordProperty("fallbacks", fallbacks);
+}
+
+// A wall across the straight line to the goal (DESIGN.md: an optimiser stuck beside a wall stops
+// the robot): the guide path round its end seeds the solve, and the robot, from rest, gets round
+// the wall to the goal without touching it. Without the guide it stays behind the wall.
+TEST(RobotPlanner, AWallAcrossTheWayIsPassedAlongTheGuidePath) {
+  std::vector<Eigen::Vector2d> wall;  // x = 1.5, y from -0.5 to 1.5, a point every 5 cm
+  for (int k = 0; k <= 40; ++k) wall.emplace_back(1.5, -0.5 + 0.05 * k);
+  const auto run = [&](double guide_cell, bool& guided) {
+    RobotPlannerOptions options = test_options();
+    options.guide_cell = guide_cell;
+    RobotPlanner planner(options);
+    Eigen::Vector2d p(0.0, 0.0), v(0.0, 0.0), a(0.0, 0.0);
+    double clearance = 1e9;
+    guided = false;
+    for (int cycle = 0; cycle < 200; ++cycle) {  // 10 s
+      const TimeNs now = cycle * kCycle;
+      PlannerInput input;
+      input.now = now;
+      input.position = p;
+      input.velocity = v;
+      input.acceleration = a;
+      input.goal_position = Eigen::Vector2d(3.0, 0.0);
+      input.static_points = &wall;
+      const Result<PlannerOutput> out = planner.plan(input);
+      EXPECT_TRUE(out.ok());
+      if (!out.ok()) break;
+      guided = guided || out->initial_guess == InitialGuess::kGuidePath;
+      const PlannedTrajectory& t = out->plan.trajectory;
+      clearance = std::min(clearance, min_clearance(t, now, now + kCycle, wall));
+      p = t.position_at(now + kCycle);
+      v = t.velocity_at(now + kCycle);
+      a = t.acceleration_at(now + kCycle);
+    }
+    EXPECT_GE(clearance, options.d_thr_obs) << "guide_cell " << guide_cell;
+    return p;
+  };
+  bool guided = false;
+  const Eigen::Vector2d with_guide = run(0.1, guided);
+  EXPECT_TRUE(guided);
+  EXPECT_LT((with_guide - Eigen::Vector2d(3.0, 0.0)).norm(), 0.3) << with_guide.transpose();
+  const Eigen::Vector2d without = run(0.0, guided);
+  EXPECT_FALSE(guided);
+  EXPECT_LT(without.x(), 1.5) << without.transpose();
 }
 
 TEST(RobotPlanner, ObstacleOnThePathNeverGivesAnUnsafeTrajectory) {

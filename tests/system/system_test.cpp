@@ -43,6 +43,28 @@ experiment::ExperimentResult in_process(const config::ScenarioConfig& scenario) 
   return std::move(r).value();
 }
 
+// The launcher ended the run normally and left its metrics.
+::testing::AssertionResult ran(const SystemRunResult& run) {
+  if (run.exit_code != 0) {
+    return ::testing::AssertionFailure() << "exit code " << run.exit_code << "\n" << run.logs_tail;
+  }
+  if (!run.metrics) return ::testing::AssertionFailure() << "no metrics.json\n" << run.logs_tail;
+  return ::testing::AssertionSuccess();
+}
+
+// A run on its own: safe, conflict-free, planning, and at the goal within the scenario's time
+// (when `goal`).
+void expect_safe_run(const nlohmann::json& m, const config::ScenarioConfig& scenario, bool goal) {
+  EXPECT_EQ(metric(m, "collisions"), 0.0);
+  EXPECT_EQ(metric(m, "assignment_conflicts"), 0.0);
+  EXPECT_GE(metric(m, "min_robot_distance"), kMinRobotDistance);
+  EXPECT_GT(metric(m, "planning_cycles"), 0.0);
+  if (goal) {
+    EXPECT_EQ(metric(m, "goal_reached"), 1.0);
+    EXPECT_LT(metric(m, "time_to_goal_s"), scenario.duration_s);
+  }
+}
+
 struct Expectation {
   const char* scenario;
   bool goal = true;  // the goal must be reached
@@ -59,20 +81,10 @@ TEST_P(SystemTest, RunsAsSeparateProcessesOverDdsLikeTheHarness) {
   SystemRunOptions options;
   options.scenario = file;
   const SystemRunResult run = run_system(options);
-  ASSERT_EQ(run.exit_code, 0) << run.logs_tail;
-  ASSERT_TRUE(run.metrics.has_value()) << run.logs_tail;
+  ASSERT_TRUE(ran(run));
   const nlohmann::json& m = *run.metrics;
   SCOPED_TRACE(m.dump(2));
-
-  // The run on its own.
-  EXPECT_EQ(metric(m, "collisions"), 0.0);
-  EXPECT_EQ(metric(m, "assignment_conflicts"), 0.0);
-  EXPECT_GE(metric(m, "min_robot_distance"), kMinRobotDistance);
-  EXPECT_GT(metric(m, "planning_cycles"), 0.0);
-  if (GetParam().goal) {
-    EXPECT_EQ(metric(m, "goal_reached"), 1.0);
-    EXPECT_LT(metric(m, "time_to_goal_s"), scenario.duration_s);
-  }
+  expect_safe_run(m, scenario, GetParam().goal);
 
   // Against the in-process harness on the same scenario.
   const experiment::ExperimentResult harness = in_process(scenario);
@@ -97,13 +109,9 @@ TEST(SystemStartOrder, AgentsJoiningLateStillReachTheGoal) {
   options.scenario = kConfig / "scenarios" / "convergence.yaml";
   options.extra_args = {"--agents-late", "5"};
   const SystemRunResult run = run_system(options);
-  ASSERT_EQ(run.exit_code, 0) << run.logs_tail;
-  ASSERT_TRUE(run.metrics.has_value()) << run.logs_tail;
-  const nlohmann::json& m = *run.metrics;
-  SCOPED_TRACE(m.dump(2));
-  EXPECT_EQ(metric(m, "collisions"), 0.0);
-  EXPECT_EQ(metric(m, "goal_reached"), 1.0);
-  EXPECT_GE(metric(m, "min_robot_distance"), kMinRobotDistance);
+  ASSERT_TRUE(ran(run));
+  SCOPED_TRACE(run.metrics->dump(2));
+  expect_safe_run(*run.metrics, config::load_scenario(options.scenario), true);
 }
 
 // The multi-host variant: the sim_bridge, the manager and each agent in its own network
@@ -120,22 +128,16 @@ TEST(SystemNetworkNamespaces, ConvergenceAcrossNamespacesOverUdpOnly) {
   options.can_udp_address = prefix + ".255";
   options.extra_args = {"--netns", prefix};
   const SystemRunResult run = run_system(options);
-  ASSERT_EQ(run.exit_code, 0) << run.logs_tail;
-  ASSERT_TRUE(run.metrics.has_value()) << run.logs_tail;
-  const nlohmann::json& m = *run.metrics;
-  SCOPED_TRACE(m.dump(2));
-  EXPECT_EQ(metric(m, "collisions"), 0.0);
-  EXPECT_EQ(metric(m, "goal_reached"), 1.0);
-  EXPECT_LT(metric(m, "time_to_goal_s"), scenario.duration_s);
-  EXPECT_GE(metric(m, "min_robot_distance"), kMinRobotDistance);
-  EXPECT_GT(metric(m, "planning_cycles"), 0.0);
+  ASSERT_TRUE(ran(run));
+  SCOPED_TRACE(run.metrics->dump(2));
+  expect_safe_run(*run.metrics, scenario, true);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, SystemTest,
                          ::testing::Values(Expectation{"convergence", true},
                                            Expectation{"dynamic_obstacle", true},
-                                           Expectation{"transition", false},
-                                           Expectation{"obstacle_rich", false}),
+                                           Expectation{"transition", true},
+                                           Expectation{"obstacle_rich", true}),
                          [](const auto& p) { return std::string(p.param.scenario); });
 
 }  // namespace

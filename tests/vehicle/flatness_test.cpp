@@ -75,6 +75,48 @@ TEST(Flatness, CircleRoundTripThroughTheBicycleModel) {
   }
 }
 
+// Reversing (flatness.hpp, "Reversing"): with allow_reverse and a heading opposite to p', the
+// same circle is driven backwards: signed speed and steering curvature, heading + pi, the same yaw
+// rate; and the bicycle model driven with those commands stays on the circle.
+TEST(Flatness, ReversingMirrorsSpeedHeadingAndSteering) {
+  FlatnessOptions options;
+  options.allow_reverse = true;
+  const double radius = 0.8;
+  const double w = 0.3 / radius;
+  const FlatOutputs outputs = circle(radius, w, 0.0, -kPi / 2.0);  // at (0, -R), p' along +x
+  const FlatState forward = *flat_state(outputs, 0.2, options);    // heading near p': forwards
+  EXPECT_FALSE(forward.reverse);
+  const FlatState back = *flat_state(outputs, kPi - 0.2, options);  // facing -x: backwards
+  EXPECT_TRUE(back.reverse);
+  EXPECT_NEAR(back.speed, -forward.speed, 1e-12);
+  EXPECT_NEAR(std::remainder(back.heading - forward.heading - kPi, 2.0 * kPi), 0.0, 1e-12);
+  EXPECT_NEAR(back.yaw_rate, forward.yaw_rate, 1e-12);
+  EXPECT_NEAR(back.curvature, -forward.curvature, 1e-12);
+  EXPECT_NEAR(back.steering, -forward.steering, 1e-12);
+  EXPECT_NEAR(back.acceleration, -forward.acceleration, 1e-12);
+  // Without allow_reverse the heading is never used: always forwards.
+  EXPECT_FALSE(flat(outputs, kPi).reverse);
+  EXPECT_NEAR(flat(outputs, kPi).speed, forward.speed, 1e-12);
+
+  VehicleOptions vehicle;
+  vehicle.speed_time_constant = 0.0;
+  vehicle.steering_time_constant = 0.0;
+  const BicycleModel model = *BicycleModel::create(vehicle);
+  VehicleState state;
+  state.pose.position = back.position;
+  state.pose.heading = back.heading;
+  state.speed = back.speed;
+  state.steering = back.steering;
+  VehicleCommand command;
+  command.speed = back.speed;
+  command.steering = back.steering;
+  for (int i = 1; i <= 200; ++i) {
+    state = *model.step(state, command, 0.02);
+    const FlatOutputs expected = circle(radius, w, 0.02 * i, -kPi / 2.0);
+    ASSERT_NEAR((state.pose.position - expected.position).norm(), 0.0, 1e-9) << i;
+  }
+}
+
 TEST(Flatness, StraightLine) {
   FlatOutputs line;
   line.position = {1.0, 2.0};

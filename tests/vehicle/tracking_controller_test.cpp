@@ -317,6 +317,56 @@ TEST(TrackingController, FeedbackSignsTurnTowardsTheReference) {
   EXPECT_EQ(far.command.steering, 0.5);
 }
 
+// Reversing (tracking_controller.hpp, "Reversing"): the sine reference mirrored (x -> -x) runs
+// towards -x; the robot faces +x, so it backs along it, from rest, 5 cm beside and 0.1 rad off.
+// With the heading gain's forward sign the lateral error would grow; with the flipped one it
+// decays, and the speed command stays within [-max_reverse_speed, 0].
+TEST(TrackingController, BacksAlongAReferenceThatRunsBehindIt) {
+  PlannedTrajectory reference = testing::sine_reference(0.1, 2.5, 1, 0.2);
+  for (QuinticPiece& piece : reference.pieces) piece.coefficients.row(0) *= -1.0;
+  const BicycleModel model = *BicycleModel::create(VehicleOptions{});
+  TrackingController tracker = controller();
+  VehicleState state;
+  const Eigen::Vector2d v0 = reference.velocity_at(reference.start_time);
+  state.pose.heading = std::atan2(-v0.y(), -v0.x()) + 0.1;  // facing away from p'
+  const Eigen::Vector2d normal(-std::sin(state.pose.heading), std::cos(state.pose.heading));
+  state.pose.position = reference.position_at(reference.start_time) + 0.05 * normal;
+  double lateral_max = 0.0;
+  double final_lateral = 0.0;
+  double final_distance = 0.0;
+  const TimeNs end = reference.end_time();
+  for (TimeNs t = reference.start_time; t <= end; t += kControlPeriod) {
+    const Eigen::Vector2d p = reference.position_at(t);
+    const Eigen::Vector2d v = reference.velocity_at(t).normalized();
+    const Eigen::Vector2d d = state.pose.position - p;
+    final_lateral = v.x() * d.y() - v.y() * d.x();
+    final_distance = d.norm();
+    if (t > reference.start_time + from_seconds(2.0)) {
+      lateral_max = std::max(lateral_max, std::abs(final_lateral));
+    }
+    const TrackingOutput out = tracker.update(state, reference, t);
+    ASSERT_EQ(out.status, TrackingStatus::kTracking);
+    EXPECT_GE(out.command.speed, -tracker.options().max_reverse_speed);
+    EXPECT_LE(out.command.speed, 0.0);
+    EXPECT_TRUE(out.reference.reverse);
+    state = *model.step(state, out.command, to_seconds(kControlPeriod));
+  }
+  EXPECT_LT(lateral_max, 0.03);  // decaying from 5 cm after the first 0.4 m
+  EXPECT_LT(std::abs(final_lateral), 0.005);
+  EXPECT_LT(final_distance, 0.02);
+  EXPECT_LT(state.speed, 0.0);
+
+  // max_reverse_speed = 0: never reverse (the command stops at 0).
+  TrackingOptions forward_only;
+  forward_only.max_reverse_speed = 0.0;
+  TrackingController never = controller(forward_only);
+  VehicleState facing;
+  facing.pose.heading = state.pose.heading;
+  facing.pose.position = reference.position_at(reference.start_time);
+  EXPECT_EQ(never.update(facing, reference, reference.start_time + from_seconds(1.0)).command.speed,
+            0.0);
+}
+
 TEST(TrackingController, HoldsTheLastHeadingWhenTheReferenceStops) {
   TrackingController tracker = controller();
   VehicleState state;
@@ -384,6 +434,9 @@ TEST(TrackingController, RejectsBadOptions) {
   EXPECT_FALSE(TrackingController::create(VehicleOptions{}, bad).ok());
   bad = TrackingOptions{};
   bad.feedforward_blend_speed = -0.1;
+  EXPECT_FALSE(TrackingController::create(VehicleOptions{}, bad).ok());
+  bad = TrackingOptions{};
+  bad.max_reverse_speed = -0.1;
   EXPECT_FALSE(TrackingController::create(VehicleOptions{}, bad).ok());
   VehicleOptions vehicle;
   vehicle.max_speed = -1.0;

@@ -74,10 +74,26 @@ react::Result<FlatState> flat_state(const FlatOutputs& outputs, double fallback_
   const double v_cross_a = cross(v, a);
   const double v_dot_a = v.dot(a);
   state.heading = std::atan2(v.y(), v.x());
-  state.acceleration = v_dot_a / s;
-  state.curvature = v_cross_a / s3;
+  if (options.allow_reverse) {
+    if (!std::isfinite(fallback_heading)) {
+      return detail::invalid("flat_state: fallback_heading", "must be finite with allow_reverse",
+                             fallback_heading);
+    }
+    // Backwards when p' points more than 90 degrees away from the caller's heading.
+    state.reverse = std::cos(state.heading - fallback_heading) < 0.0;
+  }
+  // sign = -1 reversing (flatness.hpp, "Reversing"): speed, a_t and the steering curvature
+  // change sign, the yaw rate does not.
+  const double sign = state.reverse ? -1.0 : 1.0;
+  if (state.reverse) {
+    state.heading = std::remainder(state.heading + std::numbers::pi, 2.0 * std::numbers::pi);
+    state.speed = -s;
+  }
+  state.acceleration = sign * v_dot_a / s;
+  state.curvature = sign * v_cross_a / s3;
   state.yaw_rate = v_cross_a / s2;
-  state.curvature_rate = cross(v, outputs.jerk) / s3 - 3.0 * v_cross_a * v_dot_a / (s3 * s2);
+  state.curvature_rate =
+      sign * (cross(v, outputs.jerk) / s3 - 3.0 * v_cross_a * v_dot_a / (s3 * s2));
   // Finite inputs with s >= min_speed > 0 give finite outputs unless they overflow (checked
   // before the clamp, which would hide an overflowed rate).
   if (!std::isfinite(state.speed) || !std::isfinite(state.acceleration) ||
@@ -88,7 +104,7 @@ react::Result<FlatState> flat_state(const FlatOutputs& outputs, double fallback_
   if (std::abs(state.curvature) > options.max_curvature) {
     // Beyond what the vehicle can steer (flatness.hpp, "Curvature limit"): the limit, held.
     state.curvature = std::copysign(options.max_curvature, state.curvature);
-    state.yaw_rate = state.curvature * s;
+    state.yaw_rate = state.curvature * state.speed;
     state.curvature_rate = 0.0;
     state.curvature_limited = true;
   }

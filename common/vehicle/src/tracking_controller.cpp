@@ -58,6 +58,10 @@ react::Result<TrackingController> TrackingController::create(const VehicleOption
     return detail::invalid("TrackingOptions.min_speed", "must be finite and > 0",
                            options.min_speed);
   }
+  if (!gain(options.max_reverse_speed)) {
+    return detail::invalid("TrackingOptions.max_reverse_speed", "must be finite and >= 0",
+                           options.max_reverse_speed);
+  }
   if (!gain(options.feedforward_blend_speed)) {
     return detail::invalid("TrackingOptions.feedforward_blend_speed", "must be finite and >= 0",
                            options.feedforward_blend_speed);
@@ -73,11 +77,16 @@ TrackingOutput TrackingController::update(const VehicleState& state, const FlatO
   flatness.wheelbase = vehicle_.wheelbase;
   flatness.min_speed = options_.min_speed;
   flatness.max_curvature = vehicle_.max_curvature();
+  flatness.allow_reverse = options_.max_reverse_speed > 0.0;
   const react::Result<FlatState> flat =
       flat_state(reference, held_heading_.value_or(state.pose.heading), flatness);
   if (!flat) return invalid_reference(state, max_delta);
   const FlatState& r = *flat;
-  if (r.heading_defined) held_heading_ = r.heading;
+  if (r.heading_defined) {
+    held_heading_ = r.heading;
+    held_reverse_ = r.reverse;
+  }
+  const bool reverse = held_reverse_;  // this reference's direction, or the last moving one's
 
   // Errors of the reference in the robot frame (Kanayama's e_x, e_y, e_theta).
   const double c = std::cos(state.pose.heading);
@@ -88,10 +97,12 @@ TrackingOutput TrackingController::update(const VehicleState& state, const FlatO
   const double e_theta = std::remainder(r.heading - state.pose.heading, 2.0 * std::numbers::pi);
 
   // The steering feedforward, faded in from rest (tracking_controller.hpp, "Starting from rest").
-  const double fade = feedforward_fade(r.speed, options_.feedforward_blend_speed);
+  const double fade = feedforward_fade(std::abs(r.speed), options_.feedforward_blend_speed);
   double speed = r.speed * std::cos(e_theta) + options_.k_longitudinal * e_x;
+  // Reversing flips the heading gain (tracking_controller.hpp, "Reversing").
+  const double heading_gain = reverse ? -options_.k_heading : options_.k_heading;
   const double curvature =
-      fade * r.curvature + options_.k_lateral * e_y + options_.k_heading * std::sin(e_theta);
+      fade * r.curvature + options_.k_lateral * e_y + heading_gain * std::sin(e_theta);
   double steering = std::atan(curvature * vehicle_.wheelbase);
   if (options_.compensate_lag) {
     speed += vehicle_.speed_time_constant * r.acceleration;
@@ -101,7 +112,8 @@ TrackingOutput TrackingController::update(const VehicleState& state, const FlatO
   // Finite but absurd inputs (positions near the double range) can still overflow to NaN here.
   if (std::isnan(speed) || std::isnan(steering)) return invalid_reference(state, max_delta);
   TrackingOutput out;
-  out.command.speed = std::clamp(speed, 0.0, vehicle_.max_speed);
+  out.command.speed = reverse ? std::clamp(speed, -options_.max_reverse_speed, 0.0)
+                              : std::clamp(speed, 0.0, vehicle_.max_speed);
   out.command.steering = std::clamp(steering, -max_delta, max_delta);
   out.reference = r;
   out.longitudinal_error = e_x;

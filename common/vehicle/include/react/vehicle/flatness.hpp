@@ -17,8 +17,18 @@
 //   steering      delta  = atan(kappa L)                               (paper Sec. IV-C, P_dyn)
 //   its rates     kappa' = (p' x p''') / |p'|^3 - 3 (p' x p'')(p' . p'') / |p'|^5,
 //                 delta' = L kappa' / (1 + (kappa L)^2)
-// where u x w = u_x w_y - u_y w_x. The robot drives forwards (v >= 0, heading along p'), as the
-// planner's trajectories do.
+// where u x w = u_x w_y - u_y w_x. The robot drives forwards (v >= 0, heading along p').
+//
+// Reversing (FlatnessOptions::allow_reverse). An Ackermann robot can back up: then its heading
+// is opposite to p' and the same flat output gives
+//   heading theta = atan2(p') + pi,  speed v = -|p'| (signed),  a_t = -p' . p'' / |p'|,
+//   kappa = -(p' x p'') / |p'|^3 (the steering curvature tan(delta) / L = omega / v, with the
+//   same yaw rate omega = (p' x p'') / |p'|^2), kappa' and delta' likewise negated.
+// Which of the two the robot is doing is not in p: it is taken from continuity with the
+// caller's heading (the `fallback_heading`, i.e. the robot's or the last reference heading):
+// reversing when p' points more than 90 degrees away from it. A trajectory that slows to a stop
+// and comes back along its path (a cusp, where p' flips) is then driven forwards up to the cusp
+// and backwards after it, with the heading continuous.
 //
 // Near-zero speed. Below FlatnessOptions::min_speed the heading of p' is not defined (and kappa
 // blows up as 1/|p'|^2 around a stop), so there: theta is the caller's fallback heading (the
@@ -47,13 +57,16 @@ struct FlatnessOptions {
   double min_speed = 0.01;  // speed epsilon [m/s], > 0; below it see "Near-zero speed"
   // |kappa| limit [1/m], > 0 (infinity allowed); see "Curvature limit". Default infinity: none.
   double max_curvature = std::numeric_limits<double>::infinity();
+  // Allow reversing (see "Reversing"): p' more than 90 degrees from fallback_heading is driven
+  // backwards. Default false: always forwards, heading along p'.
+  bool allow_reverse = false;
 };
 
 // States and inputs of the bicycle along the flat output.
 struct FlatState {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  // rear-axle centre [m]
   double heading = 0.0;                                // theta [rad], in [-pi, pi]
-  double speed = 0.0;                                  // v [m/s], >= 0
+  double speed = 0.0;                                  // v [m/s], < 0 only when reversing
   double acceleration = 0.0;                           // a_t [m/s^2]
   double curvature = 0.0;                              // kappa [1/m], positive left
   double curvature_rate = 0.0;                         // kappa' [1/(m s)]
@@ -62,11 +75,12 @@ struct FlatState {
   double steering_rate = 0.0;                          // delta' [rad/s]
   bool heading_defined = true;                         // false below min_speed (heading = fallback)
   bool curvature_limited = false;                      // kappa clamped to max_curvature
+  bool reverse = false;  // driven backwards (allow_reverse only; see "Reversing")
 };
 
 // The flat state of `outputs`. An error if an input or option is not finite (max_curvature may
 // be +infinity), or wheelbase, min_speed or max_curvature is not > 0; `fallback_heading` is only
-// read below min_speed.
+// read below min_speed and, with allow_reverse, to choose the direction (then it must be finite).
 react::Result<FlatState> flat_state(const FlatOutputs& outputs, double fallback_heading,
                                     const FlatnessOptions& options = {});
 

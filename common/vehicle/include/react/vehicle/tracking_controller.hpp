@@ -35,10 +35,19 @@
 // would trail the curvature by tau_delta and the robot would cut every bend.
 //
 // Limits. The command is clamped to [0, v_max] and [-delta_max, delta_max]; acceleration and
-// steering-rate limits are the drives' (the model's). The controller never reverses: a robot ahead
-// of its reference stops and lets it catch up. Heading errors beyond 90 degrees make v_r cos
-// e_theta negative and tend to stop the robot too; recovering from them is the planner's job, which
-// replans from the robot's state.
+// steering-rate limits are the drives' (the model's). Along a forward reference the controller
+// does not reverse: a robot ahead of its reference stops and lets it catch up. Heading errors
+// beyond 90 degrees make v_r cos e_theta negative and tend to stop the robot too; recovering from
+// them is the planner's job, which replans from the robot's state.
+//
+// Reversing (max_reverse_speed > 0). When the reference's velocity points more than 90 degrees
+// away from the held reference heading (flatness.hpp, "Reversing": e.g. the planner's trajectory
+// stops and backs up to a slot behind the robot) the reference is driven backwards: v_r < 0 and
+// theta_r = the heading of -p', the same law with the command clamped to [-max_reverse_speed, 0],
+// and the heading gain's sign flipped, kappa_cmd = w kappa_r + k_y e_y - k_theta sin(e_theta):
+// linearised, e_y'' + sgn(v) k_theta |v| e_y' + k_y v^2 e_y = 0, so with the forward sign the
+// lateral error would grow when v < 0 (the lateral gain keeps its sign). While the reference
+// stands still the direction of its last moving instant is kept.
 //
 // Near-zero reference speed (stops, starts): flatness gives no heading there; the controller holds
 // the last defined reference heading (initially the robot's), with zero feedforward curvature.
@@ -63,7 +72,7 @@
 // the steering command at zero; a missing or non-finite reference a stop (speed 0, normal lag) with
 // the steering held where it is. The status says which.
 //
-// Pure and deterministic; the only state is the held heading. No allocation.
+// Pure and deterministic; the only state is the held heading and direction. No allocation.
 namespace react::vehicle {
 
 struct TrackingOptions {
@@ -76,6 +85,9 @@ struct TrackingOptions {
   // speed (see "Starting from rest"). Default 0.1: a start at 0.5 m/s^2 passes v_blend in 0.2 s,
   // longer than the drive needs to steer to full lock (0.17 s at 3 rad/s).
   double feedforward_blend_speed = 0.1;
+  // Fastest reverse command [m/s], finite, >= 0; 0: never reverse. Default 0.3: slowly (the
+  // AEB predicts the motion with the signed speed, so it covers reversing too).
+  double max_reverse_speed = 0.3;
 };
 
 enum class TrackingStatus {
@@ -109,8 +121,11 @@ class TrackingController {
   // The same with the reference read from `trajectory` at absolute time `now`.
   TrackingOutput update(const VehicleState& state, const PlannedTrajectory& trajectory, TimeNs now);
 
-  // Forgets the held reference heading (a new trajectory that starts at rest).
-  void reset() { held_heading_.reset(); }
+  // Forgets the held reference heading and direction (a new trajectory that starts at rest).
+  void reset() {
+    held_heading_.reset();
+    held_reverse_ = false;
+  }
 
   const VehicleOptions& vehicle() const { return vehicle_; }
   const TrackingOptions& options() const { return options_; }
@@ -122,6 +137,7 @@ class TrackingController {
   VehicleOptions vehicle_;
   TrackingOptions options_;
   std::optional<double> held_heading_;
+  bool held_reverse_ = false;  // the direction of the last moving reference
 };
 
 }  // namespace react::vehicle
