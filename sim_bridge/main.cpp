@@ -63,6 +63,10 @@ int main(int argc, char** argv) {
   app.add_option("--render", render_dir,
                  "write DIR/demo.mp4, DIR/demo.png and DIR/formation_error.png");
   app.add_flag("--json", json, "print the metrics as JSON instead of the table");
+  app.add_option("--start-timeout", options.start_timeout_s,
+                 "give up when no formation has started the run after this many seconds")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--max-duration", options.max_duration_s,
                  "end the run after this many seconds (0: the scenario's duration)")
       ->check(CLI::NonNegativeNumber);
@@ -128,6 +132,7 @@ int main(int argc, char** argv) {
       }
     }
     if (interrupted) return 130;
+    if (!bridge.started()) return 1;
     return written ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << "react_sim_bridge: " << e.what() << "\n";

@@ -70,6 +70,10 @@ void check_options(const AgentNodeOptions& o) {
       !(o.state_timeout_s > 0.0)) {
     throw std::invalid_argument("agent: rates and the state timeout must be > 0");
   }
+  if (!(o.fault_reset_interval_s >= 0.0) || o.max_fault_resets < 0 || !(o.fault_free_s >= 0.0)) {
+    throw std::invalid_argument(
+        "agent: fault_reset_interval_s, max_fault_resets and fault_free_s must be >= 0");
+  }
   if (Result<bool> valid = canopen::validate(o.driver); !valid.ok()) {
     throw std::invalid_argument("agent: drives: " + valid.error().message);
   }
@@ -112,6 +116,7 @@ struct AgentNode::Impl {
   void take_formation();
   void control_loop();
   void control_once(TimeNs now, TimeNs steady_now);
+  void recover(const SupervisedCommand& command, TimeNs steady_now);
   void publish_status(AgentStatus status);
 
   AgentNodeOptions options;
@@ -161,6 +166,10 @@ struct AgentNode::Impl {
   LaserScan control_scan;
   std::uint64_t control_scan_seq = 0;
   bool ever_had_state = false;
+  std::optional<TimeNs> fault_since;  // steady time the drives' fault began
+  TimeNs last_fault = 0;              // steady time a drive fault was last seen
+  TimeNs last_reset = 0;
+  int resets_in_a_row = 0;
   TimeNs next_status = 0;
   std::uint64_t status_seq = 0;
 };
@@ -319,6 +328,7 @@ void AgentNode::Impl::control_once(TimeNs now, TimeNs steady_now) {
   inputs.driver = &driver.status();
   const ControlOutput out = controller.step(inputs);
   driver.command(fresh ? out.command.speed : 0.0, out.command.steering, steady_now);
+  recover(out.command, steady_now);
 
   status.stamp = now;
   status.mode = out.command.mode;
@@ -358,6 +368,29 @@ void AgentNode::Impl::control_once(TimeNs now, TimeNs steady_now) {
     next_status = now + from_seconds(1.0 / options.status_rate_hz);
     publish_status(std::move(status));
   }
+}
+
+void AgentNode::Impl::recover(const SupervisedCommand& command, TimeNs steady_now) {
+  if (!(options.fault_reset_interval_s > 0.0)) return;
+  const TimeNs interval = from_seconds(options.fault_reset_interval_s);
+  if (command.faults == 0) {
+    fault_since.reset();
+    if (steady_now - last_fault >= from_seconds(options.fault_free_s)) resets_in_a_row = 0;
+    return;
+  }
+  last_fault = steady_now;
+  if (!fault_since) fault_since = steady_now;
+  // A bus that is off or down cannot carry a reset; the driver reconnects by itself.
+  if ((command.faults & kFaultCanBusOff) != 0) return;
+  if (steady_now - *fault_since < interval || steady_now - last_reset < interval) return;
+  if (resets_in_a_row >= options.max_fault_resets) return;
+  ++resets_in_a_row;
+  last_reset = steady_now;
+  spdlog::warn("fault reset {} of {}: {}", resets_in_a_row, options.max_fault_resets,
+               command.detail);
+  driver.fault_reset(steady_now);
+  std::lock_guard lock(shared_mutex);
+  ++counters.fault_resets;
 }
 
 void AgentNode::Impl::control_loop() {

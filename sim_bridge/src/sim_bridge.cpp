@@ -259,6 +259,7 @@ struct SimBridge::Impl {
   TimeNs run_start = kNotStarted;
   std::optional<TimeNs> goal_time;
   std::optional<TimeNs> last_step;
+  std::optional<TimeNs> first_step;
   TimeNs next_scan = 0;
   TimeNs next_obstacles = 0;
   std::uint64_t obstacle_seq = 0;
@@ -407,8 +408,9 @@ SimBridge::SimBridge(dds::Participant& participant, const config::ScenarioConfig
                      const SimBridgeOptions& options) {
   if (!(options.physics_rate_hz > 0.0) || !(options.scan_rate_hz > 0.0) ||
       !(options.obstacle_rate_hz > 0.0) || !(options.settle_s >= 0.0) ||
-      !(options.max_duration_s >= 0.0)) {
-    throw std::invalid_argument("sim_bridge: rates must be > 0, settle and max duration >= 0");
+      !(options.max_duration_s >= 0.0) || !(options.start_timeout_s > 0.0)) {
+    throw std::invalid_argument(
+        "sim_bridge: rates and the start timeout must be > 0, settle and max duration >= 0");
   }
   impl_ = std::make_unique<Impl>(participant, scenario, fleet, vehicle, options);
   impl_->start_drives();
@@ -421,6 +423,7 @@ RunPhase SimBridge::step(TimeNs now) {
   if (m.phase == RunPhase::kFinished) return m.phase;
   const double dt = m.last_step ? std::clamp(to_seconds(now - *m.last_step), 0.0, 0.1) : 0.0;
   m.last_step = now;
+  if (!m.first_step) m.first_step = now;
   if (!m.map_published) {
     OccupancyGrid map = m.grid;
     map.map_id = 1;
@@ -455,6 +458,15 @@ RunPhase SimBridge::step(TimeNs now) {
     m.phase = RunPhase::kRunning;
     spdlog::info("run started: scenario {}", m.scenario.name);
   }
+  if (m.phase == RunPhase::kWaiting &&
+      now - *m.first_step >= from_seconds(m.options.start_timeout_s)) {
+    spdlog::error(
+        "no formation started the run within {:.0f} s: is react_manager running, and "
+        "is every agent ready? (the manager logs what it waits for)",
+        m.options.start_timeout_s);
+    m.phase = RunPhase::kFinished;
+    return m.phase;
+  }
   if (m.phase != RunPhase::kRunning) return m.phase;
   m.observe(now, obstacles);
 
@@ -473,6 +485,8 @@ RunPhase SimBridge::step(TimeNs now) {
 }
 
 RunPhase SimBridge::phase() const { return impl_->phase; }
+
+bool SimBridge::started() const { return impl_->run_start != kNotStarted && impl_->formation; }
 
 RunSummary SimBridge::summary() const {
   const Impl& m = *impl_;

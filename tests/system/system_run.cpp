@@ -26,7 +26,11 @@ void write(const std::filesystem::path& file, const std::string& text) {
 // The paper's seven robots, each on a user-space bus named for this test process.
 std::string fleet_yaml(const std::string& stem, const std::string& udp_address) {
   std::ostringstream y;
-  y << "name: system-test\nrobots:\n";
+  // The drives' heartbeat and stall timeouts of a loaded shared host (the defaults, 60 and
+  // 100 ms, are a robot's with its own cores; other processes here can hold a loop off the CPU
+  // that long). The stop times they buy are tested in simulated time (tests/canopen).
+  y << "name: system-test\ndrives: {heartbeat_timeout_ms: 300, command_timeout_ms: 400}\n"
+    << "robots:\n";
   for (int id = 1; id <= 7; ++id) {
     y << "  - {id: " << id << ", can: {bus: udp, interface: " << stem << "-can" << id
       << (udp_address.empty() ? std::string() : ", udp_address: " + udp_address)

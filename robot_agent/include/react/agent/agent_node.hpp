@@ -20,7 +20,9 @@
 //    DriveSupervisor -> the drives; react/agent_status at `status_rate_hz` and on every change
 //    of mode or faults.
 // Inputs come from the subscribers' latest-sample caches, so neither loop waits on the network.
-// The own state older than `state_timeout_s` brakes the robot (fault bit STATE_STALE).
+// The own state older than `state_timeout_s` brakes the robot (fault bit STATE_STALE). A drive
+// fault brakes it too (DriveSupervisor) and is reset after a while if it clears (see
+// fault_reset_interval_s).
 namespace react::agent {
 
 struct AgentNodeOptions {
@@ -34,6 +36,14 @@ struct AgentNodeOptions {
   double control_rate_hz = 50.0;                      // > 0; default 50
   double status_rate_hz = 5.0;                        // > 0; default 5
   double state_timeout_s = 0.3;  // own state older than this: brake [s], > 0; default 0.3
+  // Recovery from a drive fault (a lost heartbeat after a stall, an EMCY): while the robot is in
+  // mode fault and the bus is up, the driver's fault reset is tried every
+  // fault_reset_interval_s [s], at most max_fault_resets times in a row (a fault that comes
+  // back at once is persistent: the robot then stays in fault until restarted). The count
+  // starts again after fault_free_s without a fault. fault_reset_interval_s = 0: never.
+  double fault_reset_interval_s = 2.0;
+  int max_fault_resets = 3;
+  double fault_free_s = 10.0;
 };
 
 // Counters since start, for the log at shutdown and for benchmarks.
@@ -46,6 +56,7 @@ struct AgentCounters {
   std::uint64_t aeb_engagements = 0;
   std::uint64_t formations = 0;          // formations taken
   std::uint64_t formations_refused = 0;  // formations without our slot or with a bad reference
+  std::uint64_t fault_resets = 0;        // fault resets tried (fault_reset_interval_s)
 };
 
 class AgentNode {

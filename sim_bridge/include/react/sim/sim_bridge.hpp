@@ -35,6 +35,10 @@ struct SimBridgeOptions {
   double max_duration_s = 0.0;            // > 0: end the run earlier than the scenario's duration
   bool record = false;                    // keep the run's record (for --render); default false
   double seed_conflict_tolerance = 0.05;  // seed_path_conflicts' tolerance [m]
+  // The run ends unstarted (RunPhase::kFinished, started() false) when no formation has
+  // started it this long after the first step [s], > 0; default 120: a missing manager or an
+  // agent that never gets ready must not hang a simulation forever.
+  double start_timeout_s = 120.0;
 };
 
 // Where the run is.
@@ -59,6 +63,8 @@ class SimBridge {
   RunPhase step(TimeNs now);
 
   RunPhase phase() const;
+  // Whether the run started (a formation's reference moved); false after a start timeout.
+  bool started() const;
   // The metrics so far (final once kFinished).
   RunSummary summary() const;
   // The record so far (empty unless options.record).
