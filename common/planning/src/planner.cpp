@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <stdexcept>
 #include <utility>
 
@@ -107,6 +106,13 @@ RobotPlanner::RobotPlanner(const RobotPlannerOptions& options)
   problem_.initial_points.resize(2, options_.pieces - 1);
   problem_.initial_durations.resize(options_.pieces);
   problem_.terms.reserve(4);
+  if (options_.guide_cell > 0.0) {
+    GuidePathOptions guide;
+    guide.cell = options_.guide_cell;
+    guide.margin = options_.guide_margin;
+    guide.clearance = options_.d_thr_obs;
+    guide_search_.emplace(guide);
+  }
 }
 
 Result<bool> RobotPlanner::prepare_formation(const PlannerInput& input) {
@@ -201,155 +207,6 @@ void RobotPlanner::guess_along_path(double step) {
   }
 }
 
-bool RobotPlanner::guess_guide_path(const Eigen::Vector2d& from,
-                                    const std::vector<Eigen::Vector2d>& points) {
-  const double cell = options_.guide_cell;
-  if (!(cell > 0.0) || points.empty()) return false;
-  const Eigen::Vector2d to = problem_.tail.col(0);
-  // Only when the straight line to the goal is blocked: elsewhere the straight line is the guide.
-  const double r = options_.d_thr_obs;
-  const Eigen::Vector2d chord = to - from;
-  const double chord_sq = chord.squaredNorm();
-  bool blocked_line = false;
-  for (const Eigen::Vector2d& q : points) {
-    const double f = chord_sq > 0.0 ? std::clamp((q - from).dot(chord) / chord_sq, 0.0, 1.0) : 0.0;
-    if ((from + f * chord - q).squaredNorm() < r * r) {
-      blocked_line = true;
-      break;
-    }
-  }
-  if (!blocked_line) return false;
-  // The search box: robot and goal plus the margin, at most 400 x 400 cells.
-  const Eigen::Vector2d lo = from.cwiseMin(to).array() - options_.guide_margin;
-  const Eigen::Vector2d hi = from.cwiseMax(to).array() + options_.guide_margin;
-  const int nx = static_cast<int>(std::ceil((hi.x() - lo.x()) / cell)) + 1;
-  const int ny = static_cast<int>(std::ceil((hi.y() - lo.y()) / cell)) + 1;
-  if (nx < 2 || ny < 2 || nx > 400 || ny > 400) return false;
-  const auto n = static_cast<std::size_t>(nx * ny);
-  const auto index = [&](const Eigen::Vector2d& p) {
-    const int i = std::clamp(static_cast<int>(std::lround((p.x() - lo.x()) / cell)), 0, nx - 1);
-    const int j = std::clamp(static_cast<int>(std::lround((p.y() - lo.y()) / cell)), 0, ny - 1);
-    return j * nx + i;
-  };
-  const auto centre = [&](int k) {
-    return Eigen::Vector2d(lo.x() + (k % nx) * cell, lo.y() + (k / nx) * cell);
-  };
-  // Blocked: within d_thr_obs of an obstacle point (each point's disc rasterised).
-  guide_blocked_.assign(n, 0);
-  const int reach = static_cast<int>(std::ceil(r / cell));
-  for (const Eigen::Vector2d& q : points) {
-    if (!q.allFinite()) continue;
-    const int ci = static_cast<int>(std::lround((q.x() - lo.x()) / cell));
-    const int cj = static_cast<int>(std::lround((q.y() - lo.y()) / cell));
-    for (int j = std::max(0, cj - reach); j <= std::min(ny - 1, cj + reach); ++j) {
-      for (int i = std::max(0, ci - reach); i <= std::min(nx - 1, ci + reach); ++i) {
-        const Eigen::Vector2d c(lo.x() + i * cell, lo.y() + j * cell);
-        if ((c - q).squaredNorm() < r * r) guide_blocked_[static_cast<std::size_t>(j * nx + i)] = 1;
-      }
-    }
-  }
-  const int start = index(from);
-  const int goal = index(to);
-  // The robot may already be inside the grown discs (and the goal, when adjust_goal is off):
-  // those cells stay usable.
-  guide_blocked_[static_cast<std::size_t>(start)] = 0;
-  guide_blocked_[static_cast<std::size_t>(goal)] = 0;
-
-  // A*, 8-connected, Euclidean costs and heuristic.
-  guide_cost_.assign(n, std::numeric_limits<double>::infinity());
-  guide_parent_.assign(n, -1);
-  guide_open_.clear();
-  using Entry = std::pair<double, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open(std::greater<>{},
-                                                                      std::move(guide_open_));
-  const Eigen::Vector2d goal_centre = centre(goal);
-  guide_cost_[static_cast<std::size_t>(start)] = 0.0;
-  open.emplace((centre(start) - goal_centre).norm(), start);
-  bool found = false;
-  while (!open.empty()) {
-    const auto [f, k] = open.top();
-    open.pop();
-    if (k == goal) {
-      found = true;
-      break;
-    }
-    const double g = guide_cost_[static_cast<std::size_t>(k)];
-    if (f > g + (centre(k) - goal_centre).norm() + 1e-9) continue;  // stale entry
-    const int i = k % nx;
-    const int j = k / nx;
-    for (int dj = -1; dj <= 1; ++dj) {
-      for (int di = -1; di <= 1; ++di) {
-        if ((di == 0 && dj == 0) || i + di < 0 || i + di >= nx || j + dj < 0 || j + dj >= ny) {
-          continue;
-        }
-        const int m = (j + dj) * nx + (i + di);
-        if (guide_blocked_[static_cast<std::size_t>(m)] != 0) continue;
-        const double next = g + cell * ((di != 0 && dj != 0) ? std::numbers::sqrt2 : 1.0);
-        if (next < guide_cost_[static_cast<std::size_t>(m)]) {
-          guide_cost_[static_cast<std::size_t>(m)] = next;
-          guide_parent_[static_cast<std::size_t>(m)] = k;
-          open.emplace(next + (centre(m) - goal_centre).norm(), m);
-        }
-      }
-    }
-  }
-  // Keep the queue's storage for the next search.
-  guide_open_.clear();
-  if (!found) return false;
-
-  // The path, robot to goal (its end points exact), resampled evenly in arc length.
-  guess_path_.clear();
-  for (int k = guide_parent_[static_cast<std::size_t>(goal)]; k >= 0 && k != start;
-       k = guide_parent_[static_cast<std::size_t>(k)]) {
-    guess_path_.push_back(centre(k));
-  }
-  guess_path_.push_back(from);
-  std::reverse(guess_path_.begin(), guess_path_.end());
-  guess_path_.push_back(to);
-  // String pulling: from each kept vertex straight to the farthest one in free line of sight,
-  // which removes the grid's zig-zag (the ends may lie in blocked cells: the line from or to
-  // them is checked only between its ends).
-  const auto free_line = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    const int steps = static_cast<int>(std::ceil((b - a).norm() / (0.5 * cell)));
-    for (int k = 1; k < steps; ++k) {
-      const int c = index(a + (b - a) * (static_cast<double>(k) / steps));
-      if (c != start && c != goal && guide_blocked_[static_cast<std::size_t>(c)] != 0) return false;
-    }
-    return true;
-  };
-  std::size_t kept = 0;
-  for (std::size_t k = 0; k + 1 < guess_path_.size();) {
-    std::size_t next = guess_path_.size() - 1;
-    while (next > k + 1 && !free_line(guess_path_[k], guess_path_[next])) --next;
-    guess_path_[++kept] = guess_path_[next];
-    k = next;
-  }
-  guess_path_.resize(kept + 1);
-  double length = 0.0;
-  for (std::size_t k = 1; k < guess_path_.size(); ++k) {
-    length += (guess_path_[k] - guess_path_[k - 1]).norm();
-  }
-  // The straight line is tried anyway.
-  if (length < (to - from).norm() + 0.5 * cell) return false;
-  const int m = options_.pieces;
-  std::size_t segment = 1;
-  double done = 0.0;  // arc length at guess_path_[segment - 1]
-  for (int k = 1; k < m; ++k) {
-    const double target = length * k / m;
-    while (segment + 1 < guess_path_.size() &&
-           done + (guess_path_[segment] - guess_path_[segment - 1]).norm() < target) {
-      done += (guess_path_[segment] - guess_path_[segment - 1]).norm();
-      ++segment;
-    }
-    const Eigen::Vector2d a = guess_path_[segment - 1];
-    const Eigen::Vector2d b = guess_path_[segment];
-    const double span = (b - a).norm();
-    const double f = span > 1e-12 ? std::clamp((target - done) / span, 0.0, 1.0) : 0.0;
-    problem_.initial_points.col(k - 1) = (1.0 - f) * a + f * b;
-  }
-  return true;
-}
-
 double RobotPlanner::guess_cost() const {
   const JstpObjective objective(problem_, solver_options(options_));
   const Eigen::VectorXd x = objective.initial_parameters();
@@ -411,7 +268,7 @@ void RobotPlanner::initial_guess(const PlannerInput& input, PlannerOutput& outpu
 
 void RobotPlanner::try_guide_path(const PlannerInput& input, PlannerOutput& output,
                                   double best_cost) {
-  if (input.static_points == nullptr || !(options_.guide_cell > 0.0)) return;
+  if (input.static_points == nullptr || !guide_search_) return;
   // The guide goes round the static structure only: scan points on a tracked (moving) obstacle
   // are left out, P_obs predicts that one in time (a path round where it is now would lead
   // into where it is going).
@@ -427,8 +284,12 @@ void RobotPlanner::try_guide_path(const PlannerInput& input, PlannerOutput& outp
     }
     if (!moving) guide_points_.push_back(q);
   }
+  if (!guide_search_->search(input.position, problem_.tail.col(0), guide_points_, guide_path_)) {
+    return;
+  }
   best_points_ = problem_.initial_points;
-  if (guess_guide_path(input.position, guide_points_) && guess_cost() < best_cost) {
+  resample_polyline(guide_path_, problem_.initial_points);
+  if (guess_cost() < best_cost) {
     output.initial_guess = InitialGuess::kGuidePath;
   } else {
     problem_.initial_points = best_points_;

@@ -13,6 +13,7 @@
 #include "react/core/time.hpp"
 #include "react/core/trajectory.hpp"
 #include "react/formation/formation_error.hpp"
+#include "react/planning/guide_path.hpp"
 #include "react/planning/jstp.hpp"
 #include "react/planning/safety.hpp"
 #include "react/planning/terms.hpp"
@@ -74,8 +75,9 @@ struct RobotPlannerOptions {
   // collision-free path"): with static obstacle points, a grid search (A*, 8-connected) from the
   // robot to the goal around the points, each grown by d_thr_obs, gives a third initial guess
   // (the path resampled evenly over the horizon) next to the warm start and the straight line;
-  // the cheapest of them is used. guide_cell: the search grid's cell [m], > 0 (0: no guide);
-  // guide_margin: how far the search box extends beyond the robot and the goal [m], >= 0.
+  // the cheapest of them is used (GuidePathSearch, with clearance d_thr_obs). guide_cell: the
+  // search grid's cell [m], > 0 (0: no guide); guide_margin: how far the search box extends
+  // beyond the robot and the goal [m], >= 0.
   double guide_cell = 0.1;
   double guide_margin = 1.0;
   // Solver caps (max_iterations, time_cap_s, tolerances, first_step, lbfgs_memory).
@@ -162,13 +164,10 @@ class RobotPlanner {
  private:
   void initial_guess(const PlannerInput& input, PlannerOutput& output);
   void guess_along_path(double step);
-  // The guide path (RobotPlannerOptions::guide_cell) from `from` to the goal (problem_.tail)
-  // into guess_path_, evenly resampled as the M - 1 initial points. False if there is none (no
-  // static points, no path in the box, or it is the straight line anyway).
-  bool guess_guide_path(const Eigen::Vector2d& from, const std::vector<Eigen::Vector2d>& points);
   double guess_cost() const;  // the objective at problem_'s initial guess
-  // Replaces the initial guess by the guide path's if that is cheaper than best_cost (the
-  // current guess's cost).
+  // Replaces the initial guess by the guide path's (from the robot to the goal, problem_.tail,
+  // evenly resampled as the M - 1 initial points) if there is one and it is cheaper than
+  // best_cost (the current guess's cost).
   void try_guide_path(const PlannerInput& input, PlannerOutput& output, double best_cost);
   Result<bool> prepare_formation(const PlannerInput& input);
   Eigen::Vector2d adjusted_goal(const PlannerInput& input) const;
@@ -189,12 +188,11 @@ class RobotPlanner {
   std::vector<Eigen::Vector2d> guess_path_;  // seed / straight-line polyline
   Eigen::Matrix2Xd warm_points_;             // the warm start while the straight line is tried
   Eigen::Matrix2Xd best_points_;             // the cheapest guess so far
-  // Guide path search buffers (reused: no allocation once grown).
-  std::vector<Eigen::Vector2d> guide_points_;  // the static points without tracked obstacles
-  std::vector<char> guide_blocked_;
-  std::vector<double> guide_cost_;
-  std::vector<int> guide_parent_;
-  std::vector<std::pair<double, int>> guide_open_;
+  // The guide path search (none when guide_cell is 0), its input (the static points without
+  // the tracked obstacles' returns) and its polyline; reused: no allocation once grown.
+  std::optional<GuidePathSearch> guide_search_;
+  std::vector<Eigen::Vector2d> guide_points_;
+  std::vector<Eigen::Vector2d> guide_path_;
   std::optional<PlannedTrajectory> previous_;
   std::uint64_t seq_ = 0;
 };
