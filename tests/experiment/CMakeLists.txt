@@ -3,4 +3,7 @@
 react_test(react_experiment_tests
   SOURCES experiment_test.cpp
   DEPS react_experiment_core react_config
-  LABELS experiment)
+  LABELS experiment
+  # Not a DDS test, but it keeps a core busy for seconds: sharing the DDS lock keeps it from
+  # running beside the real-time multi-process tests (tests/system), which it would slow down.
+  RESOURCE_LOCK dds_domain)
