@@ -238,7 +238,7 @@ void AgentNode::Impl::plan_once(TimeNs now) {
   // A kept previous plan is the one already on the wire (same seq): not sent again.
   const bool is_new = trajectory.seq > published_seq;
   if (is_new) {
-    trajectory.stamp = now;
+    trajectory.stamp = system_ns();  // when the plan was made: the solve has ended
     published_seq = trajectory.seq;
   }
   if (const auto refused = is_new ? trajectory_pub.publish(trajectory) : std::nullopt) {

@@ -3,16 +3,16 @@
 //   react_bench assignment [--sizes 8,16,...] [--repeat 20] [--json] [--dump FILE]
 //   react_bench jstp [--robots 7] [--cycles 200] [--spatial] [--json]
 //   react_bench system [--robots 7,15,30] [--seconds 30] [--warmup 5] [--json] [--bin DIR]
-//                      [--config-dir DIR] [--keep DIR]
+//                      [--config FILE] [--keep DIR]
 
 #include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "assignment_bench.hpp"
 #include "jstp_bench.hpp"
-#include "system_bench.hpp"
 #include "react/core/version.hpp"
 #include "react/log/logging.hpp"
+#include "system_bench.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"react_bench: benchmarks of the REACT fleet algorithms"};
@@ -20,7 +20,13 @@ int main(int argc, char** argv) {
   std::string log_level = "warn";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  react::bench::SystemBenchOptions system;
+  app.add_option("--config", system.config_file,
+                 "react.yaml: the vehicle, planner and DDS profile of the system benchmark's "
+                 "runs (default " +
+                     (react::bench::default_bench_config_dir() / "react.yaml").string() + ")");
   app.require_subcommand(1);
+  app.fallthrough();  // the common options may follow the subcommand
 
   react::bench::AssignmentBenchOptions assignment;
   CLI::App* assignment_cmd =
@@ -56,7 +62,6 @@ int main(int argc, char** argv) {
   jstp_cmd->add_flag("--spatial", jstp.spatial, "JSTP-Spatial: durations fixed");
   jstp_cmd->add_flag("--json", jstp.json, "print JSON instead of the table");
 
-  react::bench::SystemBenchOptions system;
   CLI::App* system_cmd = app.add_subcommand(
       "system",
       "the multi-process simulation (react_sim_bridge, react_manager, N react_agent over Fast "
@@ -78,10 +83,6 @@ int main(int argc, char** argv) {
                          "directory of react_agent, react_manager, react_sim_bridge (default: "
                          "this executable's, " +
                              react::bench::default_bench_bin_dir().string() + ")");
-  system_cmd->add_option("--config-dir", system.config_dir,
-                         "the repository's config/: its react.yaml names the vehicle, planner "
-                         "and DDS profile the runs use (default " +
-                             react::bench::default_bench_config_dir().string() + ")");
   system_cmd->add_option("--keep", system.keep_dir,
                          "write the generated files and the processes' logs to DIR/n<N>/ and "
                          "keep them (default: a temporary directory, removed)");

@@ -48,18 +48,18 @@ using namespace std::chrono_literals;
 // The generated scenario: the formation's route along +x from the origin, the robots in a grid
 // behind it (columns kLateral apart, rows kLongitudinal apart, the front row kFrontGap behind
 // the route's start), all facing +x.
-constexpr double kRouteSpeed = 0.3;   // [m/s]
-constexpr double kLateral = 0.6;      // [m]
+constexpr double kRouteSpeed = 0.3;    // [m/s]
+constexpr double kLateral = 0.6;       // [m]
 constexpr double kLongitudinal = 0.5;  // [m]
-constexpr double kFrontGap = 0.5;     // [m]
+constexpr double kFrontGap = 0.5;      // [m]
 constexpr int kColumns = 3;
 // The scenario's duration (and the sim_bridge's --max-duration) beyond warm-up + window: the
 // run must not end before the window does, even after a slow start. The bench stops it anyway.
 constexpr double kScenarioMargin = 60.0;  // [s]
 
-constexpr auto kPoll = 50ms;          // how often the bench looks at its children and samples
-constexpr auto kTail = 1s;            // after the window, for the trajectories that close it
-constexpr auto kStopTimeout = 10s;    // SIGTERM, then SIGKILL after this
+constexpr auto kPoll = 50ms;           // how often the bench looks at its children and samples
+constexpr auto kTail = 1s;             // after the window, for the trajectories that close it
+constexpr auto kStopTimeout = 10s;     // SIGTERM, then SIGKILL after this
 constexpr double kStallSeconds = 1.0;  // no trajectory this long at the window's end: stalled
 
 const char* const kChildLogLevel = "info";  // the processes' logs (their counters at shutdown)
@@ -358,14 +358,24 @@ struct StatusRecord {
   std::uint64_t trajectory_seq = 0;
   double plan_time_ms = 0.0;
   AgentMode mode = AgentMode::kStarting;
+  bool aeb_active = false;
   TimeNs received = 0;
+};
+
+// An agent entering fault mode (its status' detail says why).
+struct FaultRecord {
+  RobotId robot = 0;
+  TimeNs received = 0;
+  std::string detail;
 };
 
 struct Observer {
   std::mutex mutex;
   std::vector<TrajectoryRecord> trajectories;
   std::vector<StatusRecord> statuses;
-  std::set<RobotId> planning;  // robots heard on react/trajectory
+  std::vector<FaultRecord> faults;
+  std::map<RobotId, AgentMode> mode;  // the latest per robot
+  std::set<RobotId> planning;         // robots heard on react/trajectory
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -410,8 +420,7 @@ RunFiles write_run_files(const fs::path& dir, int n, int domain_id, double durat
         << "name: " << tag << "\n"
         << "robots:\n";
   for (int id = 1; id <= n; ++id) {
-    fleet << "  - {id: " << id << ", can: {bus: udp, interface: " << tag << "-can" << id
-          << "}}\n";
+    fleet << "  - {id: " << id << ", can: {bus: udp, interface: " << tag << "-can" << id << "}}\n";
   }
   write_file(f.fleet, fleet.str());
 
@@ -478,8 +487,9 @@ json distribution(std::vector<double> v) {
 struct PlanningCount {
   double cycles = 0.0;
   double missed = 0.0;
-  double unpublished = 0.0;  // runs not on the wire: kept previous plans, or lost samples
-  std::vector<RobotId> stalled;  // no trajectory in the last kStallSeconds of the window
+  double unpublished = 0.0;      // runs not on the wire: kept previous plans, or lost samples
+  std::vector<RobotId> stalled;  // no trajectory since kStallSeconds before the window's end,
+                                 //   tail included: whether it planned cannot be told
   std::vector<RobotId> silent;   // no trajectory at all by the window's end
 };
 
@@ -527,11 +537,7 @@ PlanningCount count_planning(const std::vector<TrajectoryRecord>& all,
       count.cycles += inside / period;
       count.missed += late * inside / gap;
     }
-    TimeNs latest_in_window = 0;
-    for (const TrajectoryRecord& t : r) {
-      if (t.stamp <= w1) latest_in_window = std::max(latest_in_window, t.stamp);
-    }
-    if (w1 - latest_in_window > from_seconds(kStallSeconds)) count.stalled.push_back(id);
+    if (w1 - last.stamp > from_seconds(kStallSeconds)) count.stalled.push_back(id);
   }
   return count;
 }
@@ -554,7 +560,7 @@ json agent_counters(const Children& children) {
       break;
     }
   }
-  return {{"agents_reporting", reported}, {"planning_cycles", sums[0]},
+  return {{"agents_reporting", reported},    {"planning_cycles", sums[0]},
           {"late_planning_cycles", sums[1]}, {"safety_fallbacks", sums[2]},
           {"control_cycles", sums[3]},       {"late_control_cycles", sums[4]},
           {"aeb_engagements", sums[5]}};
@@ -589,13 +595,18 @@ const json kDefinitions = {
      "saw)"},
     {"latency_ms",
      "trajectory age at receipt: the bench's system time in its react/trajectory callback - "
-     "sample.stamp. The agent stamps a plan when its planning cycle starts, so this includes "
-     "the solve"},
-    {"transport_ms",
-     "latency_ms - the plan's own solve time (agent_status.plan_time_ms of the same seq, used "
-     "only when the next trajectory has seq + 1, so no other planner run can have overwritten "
-     "it): publication to callback, estimated"},
-    {"plan_time_ms", "agent_status.plan_time_ms in the window (5 Hz per agent, mode following)"},
+     "sample.stamp. The agent stamps a plan when its solve has ended, just before it publishes "
+     "it, so this is publication to callback"},
+    {"plan_time_ms",
+     "agent_status.plan_time_ms in the window, once per plan reported (robot, trajectory_seq); "
+     "the agents report at 5 Hz, so about every fourth plan"},
+    {"agents",
+     "from react/agent_status: robots in mode fault, and robots braking (mode braking or AEB "
+     "active), at any time in the window; faults_entered: every entry into mode fault with the "
+     "agent's detail (times from the window's start); fault_reasons: the robots in fault in the "
+     "window grouped by the detail of the last fault each entered"},
+    {"stalled_robots",
+     "robots with no trajectory from 1 s before the window's end until the processes stop"},
     {"agent_counters",
      "the agents' own counters over their whole run (start-up included), from the line each "
      "logs when it stops"},
@@ -640,8 +651,8 @@ struct Interrupted {};
 
 // Waits until `deadline` or until `done()`; throws Interrupted on SIGINT/SIGTERM and Failure
 // if a child has exited. Returns whether `done()` became true.
-bool wait_until(app::ShutdownSignal& shutdown, Children& children,
-                SteadyClock::time_point deadline, const std::function<bool()>& done) {
+bool wait_until(app::ShutdownSignal& shutdown, Children& children, SteadyClock::time_point deadline,
+                const std::function<bool()>& done) {
   for (;;) {
     if (done && done()) return true;
     if (Child* dead = children.dead()) {
@@ -660,8 +671,8 @@ json run_one(int n, int index, const Context& ctx, app::ShutdownSignal& shutdown
   const int domain_id = 100 + static_cast<int>((::getpid() + index) % 101);
   const double duration_s = ctx.warmup + ctx.seconds + kScenarioMargin;
   json result = {{"robots", n}, {"domain_id", domain_id}};
-  const RunFiles files = write_run_files(ctx.base / ("n" + std::to_string(n)), n, domain_id,
-                                         duration_s, ctx.repo);
+  const RunFiles files =
+      write_run_files(ctx.base / ("n" + std::to_string(n)), n, domain_id, duration_s, ctx.repo);
   result["files"] = files.dir.string();
   // The generated files load as the processes will load them.
   const config::SystemConfig system = config::load_system(files.react);
@@ -703,8 +714,8 @@ json run_one(int n, int index, const Context& ctx, app::ShutdownSignal& shutdown
 
   // The bench's own participant, after the fork()s (no DDS sockets to inherit).
   Observer observer;
-  observer.trajectories.reserve(static_cast<std::size_t>(
-      n * (ctx.warmup + ctx.seconds + 60.0) / period_s * 1.2));
+  observer.trajectories.reserve(
+      static_cast<std::size_t>(n * (ctx.warmup + ctx.seconds + 60.0) / period_s * 1.2));
   dds::ParticipantOptions participant_options =
       app::participant_options(system, "react_bench/system");
   auto participant = std::make_unique<dds::Participant>(participant_options);
@@ -722,10 +733,17 @@ json run_one(int n, int index, const Context& ctx, app::ShutdownSignal& shutdown
   status_options.on_sample = [&observer](const AgentStatus& s) {
     const TimeNs received = app::system_now();
     std::lock_guard lock(observer.mutex);
-    observer.statuses.push_back({s.robot_id, s.trajectory_seq, s.plan_time_ms, s.mode, received});
+    observer.statuses.push_back(
+        {s.robot_id, s.trajectory_seq, s.plan_time_ms, s.mode, s.aeb_active, received});
+    const auto [last, first] = observer.mode.try_emplace(s.robot_id, s.mode);
+    if (s.mode == AgentMode::kFault && (first || last->second != AgentMode::kFault)) {
+      observer.faults.push_back({s.robot_id, received, s.detail});
+    }
+    last->second = s.mode;
   };
   auto formation_sub = std::make_unique<dds::Subscriber<dds::FormationTopic>>(
-      *participant, dds::Subscriber<dds::FormationTopic>::Options{roster, {}, {}, kNanosecondsPerSecond});
+      *participant,
+      dds::Subscriber<dds::FormationTopic>::Options{roster, {}, {}, kNanosecondsPerSecond});
   auto trajectory_sub =
       std::make_unique<dds::Subscriber<dds::TrajectoryTopic>>(*participant, trajectory_options);
   auto status_sub =
@@ -778,8 +796,8 @@ json run_one(int n, int index, const Context& ctx, app::ShutdownSignal& shutdown
     const double startup_s = seconds_since(launch_start);
     result["startup_s"] = startup_s;
     const TimeNs open = std::max(app::system_now(), *reference_start) + from_seconds(ctx.warmup);
-    std::cerr << "react_bench system: " << n << " robots: all planning after "
-              << fmt(startup_s, 1) << " s; measuring " << fmt(ctx.seconds, 0) << " s\n";
+    std::cerr << "react_bench system: " << n << " robots: all planning after " << fmt(startup_s, 1)
+              << " s; measuring " << fmt(ctx.seconds, 0) << " s\n";
     const auto open_steady =
         SteadyClock::now() + std::chrono::nanoseconds(open - app::system_now());
     wait_until(shutdown, children, open_steady, {});
@@ -899,10 +917,12 @@ json run_one(int n, int index, const Context& ctx, app::ShutdownSignal& shutdown
   // Planning, latency.
   std::vector<TrajectoryRecord> trajectories;
   std::vector<StatusRecord> statuses;
+  std::vector<FaultRecord> faults;
   {
     std::lock_guard lock(observer.mutex);
     trajectories = observer.trajectories;
     statuses = observer.statuses;
+    faults = observer.faults;
   }
   const PlanningCount planning = count_planning(trajectories, ids, w0, w1, period_s);
   result["planning"] = {
@@ -917,31 +937,54 @@ json run_one(int n, int index, const Context& ctx, app::ShutdownSignal& shutdown
       {"silent_robots", planning.silent}};
   std::vector<double> latency;
   std::size_t received = 0;
-  std::map<std::pair<RobotId, std::uint64_t>, std::size_t> by_seq;
-  for (std::size_t i = 0; i < trajectories.size(); ++i) {
-    const TrajectoryRecord& t = trajectories[i];
-    by_seq[{t.robot, t.seq}] = i;
+  for (const TrajectoryRecord& t : trajectories) {
     if (t.received < w0 || t.received > w1) continue;
     ++received;
     latency.push_back(ms_between(t.received, t.stamp));
   }
+  // One plan time per plan an agent reported (robot, trajectory_seq), whatever its mode.
   std::vector<double> plan_ms;
-  std::vector<double> transport;
-  std::set<std::pair<RobotId, std::uint64_t>> matched;
+  std::set<std::pair<RobotId, std::uint64_t>> reported;
+  for (const StatusRecord& s : statuses) {
+    if (s.received < w0 || s.received > w1 || !(s.plan_time_ms > 0.0)) continue;
+    const std::pair<RobotId, std::uint64_t> key{s.robot, s.trajectory_seq};
+    if (!reported.insert(key).second) continue;
+    plan_ms.push_back(s.plan_time_ms);
+  }
+  // The agents' modes: faulted or braking in the window, and every fault they entered.
+  std::set<RobotId> faulted, braking;
   for (const StatusRecord& s : statuses) {
     if (s.received < w0 || s.received > w1) continue;
-    if (s.mode != AgentMode::kFollowing || !(s.plan_time_ms > 0.0)) continue;
-    plan_ms.push_back(s.plan_time_ms);
-    const std::pair<RobotId, std::uint64_t> key{s.robot, s.trajectory_seq};
-    const auto x = by_seq.find(key);
-    if (x == by_seq.end() || by_seq.count({s.robot, s.trajectory_seq + 1}) == 0) continue;
-    if (!matched.insert(key).second) continue;
-    const TrajectoryRecord& t = trajectories[x->second];
-    transport.push_back(ms_between(t.received, t.stamp) - s.plan_time_ms);
+    if (s.mode == AgentMode::kFault) faulted.insert(s.robot);
+    if (s.mode == AgentMode::kBraking || s.aeb_active) braking.insert(s.robot);
   }
+  json fault_list = json::array();
+  std::map<RobotId, const FaultRecord*> latest_fault;  // entered by the window's end
+  std::map<std::string, int> entries_in_window;
+  for (const FaultRecord& f : faults) {
+    fault_list.push_back({{"robot", f.robot},
+                          {"at_s_from_window_start", ms_between(f.received, w0) * 1e-3},
+                          {"detail", f.detail}});
+    if (f.received <= w1) latest_fault[f.robot] = &f;
+    if (f.received >= w0 && f.received <= w1) ++entries_in_window[f.detail];
+  }
+  // Why the robots faulted in the window were in fault: the last fault each entered.
+  std::map<std::string, std::vector<RobotId>> reasons;
+  for (const RobotId id : faulted) {
+    const auto f = latest_fault.find(id);
+    reasons[f == latest_fault.end() ? std::string("?") : f->second->detail].push_back(id);
+  }
+  json reason_list = json::array();
+  for (const auto& [detail, robots] : reasons) {
+    reason_list.push_back(
+        {{"detail", detail}, {"robots", robots}, {"entries_in_window", entries_in_window[detail]}});
+  }
+  result["agents"] = {{"faulted_in_window", faulted},
+                      {"braking_in_window", braking},
+                      {"fault_reasons", reason_list},
+                      {"faults_entered", fault_list}};
   result["trajectory_samples"] = received;
   result["latency_ms"] = distribution(latency);
-  result["transport_ms"] = distribution(transport);
   result["plan_time_ms"] = distribution(plan_ms);
   result["agent_counters"] = agent_counters(children);
 
@@ -949,7 +992,8 @@ json run_one(int n, int index, const Context& ctx, app::ShutdownSignal& shutdown
   std::stringstream sim_text;
   sim_text << sim_in.rdbuf();
   json sim_metrics = json::parse(sim_text.str(), nullptr, false);
-  if (sim_metrics.is_discarded()) sim_metrics = json("no JSON on its stdout (" + sim_json.string() + ")");
+  if (sim_metrics.is_discarded())
+    sim_metrics = json("no JSON on its stdout (" + sim_json.string() + ")");
   result["sim_bridge"] = sim_metrics;
   result["ok"] = true;
   return result;
@@ -961,8 +1005,8 @@ json run_one(int n, int index, const Context& ctx, app::ShutdownSignal& shutdown
 void print_table(const json& report, std::ostream& out) {
   const json& results = report["results"];
   out << "react_bench system: " << fmt(report["seconds"], 0) << " s window per run after "
-      << fmt(report["warmup_s"], 0) << " s warm-up; " << report["cores"].get<int>()
-      << " cores (" << 100 * report["cores"].get<int>() << " % CPU); planner "
+      << fmt(report["warmup_s"], 0) << " s warm-up; " << report["cores"].get<int>() << " cores ("
+      << 100 * report["cores"].get<int>() << " % CPU); planner "
       << fmt(report["planner_rate_hz"], 0) << " Hz; open space, " << kColumns
       << " columns, route speed " << fmt(kRouteSpeed, 1) << " m/s\n\n";
   std::vector<const json*> runs;
@@ -981,7 +1025,8 @@ void print_table(const json& report, std::ostream& out) {
          return fmt(at(r, "cpu_percent", "agent_mean")) + " / " +
                 fmt(at(r, "cpu_percent", "agent_max"));
        }},
-      {"CPU % agents total", [&](const json& r) { return fmt(at(r, "cpu_percent", "agents_total")); }},
+      {"CPU % agents total",
+       [&](const json& r) { return fmt(at(r, "cpu_percent", "agents_total")); }},
       {"CPU % total (system)", [&](const json& r) { return fmt(at(r, "cpu_percent", "total")); }},
       {"CPU % left (share)",
        [&](const json& r) {
@@ -1017,6 +1062,13 @@ void print_table(const json& report, std::ostream& out) {
          return fmt(at(r, "planning", "unpublished_plans"), 0) + " (" +
                 fmt(at(r, "planning", "dds_samples_lost"), 0) + ")";
        }},
+      {"robots faulted / braking",
+       [&](const json& r) {
+         const json& f = at(r, "agents", "faulted_in_window");
+         const json& b = at(r, "agents", "braking_in_window");
+         return (f.is_array() ? std::to_string(f.size()) : std::string("-")) + " / " +
+                (b.is_array() ? std::to_string(b.size()) : std::string("-"));
+       }},
       {"stalled robots",
        [&](const json& r) {
          const json& s = at(r, "planning", "stalled_robots");
@@ -1027,17 +1079,12 @@ void print_table(const json& report, std::ostream& out) {
          return fmt(at(r, "latency_ms", "p50"), 2) + " / " + fmt(at(r, "latency_ms", "p99"), 2) +
                 " / " + fmt(at(r, "latency_ms", "max"), 1);
        }},
-      {"transport ms p50 / p99 (n)",
-       [&](const json& r) {
-         return fmt(at(r, "transport_ms", "p50"), 2) + " / " +
-                fmt(at(r, "transport_ms", "p99"), 2) + " (" +
-                fmt(at(r, "transport_ms", "samples"), 0) + ")";
-       }},
       {"plan time ms p50 / p99",
        [&](const json& r) {
          return fmt(at(r, "plan_time_ms", "p50"), 2) + " / " + fmt(at(r, "plan_time_ms", "p99"), 2);
        }},
-      {"trajectory samples", [&](const json& r) { return fmt(r.value("trajectory_samples", json()), 0); }},
+      {"trajectory samples",
+       [&](const json& r) { return fmt(r.value("trajectory_samples", json()), 0); }},
       {"agents: late plan / ctrl",
        [&](const json& r) {
          return fmt(at(r, "agent_counters", "late_planning_cycles"), 0) + " / " +
@@ -1067,21 +1114,32 @@ void print_table(const json& report, std::ostream& out) {
        }},
   };
   constexpr int kLabel = 30;
-  constexpr int kCell = 22;
+  constexpr int kCell = 24;
   out << std::left << std::setw(kLabel) << "";
   for (const json* r : runs) {
-    out << std::right << std::setw(kCell) << std::to_string((*r)["robots"].get<int>()) + " robots";
+    out << "  " << std::right << std::setw(kCell)
+        << std::to_string((*r)["robots"].get<int>()) + " robots";
   }
   out << "\n";
   for (const auto& [label, cell] : rows) {
     out << std::left << std::setw(kLabel) << label;
-    for (const json* r : runs) out << std::right << std::setw(kCell) << cell(*r);
+    for (const json* r : runs) out << "  " << std::right << std::setw(kCell) << cell(*r);
     out << "\n";
   }
   for (const json* r : runs) {
     if (!r->value("ok", false)) {
-      out << "\n" << (*r)["robots"].get<int>() << " robots: FAILED: "
-          << r->value("error", std::string("?")) << "\n";
+      out << "\n"
+          << (*r)["robots"].get<int>() << " robots: FAILED: " << r->value("error", std::string("?"))
+          << "\n";
+    }
+    const json& reasons = at(*r, "agents", "fault_reasons");
+    if (reasons.is_array()) {
+      for (const json& f : reasons) {
+        out << (*r)["robots"].get<int>()
+            << " robots: in fault in the window: " << f["robots"].size() << " robots "
+            << f["robots"].dump() << " (" << f["entries_in_window"].get<int>()
+            << " entries in the window): " << f["detail"].get<std::string>() << "\n";
+      }
     }
     const json& killed = at(*r, "processes", "sigkilled");
     if (killed.is_array() && !killed.empty()) {
@@ -1138,12 +1196,14 @@ int run_system_bench(const SystemBenchOptions& options, std::ostream& out) {
       return 2;
     }
   }
-  const fs::path config_dir =
-      options.config_dir.empty() ? default_bench_config_dir() : options.config_dir;
+  const fs::path config_file = options.config_file.empty()
+                                  ? default_bench_config_dir() / "react.yaml"
+                                  : options.config_file;
+  const fs::path config_dir = config_file.parent_path();
   try {
-    ctx.repo = config::load_system(config_dir / "react.yaml");
+    ctx.repo = config::load_system(config_file);
   } catch (const std::exception& e) {
-    std::cerr << "react_bench system: --config-dir " << config_dir.string() << ": " << e.what()
+    std::cerr << "react_bench system: --config " << config_file.string() << ": " << e.what()
               << "\n";
     return 2;
   }
@@ -1193,7 +1253,8 @@ int run_system_bench(const SystemBenchOptions& options, std::ostream& out) {
     if (outcome == Outcome::kFailed) {
       code = 1;
       std::cerr << "react_bench system: " << options.robots[i]
-                << " robots: failed: " << result.value("error", std::string("?")) << "\n";
+                << " robots: failed: " << result.value("error", std::string("?"))
+                << (options.keep_dir.empty() ? " (--keep DIR keeps the logs)" : "") << "\n";
     }
     if (options.keep_dir.empty()) result.erase("files");
     report["results"].push_back(result);

@@ -25,8 +25,9 @@ struct SystemBenchOptions {
   bool json = false;                      // JSON on stdout instead of the table
   std::filesystem::path bin_dir;          // react_agent, react_manager, react_sim_bridge;
                                           //   empty: the directory of this executable
-  std::filesystem::path config_dir;       // the repository's config/ (react.yaml and what it
-                                          //   names); empty: the source tree's config/
+  std::filesystem::path config_file;      // react.yaml (the vehicle, planner and DDS profile
+                                          //   the runs use); empty: the source tree's
+                                          //   config/react.yaml
   std::filesystem::path keep_dir;         // if set, the generated files and the processes'
                                           //   logs go to DIR/n<N>/ and are kept
 };
