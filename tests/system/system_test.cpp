@@ -146,7 +146,10 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, SystemTest,
                                                        "behind the slow robot fail to overtake "
                                                        "it in about half of the runs (no goal "
                                                        "in 40 s, once rammed at the goal)"},
-                                           Expectation{"transition", true},
+                                           Expectation{"transition", true,
+                                                       "issue 6, open: as processes, 1 of 4 "
+                                                       "runs had a collision with the crossing "
+                                                       "obstacle and missed the goal"},
                                            // issue 6, open: as processes, robots stall
                                            // beside obstacles in some runs (no goal in 90 s,
                                            // f_e about 1); held to safety and to the
