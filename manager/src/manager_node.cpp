@@ -24,6 +24,7 @@ struct ManagerNode::Io {
   dds::Subscriber<dds::ObstaclesTopic> obstacles;
   dds::Publisher<dds::FormationTopic> formation;
   std::optional<OccupancyGrid> grid;
+  std::uint64_t maps_seen = 0;  // map's accepted count at the last look
 };
 
 ManagerNode::ManagerNode(dds::Participant& participant, const config::ScenarioConfig& scenario,
@@ -55,11 +56,14 @@ ManagerTick ManagerNode::tick(TimeNs now) {
       positions[id] = state->pose.position;
     }
   }
-  if (const std::optional<OccupancyGrid> grid = io_->map.latest();
-      grid && (!io_->grid || grid->stamp != io_->grid->stamp)) {
-    io_->grid = *grid;
-    spdlog::info("map {} ({} x {} cells at {} m)", grid->map_id, grid->width, grid->height,
-                 grid->resolution);
+  // The map only when a new one arrived (no copy of the grid every tick).
+  if (const std::uint64_t maps = io_->map.statistics().accepted; maps != io_->maps_seen) {
+    io_->maps_seen = maps;
+    io_->grid = io_->map.latest();
+    const std::optional<OccupancyGrid>& grid = io_->grid;
+    if (grid)
+      spdlog::info("map {} ({} x {} cells at {} m)", grid->map_id, grid->width, grid->height,
+                   grid->resolution);
   }
   if (options_.wait_for_map && !io_->grid) {
     missing += (missing.empty() ? "" : ", ") + std::string("the map on react/map");

@@ -23,18 +23,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// The drivers' time base: steady (protocol timeouts must not jump with the system clock).
-TimeNs steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
-      .count();
-}
-
-TimeNs system_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 Clock::duration period_of(double rate_hz) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
 }
@@ -186,7 +174,7 @@ void AgentNode::Impl::take_formation() {
   std::lock_guard lock(shared_mutex);
   if (!taken.ok()) {
     ++counters.formations_refused;
-    if (formation_log.allow(system_ns())) {
+    if (formation_log.allow(canopen::system_now())) {
       spdlog::error("formation {} refused: {}", latest->id, taken.error().message);
     }
     return;
@@ -238,7 +226,7 @@ void AgentNode::Impl::plan_once(TimeNs now) {
   // A kept previous plan is the one already on the wire (same seq): not sent again.
   const bool is_new = trajectory.seq > published_seq;
   if (is_new) {
-    trajectory.stamp = system_ns();  // when the plan was made: the solve has ended
+    trajectory.stamp = canopen::system_now();  // when the plan was made: the solve has ended
     published_seq = trajectory.seq;
   }
   if (const auto refused = is_new ? trajectory_pub.publish(trajectory) : std::nullopt) {
@@ -267,7 +255,7 @@ void AgentNode::Impl::planner_loop() {
       std::lock_guard lock(shared_mutex);
       ++counters.planning_deadline_misses;
     }
-    plan_once(system_ns());
+    plan_once(canopen::system_now());
   }
 }
 
@@ -396,27 +384,27 @@ void AgentNode::Impl::recover(const SupervisedCommand& command, TimeNs steady_no
 void AgentNode::Impl::control_loop() {
   const Clock::duration period = period_of(options.control_rate_hz);
   const auto max_wait = std::chrono::milliseconds(2);  // the driver's PDOs are due every 10 ms
-  driver.start(steady_ns());
+  driver.start(canopen::steady_now());
   Clock::time_point next = Clock::now();
   while (running.load()) {
     const auto wait =
         std::clamp<Clock::duration>(next - Clock::now(), Clock::duration::zero(), max_wait);
-    canopen::pump(*bus, driver, wait, steady_ns);
+    canopen::pump(*bus, driver, wait, canopen::steady_now);
     if (Clock::now() < next) continue;
     if (advance(next, period)) {
       std::lock_guard lock(shared_mutex);
       ++counters.control_overruns;
     }
-    control_once(system_ns(), steady_ns());
+    control_once(canopen::system_now(), canopen::steady_now());
   }
   // Orderly stop: wheel speed 0 for a moment (the drives ramp down), then the drives down.
   const Clock::time_point until = Clock::now() + std::chrono::milliseconds(200);
   while (Clock::now() < until) {
-    driver.command(0.0, 0.0, steady_ns());
-    canopen::pump(*bus, driver, std::chrono::milliseconds(5), steady_ns);
+    driver.command(0.0, 0.0, canopen::steady_now());
+    canopen::pump(*bus, driver, std::chrono::milliseconds(5), canopen::steady_now);
   }
-  driver.stop(steady_ns());
-  canopen::pump(*bus, driver, std::chrono::milliseconds(5), steady_ns);
+  driver.stop(canopen::steady_now());
+  canopen::pump(*bus, driver, std::chrono::milliseconds(5), canopen::steady_now);
 }
 
 AgentNode::AgentNode(dds::Participant& participant, const AgentNodeOptions& options) {
@@ -437,7 +425,7 @@ void AgentNode::stop() {
   if (impl_->planner_thread.joinable()) impl_->planner_thread.join();
   if (impl_->control_thread.joinable()) impl_->control_thread.join();
   AgentStatus stopped = status();
-  stopped.stamp = system_ns();
+  stopped.stamp = canopen::system_now();
   stopped.mode = AgentMode::kStopped;
   stopped.aeb_active = false;
   stopped.detail = "shut down";

@@ -31,11 +31,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-TimeNs steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
-      .count();
-}
-
 // Before the run starts the scripted obstacles wait at their first waypoint.
 constexpr TimeNs kNotStarted = std::numeric_limits<TimeNs>::max() / 4;
 
@@ -269,7 +264,7 @@ struct SimBridge::Impl {
 
 void SimBridge::Impl::start_drives() {
   drives_running = true;
-  const TimeNs now = steady_ns();
+  const TimeNs now = canopen::steady_now();
   for (auto& robot : robots) {
     {
       std::lock_guard lock(robot->mutex);
@@ -279,7 +274,7 @@ void SimBridge::Impl::start_drives() {
     SimRobot* r = robot.get();
     r->thread = std::thread([this, r] {
       while (drives_running.load()) {
-        canopen::pump(*r->bus, r->drives, std::chrono::milliseconds(5), steady_ns);
+        canopen::pump(*r->bus, r->drives, std::chrono::milliseconds(5), canopen::steady_now);
       }
     });
   }
@@ -299,7 +294,7 @@ void SimBridge::Impl::move_bodies(TimeNs now, double dt) {
     double steering = 0.0;
     {
       std::lock_guard lock(r.mutex);
-      const TimeNs t = steady_ns();
+      const TimeNs t = canopen::steady_now();
       r.traction.update(t);
       r.steering.update(t);
       speed = canopen::traction_metres(r.driver.traction, r.traction.velocity());

@@ -21,6 +21,12 @@ std::size_t pump(can::CanBus& bus, CanNode& node, std::chrono::nanoseconds timeo
   return handled;
 }
 
+TimeNs steady_now() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
 TimeNs system_now() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::system_clock::now().time_since_epoch())

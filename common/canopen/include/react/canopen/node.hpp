@@ -39,5 +39,8 @@ std::size_t pump(can::CanBus& bus, CanNode& node, std::chrono::nanoseconds timeo
 
 // The system clock in ns (DESIGN.md: every stamp is system time), for pump().
 TimeNs system_now();
+// A steady clock in ns, for protocol timeouts that must not jump with the system clock (the
+// drivers' and drives' time base in processes).
+TimeNs steady_now();
 
 }  // namespace react::canopen
