@@ -26,6 +26,9 @@ collision:
 formation:
   a: 1.0                       # a of W = diag(a, 1) in the edge weights, > 0
   laplacian: normalized        # normalized (scale-free) | plain
+  neighbours: 8                # each robot's formation graph: itself and the 8 robots with the
+                               #   nearest slots, >= 0; 0 = all (the paper's complete graph).
+                               #   The same graph for up to 9 robots; bounds the cost beyond.
 
 solver:                        # Ceres line-search L-BFGS
   max_iterations: 20           # >= 1 (warm-started every cycle: 20 are enough)

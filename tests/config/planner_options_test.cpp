@@ -30,6 +30,7 @@ void expect_same(const planning::RobotPlannerOptions& a, const planning::RobotPl
   EXPECT_DOUBLE_EQ(a.inter_robot_b, b.inter_robot_b);
   EXPECT_DOUBLE_EQ(a.formation.a, b.formation.a);
   EXPECT_EQ(a.formation.kind, b.formation.kind);
+  EXPECT_EQ(a.formation_neighbours, b.formation_neighbours);
   EXPECT_DOUBLE_EQ(a.max_speed, b.max_speed);
   EXPECT_DOUBLE_EQ(a.max_acceleration, b.max_acceleration);
   EXPECT_NEAR(a.max_curvature, b.max_curvature, 1e-3);  // 3.64 against tan(0.5) / 0.15
@@ -61,7 +62,7 @@ TEST(PlannerOptions, EveryKeyReachesThePlanner) {
 horizon: {duration_s: 6, pieces: 12, samples_per_piece: 4}
 weights: {inter: 1, obs: 2, dyn: 3, form: 4, ctrl: 5, time: 6}
 collision: {d_thr_wmr: 0.5, d_thr_obs: 0.4, inter_robot_b: 0.25}
-formation: {a: 2.0, laplacian: plain}
+formation: {a: 2.0, laplacian: plain, neighbours: 4}
 solver: {max_iterations: 30, time_cap_ms: 15, function_tolerance: 1e-7, gradient_tolerance: 1e-8,
          lbfgs_memory: 5}
 safety: {check_step_s: 0.05}
@@ -88,6 +89,7 @@ limits: {max_speed: 1.5, max_acceleration: 3.0, max_steering_angle: 0.4}
   EXPECT_DOUBLE_EQ(o.inter_robot_b, 0.25);
   EXPECT_DOUBLE_EQ(o.formation.a, 2.0);
   EXPECT_EQ(o.formation.kind, formation::LaplacianKind::kPlain);
+  EXPECT_EQ(o.formation_neighbours, 4);
   EXPECT_DOUBLE_EQ(o.max_speed, 1.5);
   EXPECT_DOUBLE_EQ(o.max_acceleration, 3.0);
   EXPECT_DOUBLE_EQ(o.max_curvature, std::tan(0.4) / 0.2);

@@ -31,6 +31,7 @@ TEST(Planner, DefaultsFollowThePaper) {
   EXPECT_DOUBLE_EQ(planner.collision.inter_robot_b, 0.7);
   EXPECT_DOUBLE_EQ(planner.formation.a, 1.0);
   EXPECT_EQ(planner.formation.laplacian, LaplacianKind::kNormalized);
+  EXPECT_EQ(planner.formation.neighbours, 8);
   EXPECT_EQ(planner.solver.max_iterations, 20);
   EXPECT_DOUBLE_EQ(planner.solver.time_cap_ms, 20.0);
   EXPECT_DOUBLE_EQ(planner.solver.function_tolerance, 1e-10);
@@ -48,7 +49,7 @@ rate_hz: 10
 horizon: {duration_s: 6, pieces: 12, samples_per_piece: 4}
 weights: {inter: 1, obs: 2, dyn: 3, form: 4, ctrl: 5, time: 0}
 collision: {d_thr_wmr: 0.5, d_thr_obs: 0.4, inter_robot_b: 0.25}
-formation: {a: 2.5, laplacian: plain}
+formation: {a: 2.5, laplacian: plain, neighbours: 0}
 solver: {max_iterations: 30, time_cap_ms: 99.5, function_tolerance: 0, gradient_tolerance: 1e-8,
          lbfgs_memory: 3}
 safety: {check_step_s: 0.1}
@@ -69,6 +70,7 @@ safety: {check_step_s: 0.1}
   EXPECT_DOUBLE_EQ(planner.collision.inter_robot_b, 0.25);
   EXPECT_DOUBLE_EQ(planner.formation.a, 2.5);
   EXPECT_EQ(planner.formation.laplacian, LaplacianKind::kPlain);
+  EXPECT_EQ(planner.formation.neighbours, 0);
   EXPECT_EQ(planner.solver.max_iterations, 30);
   EXPECT_DOUBLE_EQ(planner.solver.time_cap_ms, 99.5);
   EXPECT_DOUBLE_EQ(planner.solver.function_tolerance, 0.0);
@@ -117,6 +119,8 @@ TEST(Planner, ThresholdsPositive) {
             "config/planner.yaml: collision.d_thr_obs: must be > 0, got -0.3 (line 1, column 24)");
   EXPECT_EQ(planner_error("formation: {a: 0}\n"),
             "config/planner.yaml: formation.a: must be > 0, got 0 (line 1, column 16)");
+  EXPECT_EQ(planner_error("formation: {neighbours: -1}\n"),
+            "config/planner.yaml: formation.neighbours: must be >= 0, got -1 (line 1, column 25)");
   EXPECT_EQ(planner_error("rate_hz: 0\n"),
             "config/planner.yaml: rate_hz: must be > 0, got 0 (line 1, column 10)");
 }

@@ -60,6 +60,87 @@ TEST(RobotPlanner, RejectsBadOptionsAndInput) {
   EXPECT_FALSE(planner.previous().has_value());
 }
 
+TEST(FormationNeighbourhood, TheNearestSlotsWithTiesByIndex) {
+  // A 3 x 4 grid, 1 m apart: columns u = 3 * row + lane.
+  Eigen::Matrix2Xd offsets(2, 12);
+  for (int u = 0; u < 12; ++u) offsets.col(u) = Eigen::Vector2d(-(u / 3), (u % 3) - 1.0);
+  EXPECT_EQ(formation_neighbourhood(offsets, 4, 4), (std::vector<int>{1, 3, 4, 5, 7}));
+  // From the corner 0: 1 and 3 at 1 m, then 4 at 1.41 m, then 2 and 6 at 2 m (2 by index).
+  EXPECT_EQ(formation_neighbourhood(offsets, 0, 4), (std::vector<int>{0, 1, 2, 3, 4}));
+  const std::vector<int> all = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11};
+  EXPECT_EQ(formation_neighbourhood(offsets, 7, 0), all);
+  EXPECT_EQ(formation_neighbourhood(offsets, 7, 11), all);
+  EXPECT_EQ(formation_neighbourhood(offsets, 7, 30), all);
+  EXPECT_EQ(formation_neighbourhood(offsets, 11, 10).size(), 11U);
+  RobotPlannerOptions bad;
+  bad.formation_neighbours = -1;
+  EXPECT_THROW(RobotPlanner{bad}, std::invalid_argument);
+}
+
+TEST(RobotPlanner, FormationNeighboursPlanAsTheirSubFormation) {
+  // 15 robots in three lanes; robot 7 with neighbours = 8 plans exactly as it does in the
+  // formation of its 9-robot neighbourhood with the complete graph.
+  const TimeNs now = 3 * kCycle;
+  Eigen::Matrix2Xd offsets(2, 15);
+  for (int u = 0; u < 15; ++u) offsets.col(u) = Eigen::Vector2d(-0.6 * (u / 3), 0.6 * (u % 3 - 1));
+  const Eigen::Vector2d centre(1.0, 0.0);
+  std::vector<PlannedTrajectory> trajectories(15);
+  for (int u = 0; u < 15; ++u) {
+    PlannedTrajectory& t = trajectories[static_cast<std::size_t>(u)];
+    t.robot_id = static_cast<RobotId>(u + 1);
+    t.start_time = now - kCycle;
+    QuinticPiece piece;
+    piece.duration = 4.0;
+    piece.coefficients.setZero();
+    // Slightly off their slots (so that P_form is active), moving at kSpeed.
+    piece.coefficients.col(0) =
+        centre + offsets.col(u) + Eigen::Vector2d(0.02 * (u % 4), -0.01 * (u % 3));
+    piece.coefficients(0, 1) = kSpeed;
+    t.pieces = {piece};
+  }
+  const int ego = 7;
+  const auto input_for = [&](const Eigen::Matrix2Xd& formation, int index,
+                             const std::vector<const PlannedTrajectory*>& by_column) {
+    PlannerInput input = road_input(now, centre + offsets.col(ego), {kSpeed, 0.0}, {0.0, 0.0}, 4.0);
+    input.goal_position = centre + offsets.col(ego) + Eigen::Vector2d(kSpeed * 4.0, 0.0);
+    input.formation_offsets = &formation;
+    input.formation_index = index;
+    input.formation_trajectories = by_column;
+    return input;
+  };
+  std::vector<const PlannedTrajectory*> all(15);
+  for (int u = 0; u < 15; ++u)
+    all[static_cast<std::size_t>(u)] =
+        u == ego ? nullptr : &trajectories[static_cast<std::size_t>(u)];
+  RobotPlannerOptions options = test_options();
+  options.formation_neighbours = 8;
+  RobotPlanner limited(options);
+  const Result<PlannerOutput> a = limited.plan(input_for(offsets, ego, all));
+
+  const std::vector<int> columns = formation_neighbourhood(offsets, ego, 8);
+  ASSERT_EQ(columns.size(), 9U);
+  Eigen::Matrix2Xd sub(2, 9);
+  std::vector<const PlannedTrajectory*> sub_trajectories(9);
+  int sub_ego = -1;
+  for (int k = 0; k < 9; ++k) {
+    const int u = columns[static_cast<std::size_t>(k)];
+    sub.col(k) = offsets.col(u);
+    sub_trajectories[static_cast<std::size_t>(k)] = all[static_cast<std::size_t>(u)];
+    if (u == ego) sub_ego = k;
+  }
+  options.formation_neighbours = 0;
+  RobotPlanner complete(options);
+  const Result<PlannerOutput> b = complete.plan(input_for(sub, sub_ego, sub_trajectories));
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_GT(a->terms.form, 0.0);
+  EXPECT_EQ(a->terms.form, b->terms.form);
+  EXPECT_EQ(a->solver.iterations, b->solver.iterations);
+  ASSERT_EQ(a->candidate.pieces.size(), b->candidate.pieces.size());
+  for (std::size_t i = 0; i < a->candidate.pieces.size(); ++i) {
+    EXPECT_EQ(a->candidate.pieces[i].coefficients, b->candidate.pieces[i].coefficients) << i;
+  }
+}
+
 TEST(RobotPlanner, StraightRoadWarmStartsAndStaysOptimized) {
   RobotPlanner planner(test_options());
   Eigen::Vector2d p(0.0, 0.0), v(kSpeed, 0.0), a(0.0, 0.0);

@@ -153,6 +153,25 @@ TEST(TimedTrajectory, RejectsInvalidTrajectories) {
   EXPECT_FALSE(timed.valid());
 }
 
+TEST(TimedTrajectory, BoundsHoldEveryPosition) {
+  const PlannedTrajectory trajectory = make_trajectory(-0.3, 0.5, Eigen::Vector2d(1.0, 2.0), 1.7);
+  TimedTrajectory timed;
+  ASSERT_TRUE(timed.assign(trajectory, kEgoStart));
+  Eigen::Vector2d lowest = Eigen::Vector2d::Constant(kInf);
+  Eigen::Vector2d highest = Eigen::Vector2d::Constant(-kInf);
+  for (double tau = -1.0; tau <= 5.0; tau += 0.001) {
+    Eigen::Vector2d position, velocity;
+    timed.evaluate(tau, position, velocity);
+    EXPECT_TRUE((position.array() >= timed.lower_bound().array()).all()) << tau;
+    EXPECT_TRUE((position.array() <= timed.upper_bound().array()).all()) << tau;
+    lowest = lowest.cwiseMin(position);
+    highest = highest.cwiseMax(position);
+  }
+  // Not much larger than the curve's own extent (the control points of a smooth curve).
+  EXPECT_LT((lowest - timed.lower_bound()).maxCoeff(), 0.25 * (highest - lowest).maxCoeff());
+  EXPECT_LT((timed.upper_bound() - highest).maxCoeff(), 0.25 * (highest - lowest).maxCoeff());
+}
+
 // ------------------------------------------------------------------------------ ObstacleTerm
 
 TEST(ObstacleTerm, PartialsMatchFiniteDifferences) {
@@ -326,6 +345,36 @@ TEST(InterRobotTerm, ZeroWhenFarOrEmpty) {
   EXPECT_EQ(term.set_robots(kEgoStart, far), 2U);
   EXPECT_EQ(term.evaluate(make_state(Eigen::Vector2d(1.0, 1.0), 0.3), gradient), 0.0);
   expect_zero(gradient);
+}
+
+TEST(InterRobotTerm, RobotsBeyondReachChangeNothing) {
+  // A robot whose whole trajectory is out of reach is skipped without being evaluated: the value
+  // and the gradient are bit for bit those without it.
+  const InterRobotTermOptions options{.weight = 10000.0, .d_thr_wmr = 0.43, .inter_robot_b = 0.7};
+  const Eigen::Vector2d p(1.0, 2.0);
+  const double tau = 0.7;
+  const PlannedTrajectory near = make_trajectory(-0.3, tau + 0.3, p + Eigen::Vector2d(0.1, 0.12));
+  InterRobotTerm alone(options), crowded(options);
+  alone.set_robots(kEgoStart, std::vector<PlannedTrajectory>{near});
+  std::vector<PlannedTrajectory> others{near};
+  for (const Eigen::Vector2d& away : {Eigen::Vector2d(3.0, 0.0), Eigen::Vector2d(0.0, -2.5),
+                                      Eigen::Vector2d(-0.9, 0.0), Eigen::Vector2d(0.0, 0.95)}) {
+    others.push_back(make_trajectory(0.0, tau, p + away));
+  }
+  ASSERT_EQ(crowded.set_robots(kEgoStart, others), 5U);
+  for (const double dy : {-0.2, 0.0, 0.05, 0.2}) {
+    const SampleState state = make_state(p + Eigen::Vector2d(0.0, dy), tau);
+    SampleGradient g_alone, g_crowded;
+    EXPECT_EQ(alone.evaluate(state, g_alone), crowded.evaluate(state, g_crowded)) << dy;
+    EXPECT_EQ(g_alone.p, g_crowded.p) << dy;
+    EXPECT_EQ(g_alone.tau, g_crowded.tau) << dy;
+  }
+  // One whose box covers p counts as before.
+  InterRobotTerm close(options);
+  close.set_robots(kEgoStart, std::vector<PlannedTrajectory>{
+                                  make_trajectory(0.0, tau, p + Eigen::Vector2d(0.2, 0.0))});
+  SampleGradient gradient;
+  EXPECT_GT(close.evaluate(make_state(p, tau), gradient), 0.0);
 }
 
 TEST(InterRobotTerm, NonFiniteInput) {

@@ -46,6 +46,7 @@ PlannerConfig read_planner(const detail::Document& document) {
   formation.optional_enum(
       "laplacian", planner.formation.laplacian,
       {{"normalized", LaplacianKind::kNormalized}, {"plain", LaplacianKind::kPlain}});
+  formation.optional("neighbours", planner.formation.neighbours, detail::at_least(0));
   formation.finish();
 
   MapReader solver = root.optional_map("solver");

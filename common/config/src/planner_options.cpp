@@ -23,6 +23,7 @@ planning::RobotPlannerOptions robot_planner_options(const PlannerConfig& planner
   options.inter_robot_b = planner.collision.inter_robot_b;
   options.formation.a = planner.formation.a;
   options.formation.kind = planner.formation.laplacian;
+  options.formation_neighbours = planner.formation.neighbours;
 
   options.max_speed = vehicle.limits.max_speed;
   options.max_acceleration = vehicle.limits.max_acceleration;

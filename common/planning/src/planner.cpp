@@ -44,6 +44,28 @@ JstpOptions solver_options(const RobotPlannerOptions& o) {
   return out;
 }
 
+}  // namespace
+
+std::vector<int> formation_neighbourhood(const Eigen::Matrix2Xd& offsets, int ego, int neighbours) {
+  const auto n = static_cast<int>(offsets.cols());
+  std::vector<int> columns(static_cast<std::size_t>(n));
+  for (int u = 0; u < n; ++u) columns[static_cast<std::size_t>(u)] = u;
+  if (neighbours <= 0 || n <= neighbours + 1) return columns;
+  const auto distance_sq = [&](int u) { return (offsets.col(u) - offsets.col(ego)).squaredNorm(); };
+  std::erase(columns, ego);
+  std::partial_sort(columns.begin(), columns.begin() + neighbours, columns.end(),
+                    [&](int u, int v) {
+                      const double du = distance_sq(u), dv = distance_sq(v);
+                      return du < dv || (du == dv && u < v);
+                    });
+  columns.resize(static_cast<std::size_t>(neighbours));
+  columns.push_back(ego);
+  std::sort(columns.begin(), columns.end());
+  return columns;
+}
+
+namespace {
+
 const RobotPlannerOptions& validated(const RobotPlannerOptions& o) {
   if (o.pieces < 2 || o.pieces > static_cast<int>(PlannedTrajectory::kMaxPieces)) {
     throw std::invalid_argument("RobotPlanner: pieces must be in [2, 64]");
@@ -53,6 +75,9 @@ const RobotPlannerOptions& validated(const RobotPlannerOptions& o) {
   }
   if (o.samples_per_piece < 1) {
     throw std::invalid_argument("RobotPlanner: samples_per_piece must be >= 1");
+  }
+  if (o.formation_neighbours < 0) {
+    throw std::invalid_argument("RobotPlanner: formation_neighbours must be >= 0");
   }
   if (!std::isfinite(o.guide_cell) || o.guide_cell < 0.0 || !std::isfinite(o.guide_margin) ||
       o.guide_margin < 0.0) {
@@ -134,19 +159,30 @@ Result<bool> RobotPlanner::prepare_formation(const PlannerInput& input) {
   }
   if (!formation_term_ || formation_index_ != input.formation_index ||
       formation_offsets_.cols() != offsets.cols() || formation_offsets_ != offsets) {
+    formation_columns_ =
+        formation_neighbourhood(offsets, input.formation_index, options_.formation_neighbours);
+    Eigen::Matrix2Xd desired(2, static_cast<Eigen::Index>(formation_columns_.size()));
+    int ego = 0;
+    for (std::size_t k = 0; k < formation_columns_.size(); ++k) {
+      desired.col(static_cast<Eigen::Index>(k)) = offsets.col(formation_columns_[k]);
+      if (formation_columns_[k] == input.formation_index) ego = static_cast<int>(k);
+    }
     FormationTermOptions term;
     term.weight = options_.weights.form;
     term.formation = options_.formation;
     term.f_max = options_.formation_f_max;
-    formation_term_.emplace(offsets, input.formation_index, term);
+    formation_term_.emplace(desired, ego, term);
     formation_offsets_ = offsets;
     formation_index_ = input.formation_index;
   }
   formation_term_->reset(input.now);
-  for (int u = 0; u < static_cast<int>(input.formation_trajectories.size()); ++u) {
-    const PlannedTrajectory* t = input.formation_trajectories[static_cast<std::size_t>(u)];
-    if (u == input.formation_index || t == nullptr) continue;
-    formation_term_->set_robot(u, *t);
+  if (!input.formation_trajectories.empty()) {
+    for (std::size_t k = 0; k < formation_columns_.size(); ++k) {
+      const int u = formation_columns_[k];
+      const PlannedTrajectory* t = input.formation_trajectories[static_cast<std::size_t>(u)];
+      if (u == input.formation_index || t == nullptr) continue;
+      formation_term_->set_robot(static_cast<int>(k), *t);
+    }
   }
   formation_active_ = formation_term_->ready();
   return true;

@@ -162,9 +162,17 @@ double InterRobotTerm::evaluate(const SampleState& state, SampleGradient& gradie
   double value = 0.0;
   Eigen::Vector2d d_p = Eigen::Vector2d::Zero();
   double d_tau = 0.0;
+  // |E Delta| < d_thr needs |Delta_x| < d_thr and |Delta_y| < d_thr / b: a robot whose whole
+  // trajectory box is farther adds nothing and is not evaluated.
+  const Eigen::Vector2d reach(options_.d_thr_wmr, options_.d_thr_wmr / options_.inter_robot_b);
   for (std::size_t l = 0; l < count_; ++l) {
+    const TimedTrajectory& other = others_[l];
+    if (((p - other.upper_bound()).array() > reach.array()).any() ||
+        ((other.lower_bound() - p).array() > reach.array()).any()) {
+      continue;
+    }
     Eigen::Vector2d position, velocity;
-    others_[l].evaluate(state.tau, position, velocity);
+    other.evaluate(state.tau, position, velocity);
     const Eigen::Vector2d delta = p - position;
     const Eigen::Vector2d e_sq_delta = e_sq_.cwiseProduct(delta);  // E^T E Delta
     double slope = 0.0;

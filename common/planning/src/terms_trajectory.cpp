@@ -4,6 +4,31 @@
 #include <cmath>
 
 namespace react::planning {
+namespace {
+
+// Grows [lower, upper] by the Bernstein control points of p(t) = sum_k c_k t^k on [0, T]: with
+// a_k = c_k T^k, b_j = sum_{k <= j} binom(j, k) / binom(5, k) a_k, and the curve lies in their
+// convex hull.
+void grow_by_piece(const Eigen::Matrix<double, 2, 6>& c, double duration, Eigen::Vector2d& lower,
+                   Eigen::Vector2d& upper) {
+  static constexpr double kBinomial[6][6] = {{1, 0, 0, 0, 0, 0}, {1, 1, 0, 0, 0, 0},
+                                             {1, 2, 1, 0, 0, 0}, {1, 3, 3, 1, 0, 0},
+                                             {1, 4, 6, 4, 1, 0}, {1, 5, 10, 10, 5, 1}};
+  Eigen::Matrix<double, 2, 6> a;
+  double power = 1.0;
+  for (int k = 0; k < 6; ++k) {
+    a.col(k) = c.col(k) * power;
+    power *= duration;
+  }
+  for (int j = 0; j < 6; ++j) {
+    Eigen::Vector2d b = Eigen::Vector2d::Zero();
+    for (int k = 0; k <= j; ++k) b += kBinomial[j][k] / kBinomial[5][k] * a.col(k);
+    lower = lower.cwiseMin(b);
+    upper = upper.cwiseMax(b);
+  }
+}
+
+}  // namespace
 
 bool TimedTrajectory::assign(const PlannedTrajectory& trajectory, TimeNs reference_time) {
   pieces_ = 0;
@@ -22,6 +47,15 @@ bool TimedTrajectory::assign(const PlannedTrajectory& trajectory, TimeNs referen
   if (!(begin <= PlannedTrajectory::kMaxTotalDuration)) return false;
   total_ = begin;
   offset_ = to_seconds(trajectory.start_time - reference_time);
+  lower_ = upper_ = coefficients_[0].col(0);
+  for (std::size_t i = 0; i < count; ++i)
+    grow_by_piece(coefficients_[i], duration_[i], lower_, upper_);
+  // Widened by rounding's reach (evaluate() sums the monomials in another order).
+  const Eigen::Vector2d slack =
+      1e-9 * (Eigen::Vector2d::Ones() + lower_.cwiseAbs().cwiseMax(upper_.cwiseAbs()));
+  lower_ -= slack;
+  upper_ += slack;
+  if (!lower_.allFinite() || !upper_.allFinite()) return false;
   pieces_ = static_cast<int>(count);
   return true;
 }

@@ -14,9 +14,9 @@ namespace react::config {
 // The planned trajectory: M quintic pieces, each sampled K times by the penalty terms
 // (planner.yaml horizon).
 struct PlanningHorizon {
-  double duration_s = 4.0;     // duration_s: initial total duration T_Sigma [s], > 0; default 4.0
-  int pieces = 8;              // pieces M, 2..64; default 8
-  int samples_per_piece = 8;   // samples_per_piece K, >= 1; default 8
+  double duration_s = 4.0;    // duration_s: initial total duration T_Sigma [s], > 0; default 4.0
+  int pieces = 8;             // pieces M, 2..64; default 8
+  int samples_per_piece = 8;  // samples_per_piece K, >= 1; default 8
 
   bool operator==(const PlanningHorizon&) const = default;
 };
@@ -52,17 +52,19 @@ struct FormationCost {
   double a = 1.0;  // a: a of W = diag(a, 1) in the edge weights, > 0; default 1.0
   LaplacianKind laplacian = LaplacianKind::kNormalized;  // laplacian: normalized | plain;
                                                          //   default normalized
+  int neighbours = 8;  // neighbours: robots nearest by slot in each robot's formation graph,
+                       //   >= 0, 0 = all (the paper's complete graph); default 8
 
   bool operator==(const FormationCost&) const = default;
 };
 
 // Ceres line-search L-BFGS (planner.yaml solver).
 struct SolverSettings {
-  int max_iterations = 20;           // max_iterations, >= 1; default 20
-  double time_cap_ms = 20.0;         // time_cap_ms [ms], > 0 and < 1000 / rate_hz; default 20
+  int max_iterations = 20;            // max_iterations, >= 1; default 20
+  double time_cap_ms = 20.0;          // time_cap_ms [ms], > 0 and < 1000 / rate_hz; default 20
   double function_tolerance = 1e-10;  // function_tolerance, >= 0; default 1e-10
-  double gradient_tolerance = 1e-6;  // gradient_tolerance, >= 0; default 1e-6
-  int lbfgs_memory = 8;              // lbfgs_memory (L-BFGS rank), >= 1; default 8
+  double gradient_tolerance = 1e-6;   // gradient_tolerance, >= 0; default 1e-6
+  int lbfgs_memory = 8;               // lbfgs_memory (L-BFGS rank), >= 1; default 8
 
   bool operator==(const SolverSettings&) const = default;
 };

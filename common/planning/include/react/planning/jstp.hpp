@@ -19,12 +19,12 @@
 namespace react::planning {
 
 struct JstpOptions {
-  int samples_per_piece = 16;      // K_i, >= 1
-  double weight_ctrl = 1.0;        // lambda_ctrl on the jerk energy, >= 0
-  double weight_time = 10.0;       // lambda_time on sum T, >= 0
-  bool optimize_durations = true;  // false: JSTP-Spatial (T fixed, only q optimised)
-  int max_iterations = 20;         // L-BFGS iterations, >= 1
-  double time_cap_s = 0.02;        // solver time cap [s]; the 20 Hz loop must never overrun
+  int samples_per_piece = 16;         // K_i, >= 1
+  double weight_ctrl = 1.0;           // lambda_ctrl on the jerk energy, >= 0
+  double weight_time = 10.0;          // lambda_time on sum T, >= 0
+  bool optimize_durations = true;     // false: JSTP-Spatial (T fixed, only q optimised)
+  int max_iterations = 20;            // L-BFGS iterations, >= 1
+  double time_cap_s = 0.02;           // solver time cap [s]; the 20 Hz loop must never overrun
   double function_tolerance = 1e-10;  // |delta cost| / cost; Wolfe steps that fail early end
                                       //   a solve at 1e-6 far from the optimum
   double gradient_tolerance = 1e-6;

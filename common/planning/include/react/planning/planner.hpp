@@ -66,7 +66,13 @@ struct RobotPlannerOptions {
   double dynamics_margin = 0.15;
   formation::FormationErrorOptions formation{};  // Laplacian kind and a
   double formation_f_max = 1.0;                  // see FormationTermOptions
-  bool optimize_durations = true;                // false: JSTP-Spatial
+  // The formation graph each robot's P_form is built on (paper Sec. II-A: G = (V, E), E a
+  // subset of V x V): the robot and the formation_neighbours robots whose slots are nearest to
+  // its own (ties by slot index), >= 0; 0 = every robot, the paper's complete graph. For
+  // N <= formation_neighbours + 1 both are the same graph; for larger fleets this bounds the
+  // O(N^2) cost per sample of f_e.
+  int formation_neighbours = 8;
+  bool optimize_durations = true;  // false: JSTP-Spatial
   // Move a goal that lies within d_thr_obs + penalty_margin of an obstacle (static point, or a
   // dynamic obstacle predicted to the horizon) radially out of it: a goal inside an obstacle
   // makes every trajectory ending there unsafe, and the safety check would reject them all.
@@ -144,6 +150,12 @@ struct PlannerOutput {
   PlannedTrajectory candidate;  // the optimised trajectory before the safety check
 };
 
+// The formation columns P_form is built on for robot `ego`: ego and the `neighbours` columns
+// whose offsets are nearest to ego's (ties by index), in ascending order; every column when
+// neighbours is 0 or there are no more than neighbours + 1 (RobotPlannerOptions::
+// formation_neighbours).
+std::vector<int> formation_neighbourhood(const Eigen::Matrix2Xd& offsets, int ego, int neighbours);
+
 class RobotPlanner {
  public:
   // Throws std::invalid_argument on bad options (also those the terms reject).
@@ -181,6 +193,7 @@ class RobotPlanner {
   std::optional<FormationTerm> formation_term_;
   Eigen::Matrix2Xd formation_offsets_;  // what formation_term_ was built from
   int formation_index_ = -1;
+  std::vector<int> formation_columns_;  // term column -> formation column (the neighbourhood)
   bool formation_active_ = false;
 
   JstpProblem problem_;

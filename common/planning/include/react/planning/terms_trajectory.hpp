@@ -31,6 +31,12 @@ class TimedTrajectory {
   // in tau. Requires valid().
   void evaluate(double tau, Eigen::Vector2d& position, Eigen::Vector2d& velocity) const;
 
+  // A box that holds every position evaluate() can return (at any tau): the bounds of each
+  // piece's Bernstein control points (the convex-hull property), so that a term whose penalty
+  // vanishes beyond a distance can skip this robot without evaluating it. Requires valid().
+  const Eigen::Vector2d& lower_bound() const { return lower_; }
+  const Eigen::Vector2d& upper_bound() const { return upper_; }
+
  private:
   double offset_ = 0.0;  // start_time - reference_time [s]
   double total_ = 0.0;   // T_Sigma [s]
@@ -38,6 +44,8 @@ class TimedTrajectory {
   std::array<double, kMaxPieces> begin_{};     // start of piece i relative to start_time [s]
   std::array<double, kMaxPieces> duration_{};  // T_i
   std::array<Eigen::Matrix<double, 2, 6>, kMaxPieces> coefficients_{};
+  Eigen::Vector2d lower_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d upper_ = Eigen::Vector2d::Zero();
 };
 
 }  // namespace react::planning
