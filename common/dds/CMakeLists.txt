@@ -8,6 +8,7 @@ react_library(react_dds
     src/instantiations.cpp
     src/participant.cpp
     src/qos.cpp
+    src/robot_filter.cpp
     src/topics.cpp
     src/type_objects.cpp
     src/validation.cpp

@@ -11,9 +11,10 @@
 namespace react::manager {
 
 struct ManagerNode::Io {
-  Io(dds::Participant& participant, const dds::RobotRoster& roster)
-      : states(participant, {roster, {}, {}, kNanosecondsPerSecond}),
-        agents(participant, {roster, {}, {}, kNanosecondsPerSecond}),
+  Io(dds::Participant& participant, const dds::RobotRoster& roster, TimeNs state_period)
+      : states(participant, dds::Subscriber<dds::RobotStateTopic>::Options::for_roster(
+                                roster, dds::RobotFilter::with_others_every(0, state_period))),
+        agents(participant, dds::Subscriber<dds::AgentStatusTopic>::Options::for_roster(roster)),
         map(participant),
         obstacles(participant),
         formation(participant, {roster, {}}) {}
@@ -35,7 +36,10 @@ ManagerNode::ManagerNode(dds::Participant& participant, const config::ScenarioCo
     throw std::invalid_argument("manager: rate must be > 0, start delay >= 0, state timeout > 0");
   }
   if (const auto error = validate(setup_.options)) throw std::invalid_argument(error->message);
-  io_ = std::make_unique<Io>(participant, dds::RobotRoster(setup_.robots));
+  // Each robot's state at most four times per decision: plenty, and the pose source's writer
+  // drops the rest (dds::RobotFilter).
+  io_ = std::make_unique<Io>(participant, dds::RobotRoster(setup_.robots),
+                             from_seconds(0.25 / options.rate_hz));
 }
 
 ManagerNode::~ManagerNode() = default;

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -58,6 +59,9 @@ void check_options(const AgentNodeOptions& o) {
       !(o.state_timeout_s > 0.0)) {
     throw std::invalid_argument("agent: rates and the state timeout must be > 0");
   }
+  if (!(o.others_state_period_s >= 0.0) || !std::isfinite(o.others_state_period_s)) {
+    throw std::invalid_argument("agent: others_state_period_s must be finite and >= 0");
+  }
   if (!(o.fault_reset_interval_s >= 0.0) || o.max_fault_resets < 0 || !(o.fault_free_s >= 0.0)) {
     throw std::invalid_argument(
         "agent: fault_reset_interval_s, max_fault_resets and fault_free_s must be >= 0");
@@ -72,11 +76,20 @@ void check_options(const AgentNodeOptions& o) {
 struct AgentNode::Impl {
   Impl(dds::Participant& participant, const AgentNodeOptions& o)
       : options(o),
-        formation_sub(participant, {o.roster, {}, {}, kNanosecondsPerSecond}),
-        state_sub(participant, {o.roster, {}, {}, kNanosecondsPerSecond}),
-        trajectory_sub(participant, {o.roster, {}, {}, kNanosecondsPerSecond}),
-        scan_sub(participant, {o.roster, {}, {}, kNanosecondsPerSecond}),
-        obstacle_sub(participant, {o.roster, {}, {}, kNanosecondsPerSecond}),
+        formation_sub(participant,
+                      dds::Subscriber<dds::FormationTopic>::Options::for_roster(o.roster)),
+        // Its own state at the pose source's rate, the others' (for the AEB and the LiDAR
+        // masking) at most every others_state_period_s, its own scan only.
+        state_sub(participant,
+                  dds::Subscriber<dds::RobotStateTopic>::Options::for_roster(
+                      o.roster, dds::RobotFilter::with_others_every(
+                                    o.robot_id, from_seconds(o.others_state_period_s)))),
+        trajectory_sub(participant,
+                       dds::Subscriber<dds::TrajectoryTopic>::Options::for_roster(o.roster)),
+        scan_sub(participant, dds::Subscriber<dds::ScanTopic>::Options::for_roster(
+                                  o.roster, dds::RobotFilter::only(o.robot_id))),
+        obstacle_sub(participant,
+                     dds::Subscriber<dds::ObstaclesTopic>::Options::for_roster(o.roster)),
         trajectory_pub(participant, {o.roster, {}}),
         status_pub(participant, {o.roster, {}}),
         bus(open_bus_or_throw(o.bus, o.robot_id)),
@@ -202,7 +215,7 @@ void AgentNode::Impl::plan_once(TimeNs now) {
   plan_points.clear();
   if (scan_sub.latest(self, plan_scan)) {
     scan_points(plan_scan, plan_points);
-    mask_robot_returns(plan_points, states, self, options.vehicle);
+    mask_robot_returns(plan_points, states, self, options.vehicle, plan_scan.stamp);
   }
   const bool have_obstacles = obstacle_sub.latest(0, plan_obstacles);
 
@@ -283,7 +296,7 @@ void AgentNode::Impl::control_once(TimeNs now, TimeNs steady_now) {
   if (scan_sub.latest(self, control_scan) && control_scan.seq != control_scan_seq) {
     control_scan_seq = control_scan.seq;
     scan_points(control_scan, control_points);
-    mask_robot_returns(control_points, states, self, options.vehicle);
+    mask_robot_returns(control_points, states, self, options.vehicle, control_scan.stamp);
   }
   const bool have_obstacles = obstacle_sub.latest(0, control_obstacles);
   std::shared_ptr<const PlannedTrajectory> trajectory;

@@ -165,7 +165,8 @@ struct SimBridge::Impl {
         state_pub(participant, {dds::RobotRoster(ids), {}}),
         scan_pub(participant, {dds::RobotRoster(ids), {}}),
         obstacle_pub(participant),
-        formation_sub(participant, {dds::RobotRoster(ids), {}, {}, kNanosecondsPerSecond}),
+        formation_sub(participant, dds::Subscriber<dds::FormationTopic>::Options::for_roster(
+                                       dds::RobotRoster(ids))),
         trajectory_sub(participant, trajectory_options(dds::RobotRoster(ids), observed)),
         status_sub(participant, status_options(dds::RobotRoster(ids), observed)) {
     for (const config::ScenarioRobot& start : s.robots) {

@@ -9,6 +9,7 @@
 #include <map>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include "all_topics.hpp"
 #include "child_process.hpp"
@@ -180,6 +181,56 @@ TEST(RobotState, KeyedCacheKeepsOneLatestSamplePerRobot) {
   }
   EXPECT_FALSE(subscriber.latest(4).has_value());
   EXPECT_EQ(subscriber.statistics().rejected.total(), 0U);
+}
+
+// Content filters (RobotFilter) across processes: one subscriber gets only robot 2's states,
+// another robot 2's all and the others' at most one per 100 ms of their stamps (the peer
+// stamps every 20 ms). Nothing else reaches either, and the unfiltered subscriber still gets
+// everything.
+TEST(RobotState, ContentFiltersDeliverOnlyWhatTheReaderWants) {
+  ChildProcess peer({kPeer, "publish-states"}, peer_env());
+  ASSERT_TRUE(peer.wait_for_line("ready", kGenerous));
+
+  dds::Participant participant(options());
+  std::mutex mutex;
+  std::map<RobotId, std::vector<TimeNs>> only_two, decimated, all;
+  const auto recorder = [&](std::map<RobotId, std::vector<TimeNs>>& into) {
+    dds::Subscriber<dds::RobotStateTopic>::Options o;
+    o.on_sample = [&mutex, &into](const RobotState& s) {
+      std::lock_guard lock(mutex);
+      into[s.robot_id].push_back(s.stamp);
+    };
+    return o;
+  };
+  auto only_options = recorder(only_two);
+  only_options.filter = dds::RobotFilter::only(2);
+  auto decimated_options = recorder(decimated);
+  constexpr TimeNs kPeriod = 100'000'000;
+  decimated_options.filter = dds::RobotFilter::with_others_every(2, kPeriod);
+  dds::Subscriber<dds::RobotStateTopic> only_sub(participant, only_options);
+  dds::Subscriber<dds::RobotStateTopic> decimated_sub(participant, decimated_options);
+  dds::Subscriber<dds::RobotStateTopic> all_sub(participant, recorder(all));
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard lock(mutex);
+    return only_two[2].size() >= 40 && decimated[2].size() >= 40 && decimated[1].size() >= 4 &&
+           decimated[3].size() >= 4 && all[1].size() >= 40 && all[3].size() >= 40;
+  }));
+  std::lock_guard lock(mutex);
+  EXPECT_EQ(only_two.size(), 1U) << "states of other robots reached the robot-2-only reader";
+  EXPECT_EQ(only_sub.latest_per_key().size(), 1U);
+  for (const RobotId other : {1U, 3U}) {
+    const std::vector<TimeNs>& stamps = decimated[other];
+    for (std::size_t i = 1; i < stamps.size(); ++i) {
+      EXPECT_GE(stamps[i] - stamps[i - 1], kPeriod) << "robot " << other << ", sample " << i;
+    }
+  }
+  // Robot 2's own states are not decimated: most arrive 20 ms apart.
+  const std::vector<TimeNs>& own = decimated[2];
+  std::size_t close = 0;
+  for (std::size_t i = 1; i < own.size(); ++i) close += own[i] - own[i - 1] < kPeriod ? 1 : 0;
+  EXPECT_GT(close, own.size() / 2);
+  EXPECT_EQ(only_sub.statistics().rejected.total(), 0U);
+  EXPECT_EQ(decimated_sub.statistics().rejected.total(), 0U);
 }
 
 // Trajectories stop (the writer stays alive): the subscriber is told which robots missed the

@@ -742,8 +742,7 @@ json run_one(int n, int index, const Context& ctx, app::ShutdownSignal& shutdown
     last->second = s.mode;
   };
   auto formation_sub = std::make_unique<dds::Subscriber<dds::FormationTopic>>(
-      *participant,
-      dds::Subscriber<dds::FormationTopic>::Options{roster, {}, {}, kNanosecondsPerSecond});
+      *participant, dds::Subscriber<dds::FormationTopic>::Options::for_roster(roster));
   auto trajectory_sub =
       std::make_unique<dds::Subscriber<dds::TrajectoryTopic>>(*participant, trajectory_options);
   auto status_sub =
@@ -1196,9 +1195,8 @@ int run_system_bench(const SystemBenchOptions& options, std::ostream& out) {
       return 2;
     }
   }
-  const fs::path config_file = options.config_file.empty()
-                                  ? default_bench_config_dir() / "react.yaml"
-                                  : options.config_file;
+  const fs::path config_file =
+      options.config_file.empty() ? default_bench_config_dir() / "react.yaml" : options.config_file;
   const fs::path config_dir = config_file.parent_path();
   try {
     ctx.repo = config::load_system(config_file);

@@ -233,6 +233,7 @@ struct Subscriber<Topic>::Impl final : public fdds::DataReaderListener {
   Options options;
   const std::string topic_name{Topic::kName};
   fdds::Topic* topic = nullptr;
+  fdds::ContentFilteredTopic* filtered = nullptr;  // with options.filter
   fdds::DataReader* reader = nullptr;
 
   // Taking samples: only on the listener thread, serialised by take_mutex.
@@ -264,9 +265,21 @@ struct Subscriber<Topic>::Impl final : public fdds::DataReaderListener {
                                      std::make_index_sequence<kRejectReasonCount>())) {
     topic = participant.acquire_topic(topic_name,
                                       fdds::TypeSupport(new typename PubSubTypeOf<Topic>::type()));
-    reader = participant.subscriber->create_datareader(topic, reader_qos(Topic::qos()), this,
+    fdds::TopicDescription* description = topic;
+    if (options.filter) {
+      try {
+        if (!Topic::kKeyed) throw DdsError(topic_name + ": a RobotFilter needs a per-robot topic");
+        filtered = participant.create_filtered_topic(topic, *options.filter);
+      } catch (...) {
+        participant.release_topic(topic_name);
+        throw;
+      }
+      description = filtered;
+    }
+    reader = participant.subscriber->create_datareader(description, reader_qos(Topic::qos()), this,
                                                        fdds::StatusMask::all());
     if (reader == nullptr) {
+      if (filtered != nullptr) participant.participant->delete_contentfilteredtopic(filtered);
       participant.release_topic(topic_name);
       throw DdsError("cannot create a DDS reader for " + topic_name);
     }
@@ -277,6 +290,7 @@ struct Subscriber<Topic>::Impl final : public fdds::DataReaderListener {
     // the reader's mutex). Taking take_mutex here would deadlock against such a callback.
     reader->set_listener(nullptr);
     participant.subscriber->delete_datareader(reader);
+    if (filtered != nullptr) participant.participant->delete_contentfilteredtopic(filtered);
     participant.release_topic(topic_name);
   }
 

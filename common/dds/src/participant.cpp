@@ -86,6 +86,22 @@ void Participant::Impl::release_topic(const std::string& topic_name) {
   topics_.erase(it);
 }
 
+fdds::ContentFilteredTopic* Participant::Impl::create_filtered_topic(fdds::Topic* topic,
+                                                                     const RobotFilter& filter) {
+  std::string filtered_name;
+  {
+    std::lock_guard lock(mutex_);
+    filtered_name = topic->get_name() + "/filtered_" + std::to_string(++filtered_topics_);
+  }
+  fdds::ContentFilteredTopic* filtered = participant->create_contentfilteredtopic(
+      filtered_name, topic, kRobotFilterExpression,
+      {std::to_string(filter.robot), std::to_string(filter.others_period)}, kRobotFilterClass);
+  if (filtered == nullptr) {
+    throw DdsError("cannot create the content filtered topic " + filtered_name);
+  }
+  return filtered;
+}
+
 Participant::Impl::~Impl() {
   if (participant == nullptr) return;
   if (!topics_.empty()) {
@@ -98,6 +114,7 @@ Participant::Impl::~Impl() {
     std::abort();
   }
   participant->delete_contained_entities();
+  participant->unregister_content_filter_factory(kRobotFilterClass);
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
 }
 
@@ -133,6 +150,10 @@ Participant::Participant(const ParticipantOptions& options) : impl_(std::make_un
   if (impl_->participant == nullptr) {
     throw DdsError("cannot create DDS participant '" + options.name + "' on domain " +
                    std::to_string(impl_->domain_id));
+  }
+  if (impl_->participant->register_content_filter_factory(
+          kRobotFilterClass, &impl_->robot_filters) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("cannot register the content filter class " + std::string(kRobotFilterClass));
   }
   impl_->publisher = impl_->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   impl_->subscriber = impl_->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

@@ -5,6 +5,7 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <map>
@@ -13,6 +14,7 @@
 #include <string>
 
 #include "react/dds/participant.hpp"
+#include "robot_filter.hpp"
 
 namespace react::dds {
 
@@ -31,6 +33,10 @@ struct Participant::Impl {
   fdds::Topic* acquire_topic(const std::string& topic_name, fdds::TypeSupport type);
   void release_topic(const std::string& topic_name);
 
+  // A content-filtered view of `topic` with `filter` (RobotFilter); deleted with
+  // participant->delete_contentfilteredtopic. Throws DdsError.
+  fdds::ContentFilteredTopic* create_filtered_topic(fdds::Topic* topic, const RobotFilter& filter);
+
   ~Impl();
 
  private:
@@ -41,6 +47,11 @@ struct Participant::Impl {
   std::mutex mutex_;
   std::map<std::string, TopicEntry> topics_;
   std::set<std::string> registered_types_;
+  int filtered_topics_ = 0;
+
+ public:
+  // Registered on `participant` right after its creation, unregistered before its deletion.
+  RobotFilterFactory robot_filters;
 };
 
 }  // namespace react::dds

@@ -45,6 +45,10 @@ fdds::DataWriterQos writer_qos(const TopicQos& topic) {
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
   apply_common(topic, qos);
   if (topic.large_samples) qos.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;
+  // Writer-side content filtering (RobotFilter) for every robot's agent and a few tools; beyond
+  // this many filtered readers the readers filter themselves (Fast DDS's default is 32).
+  qos.writer_resource_limits().reader_filters_allocation =
+      eprosima::fastrtps::ResourceLimitedContainerConfig(0, 2 * kMaxRobots, 1);
   return qos;
 }
 

@@ -174,7 +174,7 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
       }
       for (Robot& r : robots) {
         r.scan_points = scan_points(lidar.scan(r.id, r.state.pose, now, scene));
-        agent::mask_robot_returns(r.scan_points, states, r.id, vehicle);
+        agent::mask_robot_returns(r.scan_points, states, r.id, vehicle, now);
       }
     }
 

@@ -36,6 +36,11 @@ struct AgentNodeOptions {
   double control_rate_hz = 50.0;                      // > 0; default 50
   double status_rate_hz = 5.0;                        // > 0; default 5
   double state_timeout_s = 0.3;  // own state older than this: brake [s], > 0; default 0.3
+  // The other robots' states (the AEB's and the LiDAR masking's, both predicted from their
+  // stamps) at most one per robot per this period [s], >= 0, 0 = every one; default 0.1. A
+  // content filter the pose source's writer applies (dds::RobotFilter): N agents reading N
+  // robots' 100 Hz states would otherwise cost N^2 deliveries.
+  double others_state_period_s = 0.1;
   // Recovery from a drive fault (a lost heartbeat after a stall, an EMCY): while the robot is in
   // mode fault and the bus is up, the driver's fault reset is tried every
   // fault_reset_interval_s [s], at most max_fault_resets times in a row (a fault that comes

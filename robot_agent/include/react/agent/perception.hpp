@@ -6,6 +6,7 @@
 
 #include "react/core/ids.hpp"
 #include "react/core/robot_state.hpp"
+#include "react/core/time.hpp"
 #include "react/vehicle/options.hpp"
 
 // What the planner takes from the robot's LiDAR. Returns from other robots' bodies are theirs:
@@ -17,9 +18,12 @@ namespace react::agent {
 inline constexpr double kRobotReturnMargin = 0.05;  // [m] default of mask_robot_returns
 
 // Removes from `points` every point within `margin` of the body of a robot in `robots` other
-// than `self` (bodies at the states' poses).
+// than `self`, each body at its state's pose moved along its heading at its speed from the
+// state's stamp to `at` (the scan's stamp; at most kMaskPredictionLimit either way), so that
+// states older than the scan (another robot's arrive at a few Hz) still cover the body.
+inline constexpr double kMaskPredictionLimit = 0.25;  // [s]
 void mask_robot_returns(std::vector<Eigen::Vector2d>& points, std::span<const RobotState> robots,
-                        RobotId self, const vehicle::VehicleOptions& vehicle,
+                        RobotId self, const vehicle::VehicleOptions& vehicle, TimeNs at,
                         double margin = kRobotReturnMargin);
 
 }  // namespace react::agent

@@ -5,11 +5,13 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "react/core/time.hpp"
 #include "react/dds/events.hpp"
 #include "react/dds/participant.hpp"
+#include "react/dds/robot_filter.hpp"
 #include "react/dds/topics.hpp"
 #include "react/dds/validation.hpp"
 
@@ -43,6 +45,16 @@ class Subscriber {
     std::function<void(const EndpointEvent&)> on_event;
     // At most one log line per rejection reason per interval.
     TimeNs rejection_log_interval = kNanosecondsPerSecond;
+    // Only these samples are delivered (keyed per-robot topics; see robot_filter.hpp). Samples
+    // the filter drops are neither accepted nor rejected: they never arrive.
+    std::optional<RobotFilter> filter;
+
+    static Options for_roster(RobotRoster roster, std::optional<RobotFilter> filter = {}) {
+      Options options;
+      options.roster = std::move(roster);
+      options.filter = filter;
+      return options;
+    }
   };
 
   explicit Subscriber(Participant& participant) : Subscriber(participant, Options{}) {}
