@@ -39,3 +39,6 @@ solver:                        # Ceres line-search L-BFGS
 
 safety:                        # explicit collision check before a plan is used
   check_step_s: 0.02           # [s], > 0 and <= horizon.duration_s
+  check_horizon_s: 1.5         # [s] ahead, >= 0 (0 = the whole plan): the plan is replaced every
+                               #   cycle and its later part checked again before it is reached;
+                               #   3 x the 0.5 s a stop from full speed takes

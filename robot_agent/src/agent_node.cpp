@@ -159,6 +159,7 @@ struct AgentNode::Impl {
   std::uint64_t formations_seen = 0;  // formation_sub's accepted count at the last look
   log::RateLimiter plan_failure_log;
   log::RateLimiter formation_log;
+  log::RateLimiter fallback_log{kNanosecondsPerSecond / 4};
 
   // Control thread's.
   std::vector<RobotState> control_states;
@@ -246,6 +247,15 @@ void AgentNode::Impl::plan_once(TimeNs now) {
     if (plan_failure_log.allow(now)) {
       spdlog::error("trajectory {} refused by the publisher: {}", trajectory.seq, refused->detail);
     }
+  }
+  const planning::SafePlan& safe = out->plan;
+  if (safe.outcome != planning::PlanOutcome::kOptimized && fallback_log.allow(now)) {
+    const planning::SafetyReport& why = safe.candidate_report;
+    spdlog::debug(
+        "safety fallback ({}): the candidate {}: {:.3f} against {:.3f} at +{:.2f} s{}",
+        safe.outcome == planning::PlanOutcome::kKeptPrevious ? "kept the previous plan" : "braking",
+        out->solver_ok ? planning::to_string(why.violation) : "failed to solve", why.value,
+        why.limit, to_seconds(why.time - now), out->solver_ok ? "" : ": " + out->solver_error);
   }
   std::lock_guard lock(shared_mutex);
   ++counters.planning_cycles;

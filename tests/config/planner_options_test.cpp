@@ -45,6 +45,7 @@ void expect_same(const planning::RobotPlannerOptions& a, const planning::RobotPl
   EXPECT_DOUBLE_EQ(a.safety.min_robot_distance, b.safety.min_robot_distance);
   EXPECT_DOUBLE_EQ(a.safety.min_obstacle_clearance, b.safety.min_obstacle_clearance);
   EXPECT_DOUBLE_EQ(a.safety.check_step_s, b.safety.check_step_s);
+  EXPECT_DOUBLE_EQ(a.safety.check_horizon_s, b.safety.check_horizon_s);
 }
 
 TEST(PlannerOptions, TheExampleFilesGiveThePlannersDefaults) {

@@ -38,6 +38,7 @@ TEST(Planner, DefaultsFollowThePaper) {
   EXPECT_DOUBLE_EQ(planner.solver.gradient_tolerance, 1e-6);
   EXPECT_EQ(planner.solver.lbfgs_memory, 8);
   EXPECT_DOUBLE_EQ(planner.safety.check_step_s, 0.02);
+  EXPECT_DOUBLE_EQ(planner.safety.check_horizon_s, 1.5);
   // The collision terms an order of magnitude above the others (paper Sec. IV-D).
   EXPECT_GE(planner.weights.inter, 10.0 * planner.weights.dyn);
   EXPECT_GE(planner.weights.obs, 10.0 * planner.weights.dyn);
@@ -52,7 +53,7 @@ collision: {d_thr_wmr: 0.5, d_thr_obs: 0.4, inter_robot_b: 0.25}
 formation: {a: 2.5, laplacian: plain, neighbours: 0}
 solver: {max_iterations: 30, time_cap_ms: 99.5, function_tolerance: 0, gradient_tolerance: 1e-8,
          lbfgs_memory: 3}
-safety: {check_step_s: 0.1}
+safety: {check_step_s: 0.1, check_horizon_s: 0}
 )",
                                               "p");
   EXPECT_DOUBLE_EQ(planner.rate_hz, 10.0);
@@ -77,6 +78,7 @@ safety: {check_step_s: 0.1}
   EXPECT_DOUBLE_EQ(planner.solver.gradient_tolerance, 1e-8);
   EXPECT_EQ(planner.solver.lbfgs_memory, 3);
   EXPECT_DOUBLE_EQ(planner.safety.check_step_s, 0.1);
+  EXPECT_DOUBLE_EQ(planner.safety.check_horizon_s, 0.0);
 }
 
 TEST(Planner, LaplacianNames) {
@@ -169,6 +171,12 @@ TEST(Planner, SafetyCheckStep) {
   EXPECT_EQ(planner_error("safety: {check_step_s: 5}\n"),
             "config/planner.yaml: safety.check_step_s: must be <= horizon.duration_s (4), got 5 "
             "(line 1, column 24)");
+  EXPECT_EQ(
+      planner_error("safety: {check_horizon_s: -1}\n"),
+      "config/planner.yaml: safety.check_horizon_s: must be >= 0, got -1 (line 1, column 27)");
+  EXPECT_EQ(planner_error("safety: {check_horizon_s: 0.01}\n"),
+            "config/planner.yaml: safety.check_horizon_s: must be 0 or >= check_step_s (0.02), got "
+            "0.01 (line 1, column 27)");
 }
 
 }  // namespace

@@ -34,6 +34,22 @@ TEST(SafetyCheck, RejectsATrajectoryThroughAnObstacle) {
   EXPECT_GT(report.time, 0);
 }
 
+TEST(SafetyCheck, ChecksOnlyUpToTheCheckHorizon) {
+  // The obstacle is reached at t = 2 s: a 1.5 s check horizon from t = 0 does not see it, one
+  // from t = 0.6 s does (the next cycles' checks), and so does checking to the end (0).
+  const std::vector<Eigen::Vector2d> points = {{1.0, 0.05}};
+  SafetyEnvironment environment;
+  environment.static_points = &points;
+  const PlannedTrajectory t = line({0, 0}, {2, 0}, 4.0);
+  SafetyLimits limits;
+  limits.check_horizon_s = 1.5;
+  EXPECT_TRUE(check_trajectory(t, 0, environment, limits).ok());
+  EXPECT_EQ(check_trajectory(t, from_seconds(0.6), environment, limits).violation,
+            Violation::kObstacleClearance);
+  limits.check_horizon_s = 0.0;
+  EXPECT_EQ(check_trajectory(t, 0, environment, limits).violation, Violation::kObstacleClearance);
+}
+
 TEST(SafetyCheck, RejectsAMovingObstacleOnTheWay) {
   // The obstacle crosses the robot's line at x = 1 when the robot gets there (t = 2 s).
   const std::vector<TrackedObstacle> obstacles = {{1, {1.0, -1.0}, {0.0, 0.5}, 0.1}};

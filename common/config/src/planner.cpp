@@ -69,6 +69,13 @@ PlannerConfig read_planner(const detail::Document& document) {
                                        format_number(planner.horizon.duration_s) + "), got " +
                                        format_number(planner.safety.check_step_s));
   }
+  safety.optional("check_horizon_s", planner.safety.check_horizon_s, detail::at_least(0.0));
+  if (planner.safety.check_horizon_s > 0.0 &&
+      planner.safety.check_horizon_s < planner.safety.check_step_s) {
+    safety.fail_at("check_horizon_s", "must be 0 or >= check_step_s (" +
+                                          format_number(planner.safety.check_step_s) + "), got " +
+                                          format_number(planner.safety.check_horizon_s));
+  }
   safety.finish();
 
   root.finish();

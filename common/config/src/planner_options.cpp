@@ -41,6 +41,7 @@ planning::RobotPlannerOptions robot_planner_options(const PlannerConfig& planner
   options.safety.min_robot_distance = planner.collision.d_thr_wmr;
   options.safety.min_obstacle_clearance = planner.collision.d_thr_obs;
   options.safety.check_step_s = planner.safety.check_step_s;
+  options.safety.check_horizon_s = planner.safety.check_horizon_s;
   return options;
 }
 

@@ -119,6 +119,7 @@ SafetyLimits default_planner_safety_limits() {
   SafetyLimits limits;  // the vehicle limits are SafetyLimits' own defaults
   limits.min_robot_distance = 0.35;
   limits.min_obstacle_clearance = 0.30;
+  limits.check_horizon_s = 1.5;
   return limits;
 }
 
@@ -374,6 +375,12 @@ PlannerTermValues RobotPlanner::term_values(const JstpResult& result) {
   return values;
 }
 
+Eigen::Vector2d RobotPlanner::feasible_start_acceleration(const Eigen::Vector2d& a) const {
+  const double norm = a.norm();
+  return norm > options_.max_acceleration ? Eigen::Vector2d(a * (options_.max_acceleration / norm))
+                                          : a;
+}
+
 Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
   if (!input.position.allFinite() || !input.velocity.allFinite() ||
       !input.acceleration.allFinite()) {
@@ -387,9 +394,10 @@ Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
   }
 
   PlannerOutput output;
+  const Eigen::Vector2d start_acceleration = feasible_start_acceleration(input.acceleration);
   problem_.head.col(0) = input.position;
   problem_.head.col(1) = input.velocity;
-  problem_.head.col(2) = input.acceleration;
+  problem_.head.col(2) = start_acceleration;
   output.goal = adjusted_goal(input);
   output.goal_adjusted = output.goal != input.goal_position;
   problem_.tail.col(0) = output.goal;
@@ -443,7 +451,7 @@ Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
   environment.obstacles = input.obstacles;
   environment.obstacles_stamp = input.obstacles_stamp;
   output.plan = choose_safe_trajectory(output.candidate, previous_, input.position, input.velocity,
-                                       input.acceleration, input.now, environment, options_.safety);
+                                       start_acceleration, input.now, environment, options_.safety);
   if (output.plan.outcome == PlanOutcome::kBraking) {
     output.plan.trajectory.seq = output.candidate.seq;
     output.plan.trajectory.stamp = input.now;

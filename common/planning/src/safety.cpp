@@ -34,7 +34,10 @@ SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
     return report;
   }
   const TimeNs begin = std::max(from, trajectory.start_time);
-  const TimeNs end = trajectory.end_time();
+  TimeNs end = trajectory.end_time();
+  if (limits.check_horizon_s > 0.0 && std::isfinite(limits.check_horizon_s)) {
+    end = std::min(end, from + from_seconds(limits.check_horizon_s));
+  }
   const TimeNs step = std::max<TimeNs>(1, from_seconds(limits.check_step_s));
   const double slack = 1.0 + limits.tolerance;
   const auto fail = [&report](Violation v, TimeNs t, double value, double limit) {

@@ -73,6 +73,8 @@ struct SolverSettings {
 struct SafetyCheck {
   double check_step_s = 0.02;  // check_step_s: time step [s], > 0 and <= horizon.duration_s;
                                //   default 0.02
+  double check_horizon_s = 1.5;  // check_horizon_s: how far ahead a plan is checked [s], >= 0,
+                                 //   0 = to its end; default 1.5
 
   bool operator==(const SafetyCheck&) const = default;
 };

@@ -183,6 +183,11 @@ class RobotPlanner {
   void try_guide_path(const PlannerInput& input, PlannerOutput& output, double best_cost);
   Result<bool> prepare_formation(const PlannerInput& input);
   Eigen::Vector2d adjusted_goal(const PlannerInput& input) const;
+  // The start acceleration MINCO and the fallbacks use: the measured one, scaled back to
+  // max_acceleration if it is beyond. A drive ramping at its full acceleration is measured at
+  // or (by noise) over the limit, and a start beyond it makes every candidate fail the safety
+  // check in its first instants.
+  Eigen::Vector2d feasible_start_acceleration(const Eigen::Vector2d& a) const;
   PlannerTermValues term_values(const JstpResult& result);
 
   RobotPlannerOptions options_;

@@ -24,7 +24,14 @@ struct SafetyLimits {
   double min_robot_distance = 0.25;  // [m] between robot reference points
   double min_obstacle_clearance = 0.15;  // [m] from an obstacle point or an obstacle's disc
   double check_step_s = 0.02;            // [s] sampling step, > 0
-  double curvature_min_speed = 0.05;     // [m/s]; below it curvature is not checked (undefined)
+  // How far ahead of `from` a trajectory is checked [s]; 0 = to its end. The plan is replaced
+  // every planning cycle and its later part is checked again, against fresher predictions,
+  // before it is reached: a limit the optimiser left soft in the trajectory's tail 6 s ahead,
+  // or a prediction of another robot's plan (which that robot replans too), should not make a
+  // robot brake now. (Checking the tracked obstacles to the end instead made the crossing
+  // obstacle of scenario transition hit a robot that braked in its way.)
+  double check_horizon_s = 0.0;
+  double curvature_min_speed = 0.05;  // [m/s]; below it curvature is not checked (undefined)
 };
 
 // What the trajectory is checked against. Pointers are not owned and may be null (= none).
