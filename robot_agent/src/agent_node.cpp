@@ -253,7 +253,9 @@ void AgentNode::Impl::plan_once(TimeNs now) {
     const planning::SafetyReport& why = safe.candidate_report;
     spdlog::debug(
         "safety fallback ({}): the candidate {}: {:.3f} against {:.3f} at +{:.2f} s{}",
-        safe.outcome == planning::PlanOutcome::kKeptPrevious ? "kept the previous plan" : "braking",
+        safe.outcome == planning::PlanOutcome::kKeptPrevious  ? "kept the previous plan"
+        : safe.outcome == planning::PlanOutcome::kLeastUnsafe ? "nothing safe, the least unsafe"
+                                                              : "braking",
         out->solver_ok ? planning::to_string(why.violation) : "failed to solve", why.value,
         why.limit, to_seconds(why.time - now), out->solver_ok ? "" : ": " + out->solver_error);
   }

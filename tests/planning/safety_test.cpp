@@ -50,6 +50,26 @@ TEST(SafetyCheck, ChecksOnlyUpToTheCheckHorizon) {
   EXPECT_EQ(check_trajectory(t, 0, environment, limits).violation, Violation::kObstacleClearance);
 }
 
+TEST(SafetyCheck, AlreadyTooCloseIsFineWhileGettingNoCloser) {
+  // Another robot parked 0.30 m to the left (the threshold is 0.35 m) and a point 0.10 m to the
+  // right (threshold 0.15 m): staying or driving on passes, moving towards either fails.
+  const std::vector<PlannedTrajectory> others = {line({0.0, 0.30}, {0.0, 0.30}, 4.0)};
+  const std::vector<Eigen::Vector2d> points = {{0.0, -0.10}};
+  SafetyEnvironment environment;
+  environment.others = &others;
+  environment.static_points = &points;
+  SafetyLimits limits;
+  limits.min_robot_distance = 0.35;
+  limits.min_obstacle_clearance = 0.15;
+  EXPECT_TRUE(check_trajectory(line({0, 0}, {0, 0}, 1.0), 0, environment, limits).ok());
+  EXPECT_EQ(check_trajectory(line({0, 0}, {0.0, 0.2}, 1.0), 0, environment, limits).violation,
+            Violation::kRobotDistance);
+  EXPECT_EQ(check_trajectory(line({0, 0}, {0.0, -0.05}, 1.0), 0, environment, limits).violation,
+            Violation::kObstacleClearance);
+  // Driving past both: the distances grow, then stay above the thresholds.
+  EXPECT_TRUE(check_trajectory(line({0, 0}, {1.0, 0.0}, 2.0), 0, environment, limits).ok());
+}
+
 TEST(SafetyCheck, RejectsAMovingObstacleOnTheWay) {
   // The obstacle crosses the robot's line at x = 1 when the robot gets there (t = 2 s).
   const std::vector<TrackedObstacle> obstacles = {{1, {1.0, -1.0}, {0.0, 0.5}, 0.1}};
@@ -111,6 +131,26 @@ TEST(ChooseSafeTrajectory, KeepsThePreviousOneOrBrakes) {
   const SafePlan fine =
       choose_safe_trajectory(aside, std::nullopt, {0, 0}, {0, 0.5}, {0, 0}, 0, environment, {});
   EXPECT_EQ(fine.outcome, PlanOutcome::kOptimized);
+}
+
+TEST(ChooseSafeTrajectory, WithNothingSafeTheFirstViolationAsLateAsPossible) {
+  // At 1 m/s towards a point 0.3 m ahead, braking (2 m/s^2) stops 0.25 m on: within 0.15 m of
+  // it after about 0.2 s. A candidate that creeps up to the point is within 0.15 m only after
+  // 2 s: with nothing safe, it is taken.
+  const std::vector<Eigen::Vector2d> wall = {{0.3, 0.0}};
+  SafetyEnvironment environment;
+  environment.static_points = &wall;
+  const PlannedTrajectory creep = line({0, 0}, {0.3, 0.0}, 4.0);
+  const SafePlan plan =
+      choose_safe_trajectory(creep, std::nullopt, {0, 0}, {1.0, 0}, {0, 0}, 0, environment, {});
+  ASSERT_EQ(plan.candidate_report.violation, Violation::kObstacleClearance);
+  EXPECT_EQ(plan.outcome, PlanOutcome::kLeastUnsafe);
+  EXPECT_EQ(plan.trajectory, creep);
+  // A candidate that fails at once (twice the speed limit) leaves braking in place.
+  const SafePlan braking = choose_safe_trajectory(line({0, 0}, {1.2, 0.0}, 0.6), std::nullopt,
+                                                  {0, 0}, {1.0, 0}, {0, 0}, 0, environment, {});
+  EXPECT_EQ(braking.candidate_report.violation, Violation::kSpeed);
+  EXPECT_EQ(braking.outcome, PlanOutcome::kBraking);
 }
 
 }  // namespace

@@ -43,6 +43,13 @@ SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
   const auto fail = [&report](Violation v, TimeNs t, double value, double limit) {
     report = SafetyReport{v, t, value, limit};
   };
+  // Already closer than a threshold at the start (after a stop beside another robot, or
+  // tracking error): not a violation as long as the trajectory gets no closer than it is, or no
+  // plan could ever pass and the robots would stay stuck where they are.
+  const Eigen::Vector2d p_begin = trajectory.position_at(begin);
+  const auto too_close = [](double d, double limit, double d_begin) {
+    return d < limit && d < d_begin;
+  };
   for (TimeNs t = begin; t <= end; t = (t == end) ? end + 1 : std::min(end, t + step)) {
     const Eigen::Vector2d p = trajectory.position_at(t);
     const Eigen::Vector2d v = trajectory.velocity_at(t);
@@ -71,7 +78,8 @@ SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
       for (const PlannedTrajectory& other : *environment.others) {
         if (other.pieces.empty()) continue;
         const double d = (other.position_at(t) - p).norm();
-        if (d < limits.min_robot_distance) {
+        if (d < limits.min_robot_distance &&
+            too_close(d, limits.min_robot_distance, (other.position_at(begin) - p_begin).norm())) {
           fail(Violation::kRobotDistance, t, d, limits.min_robot_distance);
           return report;
         }
@@ -80,7 +88,8 @@ SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
     if (environment.static_points != nullptr) {
       for (const Eigen::Vector2d& point : *environment.static_points) {
         const double d = (point - p).norm();
-        if (d < limits.min_obstacle_clearance) {
+        if (d < limits.min_obstacle_clearance &&
+            too_close(d, limits.min_obstacle_clearance, (point - p_begin).norm())) {
           fail(Violation::kObstacleClearance, t, d, limits.min_obstacle_clearance);
           return report;
         }
@@ -88,10 +97,14 @@ SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
     }
     if (environment.obstacles != nullptr) {
       const double dt = to_seconds(t - environment.obstacles_stamp);
+      const double dt_begin = to_seconds(begin - environment.obstacles_stamp);
       for (const TrackedObstacle& obstacle : *environment.obstacles) {
         const Eigen::Vector2d at = obstacle.position + obstacle.velocity * dt;
         const double d = (at - p).norm() - obstacle.radius;
-        if (d < limits.min_obstacle_clearance) {
+        if (d < limits.min_obstacle_clearance &&
+            too_close(d, limits.min_obstacle_clearance,
+                      (obstacle.position + obstacle.velocity * dt_begin - p_begin).norm() -
+                          obstacle.radius)) {
           fail(Violation::kObstacleClearance, t, d, limits.min_obstacle_clearance);
           return report;
         }
@@ -164,6 +177,24 @@ SafePlan choose_safe_trajectory(const PlannedTrajectory& candidate,
   plan.trajectory.robot_id = candidate.robot_id;
   plan.trajectory.formation_id = candidate.formation_id;
   plan.outcome = PlanOutcome::kBraking;
+  const SafetyReport braking = check_trajectory(plan.trajectory, now, environment, limits);
+  if (braking.ok()) return plan;
+  // Nothing is safe: delay the first violation as long as possible. The candidate and the
+  // previous plan take over only when strictly later (and not for a non-finite trajectory).
+  TimeNs latest = braking.time;
+  const auto usable = [](const SafetyReport& r) { return r.violation != Violation::kNonFinite; };
+  if (usable(plan.candidate_report) && plan.candidate_report.time > latest) {
+    latest = plan.candidate_report.time;
+    plan.trajectory = candidate;
+    plan.outcome = PlanOutcome::kLeastUnsafe;
+  }
+  if (previous && !previous->pieces.empty() && previous->end_time() > now) {
+    const SafetyReport kept = check_trajectory(*previous, now, environment, limits);
+    if (usable(kept) && kept.time > latest) {
+      plan.trajectory = *previous;
+      plan.outcome = PlanOutcome::kKeptPrevious;
+    }
+  }
   return plan;
 }
 

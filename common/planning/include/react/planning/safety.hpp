@@ -78,6 +78,10 @@ enum class PlanOutcome {
   kOptimized,     // the new trajectory passed the check
   kKeptPrevious,  // it failed; the previous trajectory is still safe from now on
   kBraking,       // both failed (or there was no previous one): braking
+  // Braking failed too (a tracked obstacle comes at the robot): of the three, the one whose
+  // first violation is latest, so that a robot gets out of a crossing obstacle's way rather
+  // than stopping in it. Never chosen while braking passes.
+  kLeastUnsafe,
 };
 
 struct SafePlan {
