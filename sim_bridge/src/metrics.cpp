@@ -89,15 +89,38 @@ double GroundTruthMetrics::grid_clearance(const vehicle::OrientedBox& body) cons
   return best;
 }
 
-void GroundTruthMetrics::note_contact(const Contact& contact, std::set<Contact>& now) {
+void GroundTruthMetrics::note_contact(const Contact& contact, TimeNs stamp,
+                                      const Eigen::Vector2d& position, std::set<Contact>& now) {
   if (!now.insert(contact).second) return;
   if (contacts_.count(contact) != 0) return;  // touching since the previous step
   ++summary_.collisions;
-  if (std::get<0>(contact) == kRobot) {
+  const auto [kind, robot, other] = contact;
+  if (kind == kRobot) {
     ++summary_.robot_collisions;
   } else {
     ++summary_.obstacle_collisions;
   }
+  if (summary_.collision_events.size() < MetricsSummary::kMaxCollisionEvents) {
+    static constexpr CollisionEvent::With kWith[] = {
+        CollisionEvent::With::kRobot, CollisionEvent::With::kMap,
+        CollisionEvent::With::kStaticObstacle, CollisionEvent::With::kDynamicObstacle};
+    summary_.collision_events.push_back({stamp, robot, kWith[kind], other, position});
+  }
+}
+
+std::string describe(const CollisionEvent& event) {
+  std::string text = "robot " + std::to_string(event.robot) + " and ";
+  switch (event.with) {
+    case CollisionEvent::With::kRobot:
+      return text + "robot " + std::to_string(event.other);
+    case CollisionEvent::With::kMap:
+      return text + "the map";
+    case CollisionEvent::With::kStaticObstacle:
+      return text + "static obstacle " + std::to_string(event.other);
+    case CollisionEvent::With::kDynamicObstacle:
+      return text + "dynamic obstacle " + std::to_string(event.other);
+  }
+  return text + "?";
 }
 
 void GroundTruthMetrics::add_step(TimeNs stamp, std::span<const RobotState> robots,
@@ -121,7 +144,8 @@ void GroundTruthMetrics::add_step(TimeNs stamp, std::span<const RobotState> robo
       summary_.min_robot_gap = std::min(summary_.min_robot_gap, gap);
       if (gap < 0.0) {
         const auto [a, b] = std::minmax(robots[i].robot_id, robots[j].robot_id);
-        note_contact({kRobot, a, b}, now);
+        note_contact({kRobot, a, b}, stamp,
+                     (robots[i].pose.position + robots[j].pose.position) / 2.0, now);
       }
     }
   }
@@ -133,17 +157,20 @@ void GroundTruthMetrics::add_step(TimeNs stamp, std::span<const RobotState> robo
     if (grid_ != nullptr && grid_->width > 0 && grid_->height > 0) {
       const double d = grid_clearance(body);
       clearance = std::min(clearance, d);
-      if (d < 0.0) note_contact({kGrid, id, 0}, now);
+      if (d < 0.0) note_contact({kGrid, id, 0}, stamp, robots[i].pose.position, now);
     }
     for (std::size_t k = 0; k < static_obstacles_.size(); ++k) {
       const double d = distance_to_static(body, static_obstacles_[k]);
       clearance = std::min(clearance, d);
-      if (d < 0.0) note_contact({kStatic, id, static_cast<std::uint32_t>(k)}, now);
+      if (d < 0.0) {
+        note_contact({kStatic, id, static_cast<std::uint32_t>(k)}, stamp, robots[i].pose.position,
+                     now);
+      }
     }
     for (const auto& obstacle : obstacles.obstacles) {
       const double d = vehicle::signed_distance(body, obstacle.position) - obstacle.radius;
       clearance = std::min(clearance, d);
-      if (d < 0.0) note_contact({kDynamic, id, obstacle.id}, now);
+      if (d < 0.0) note_contact({kDynamic, id, obstacle.id}, stamp, robots[i].pose.position, now);
     }
     if (clearance < summary_.min_obstacle_clearance) {
       summary_.min_obstacle_clearance = clearance;

@@ -375,7 +375,13 @@ void SimBridge::Impl::take_formation(TimeNs now) {
 }
 
 void SimBridge::Impl::observe(TimeNs now, const TrackedObstacles& obstacles) {
+  const std::size_t events_before = metrics.summary().collision_events.size();
   metrics.add_step(now, states, obstacles);
+  const auto& events = metrics.summary().collision_events;
+  for (std::size_t k = events_before; k < events.size(); ++k) {
+    const CollisionReport c = report(events[k], run_start);
+    spdlog::warn("collision at {:.2f} s: {} at ({:.2f}, {:.2f})", c.t_s, c.what, c.x, c.y);
+  }
   std::map<RobotId, Eigen::Vector2d> positions;
   for (const RobotState& s : states) positions[s.robot_id] = s.pose.position;
   if (!goal_time && formation &&
@@ -476,6 +482,15 @@ RunPhase SimBridge::step(TimeNs now) {
     m.phase = RunPhase::kFinished;
     spdlog::info("run finished after {:.2f} s: {}", m.summary.simulated_s,
                  settled ? "goal reached" : "out of time");
+    if (!settled && m.formation) {
+      m.summary.robots_off_slot =
+          robots_off_slot(*m.formation, now, m.states, m.scenario.goal.tolerance);
+      for (const RobotOffSlot& o : m.summary.robots_off_slot) {
+        spdlog::warn(
+            "robot {} ended at ({:.2f}, {:.2f}), {:.2f} m from its slot at ({:.2f}, {:.2f})",
+            o.robot, o.position.x(), o.position.y(), o.distance, o.slot.x(), o.slot.y());
+      }
+    }
   }
   return m.phase;
 }
@@ -488,7 +503,7 @@ RunSummary SimBridge::summary() const {
   const Impl& m = *impl_;
   RunSummary s = m.summary;
   s.fallbacks_observed = false;
-  take_ground_truth(m.metrics.summary(), s);
+  take_ground_truth(m.metrics.summary(), m.run_start, s);
   s.goal_reached = m.goal_time.has_value();
   s.time_to_goal_s = m.goal_time ? to_seconds(*m.goal_time - m.run_start) : s.simulated_s;
   std::lock_guard lock(m.observed->mutex);

@@ -1,4 +1,4 @@
-# react_sim_tests: the simulator core (map loading, scripted obstacles, LiDAR, metrics) against
+# react_sim_tests: the simulator core (map loading, scripted obstacles, LiDAR, metrics, run summary) against
 # hand computation on synthetic grids and the example map.
 react_test(react_sim_tests
   SOURCES
@@ -6,5 +6,6 @@ react_test(react_sim_tests
     scripted_obstacles_test.cpp
     lidar_test.cpp
     metrics_test.cpp
-  DEPS react_sim_core PNG::PNG
+    run_summary_test.cpp
+  DEPS react_sim_core PNG::PNG nlohmann_json::nlohmann_json
   LABELS sim)

@@ -50,6 +50,17 @@ TEST(MetricsTest, OverlappingRobotsAreOneCollision) {
   EXPECT_EQ(summary.collisions, 1);
   EXPECT_EQ(summary.robot_collisions, 1);
   EXPECT_EQ(summary.obstacle_collisions, 0);
+  // The event: when they first touch (the bodies are 0.22 m long: step 19, 0.2 m apart along
+  // x), the pair by id and their midpoint.
+  ASSERT_EQ(summary.collision_events.size(), 1U);
+  const CollisionEvent& event = summary.collision_events[0];
+  EXPECT_EQ(event.stamp, 1'900'000'000LL);
+  EXPECT_EQ(event.robot, 1U);
+  EXPECT_EQ(event.with, CollisionEvent::With::kRobot);
+  EXPECT_EQ(event.other, 2U);
+  EXPECT_NEAR(event.position.x(), 2.0, 1e-12);
+  EXPECT_NEAR(event.position.y(), 0.075, 1e-12);
+  EXPECT_EQ(describe(event), "robot 1 and robot 2");
 }
 
 TEST(MetricsTest, ObstacleClearanceAndContacts) {
@@ -88,6 +99,10 @@ TEST(MetricsTest, ObstacleClearanceAndContacts) {
   EXPECT_EQ(metrics.summary().min_obstacle_clearance_stamp, 1);
   EXPECT_EQ(metrics.summary().collisions, 2);  // the wall and the disc
   EXPECT_EQ(metrics.summary().obstacle_collisions, 2);
+  ASSERT_EQ(metrics.summary().collision_events.size(), 2U);
+  EXPECT_EQ(describe(metrics.summary().collision_events[0]), "robot 1 and the map");
+  EXPECT_EQ(describe(metrics.summary().collision_events[1]), "robot 1 and dynamic obstacle 4");
+  EXPECT_EQ(metrics.summary().collision_events[1].stamp, 1);
   metrics.add_step(2, in_wall, obstacles);  // still touching: no new event
   EXPECT_EQ(metrics.summary().collisions, 2);
 
@@ -101,6 +116,8 @@ TEST(MetricsTest, ObstacleClearanceAndContacts) {
   const std::vector<RobotState> on_post{robot(1, 0.6, 1.0)};
   metrics.add_step(3, on_post, TrackedObstacles{});
   EXPECT_EQ(metrics.summary().collisions, 3);
+  ASSERT_EQ(metrics.summary().collision_events.size(), 3U);
+  EXPECT_EQ(describe(metrics.summary().collision_events[2]), "robot 1 and static obstacle 0");
 }
 
 TEST(MetricsTest, ClearanceIsCappedAtTheSearchRadius) {

@@ -125,7 +125,9 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
   const TimeNs scan_period = period_of(options.scan_rate_hz);
   std::optional<TimeNs> goal_time;
 
+  TimeNs last_step = 0;
   for (TimeNs now = 0; now <= start + end; now += step) {
+    last_step = now;
     for (std::size_t i = 0; i < robots.size(); ++i) {
       states[i].robot_id = robots[i].id;
       states[i].stamp = now;
@@ -256,8 +258,12 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
     }
   }
 
-  sim::take_ground_truth(metrics.summary(), result);
+  sim::take_ground_truth(metrics.summary(), start, result);
   result.goal_reached = goal_time.has_value();
+  if (!result.goal_reached && formation) {
+    result.robots_off_slot =
+        sim::robots_off_slot(*formation, last_step, states, scenario.goal.tolerance);
+  }
   result.time_to_goal_s = goal_time ? to_seconds(*goal_time - start) : result.simulated_s;
   result.plan_ms.median = percentile(plan_ms, 0.5);
   result.plan_ms.p99 = percentile(plan_ms, 0.99);

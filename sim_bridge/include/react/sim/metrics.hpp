@@ -6,6 +6,7 @@
 #include <optional>
 #include <set>
 #include <span>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -36,8 +37,27 @@ struct MetricsOptions {
   std::uint8_t occupied_threshold = OccupancyGrid::kOccupied;
 };
 
+// One contact as it began: who touched what, when and where (the robot's reference point).
+struct CollisionEvent {
+  enum class With { kRobot, kMap, kStaticObstacle, kDynamicObstacle };
+  TimeNs stamp = 0;
+  RobotId robot = 0;
+  With with = With::kRobot;
+  // The other party: the other robot's id (the larger of the pair), the static obstacle's index
+  // in the scenario, the dynamic obstacle's id; 0 for the map.
+  std::uint32_t other = 0;
+  // Where: the robot's reference point (rear-axle centre); between two robots, their midpoint.
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+};
+
+// "robot 5 and dynamic obstacle 1", "robot 2 and the map", ...
+std::string describe(const CollisionEvent& event);
+
 struct MetricsSummary {
   static constexpr double kNone = std::numeric_limits<double>::infinity();
+  // At most this many collision events are kept (the count goes on); a run with more has
+  // failed long before.
+  static constexpr std::size_t kMaxCollisionEvents = 32;
 
   std::size_t steps = 0;
   std::size_t formation_steps = 0;             // steps with a desired formation and all its robots
@@ -58,8 +78,9 @@ struct MetricsSummary {
   // Contacts (overlap, distance < 0) counted as events: a pair that touches over consecutive
   // steps counts once, and again if it separates and touches anew.
   int collisions = 0;
-  int robot_collisions = 0;     // robot-robot pairs
-  int obstacle_collisions = 0;  // robot-obstacle pairs (grid, static, dynamic)
+  int robot_collisions = 0;                      // robot-robot pairs
+  int obstacle_collisions = 0;                   // robot-obstacle pairs (grid, static, dynamic)
+  std::vector<CollisionEvent> collision_events;  // the first kMaxCollisionEvents, in order
 };
 
 class GroundTruthMetrics {
@@ -88,7 +109,8 @@ class GroundTruthMetrics {
 
   // Smallest distance from `body` to the grid's occupied cells (capped), and whether it touches.
   double grid_clearance(const vehicle::OrientedBox& body) const;
-  void note_contact(const Contact& contact, std::set<Contact>& now);
+  void note_contact(const Contact& contact, TimeNs stamp, const Eigen::Vector2d& position,
+                    std::set<Contact>& now);
 
   MetricsOptions options_;
   const OccupancyGrid* grid_ = nullptr;
