@@ -322,6 +322,8 @@ void AgentNode::Impl::control_once(TimeNs now, TimeNs steady_now) {
     status.trajectory_seq = trajectory_seq;
     status.plan_time_ms = plan_time_ms;
     status.iterations = iterations;
+    status.planning_cycles = counters.planning_cycles;
+    status.safety_fallbacks = counters.safety_fallbacks;
     planner_failed_now = planner_failed;
     planner_why = planner_detail;
   }

@@ -117,7 +117,15 @@ struct AgentObservations {
   std::map<RobotId, bool> aeb_active;
   int aeb_triggers = 0;
   std::vector<double> plan_ms;
-  int planning_cycles = 0;
+  int planning_cycles = 0;  // trajectory samples (new plans), all robots
+  // Each agent's own counters (AgentStatus.planning_cycles, safety_fallbacks) as last reported,
+  // and as they were when the run started: the run's share is the difference.
+  struct PlannerCounters {
+    std::uint64_t cycles = 0;
+    std::uint64_t fallbacks = 0;
+  };
+  std::map<RobotId, PlannerCounters> latest;
+  std::map<RobotId, PlannerCounters> at_start;
 };
 
 vehicle::VehicleOptions kinematic(vehicle::VehicleOptions v) {
@@ -207,6 +215,7 @@ struct SimBridge::Impl {
       if (status.mode == AgentMode::kFollowing && status.plan_time_ms > 0.0) {
         observed->plan_ms.push_back(status.plan_time_ms);
       }
+      observed->latest[status.robot_id] = {status.planning_cycles, status.safety_fallbacks};
     };
     return o;
   }
@@ -458,6 +467,10 @@ RunPhase SimBridge::step(TimeNs now) {
 
   if (m.phase == RunPhase::kWaiting && m.formation && now >= m.run_start) {
     m.phase = RunPhase::kRunning;
+    {
+      std::lock_guard lock(m.observed->mutex);
+      m.observed->at_start = m.observed->latest;
+    }
     spdlog::info("run started: scenario {}", m.scenario.name);
   }
   if (m.phase == RunPhase::kWaiting &&
@@ -502,13 +515,36 @@ bool SimBridge::started() const { return impl_->run_start != kNotStarted && impl
 RunSummary SimBridge::summary() const {
   const Impl& m = *impl_;
   RunSummary s = m.summary;
-  s.fallbacks_observed = false;
   take_ground_truth(m.metrics.summary(), m.run_start, s);
   s.goal_reached = m.goal_time.has_value();
   s.time_to_goal_s = m.goal_time ? to_seconds(*m.goal_time - m.run_start) : s.simulated_s;
   std::lock_guard lock(m.observed->mutex);
   s.aeb_triggers = m.observed->aeb_triggers;
+  // The agents' own counts when every robot reported them (its status comes at least once a
+  // second, so the last second or so of the run may be missing), else the trajectory samples
+  // seen and no fallback count.
+  s.fallbacks_observed = !m.scenario.robots.empty();
+  std::uint64_t cycles = 0;
+  std::uint64_t fallbacks = 0;
+  for (const auto& robot : m.scenario.robots) {
+    const auto latest = m.observed->latest.find(robot.id);
+    if (latest == m.observed->latest.end()) {
+      s.fallbacks_observed = false;
+      break;
+    }
+    const auto start = m.observed->at_start.find(robot.id);
+    const AgentObservations::PlannerCounters base =
+        start == m.observed->at_start.end() ? AgentObservations::PlannerCounters{} : start->second;
+    // A restarted agent counts from 0 again: its counts since then.
+    const bool restarted = latest->second.cycles < base.cycles;
+    cycles += latest->second.cycles - (restarted ? 0 : base.cycles);
+    fallbacks += latest->second.fallbacks - (restarted ? 0 : base.fallbacks);
+  }
   s.planning_cycles = m.observed->planning_cycles;
+  if (s.fallbacks_observed) {
+    s.planning_cycles = static_cast<int>(cycles);
+    s.safety_fallbacks = static_cast<int>(fallbacks);
+  }
   s.plan_ms.median = percentile(m.observed->plan_ms, 0.5);
   s.plan_ms.p99 = percentile(m.observed->plan_ms, 0.99);
   return s;

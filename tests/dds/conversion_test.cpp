@@ -300,6 +300,12 @@ TEST(AgentStatusRules, RejectUnknownModeAndFaultBits) {
   expect_rejected(check_mutated(test::make_agent_status(1, 1),
                                 [](msg::AgentStatus& m) { m.plan_time_ms(kNaN); }),
                   RejectReason::kNonFinite, "plan_time_ms");
+  expect_rejected(check_mutated(test::make_agent_status(1, 1),
+                                [](msg::AgentStatus& m) {
+                                  m.planning_cycles(3);
+                                  m.safety_fallbacks(4);
+                                }),
+                  RejectReason::kOutOfRange, "safety_fallbacks");
 }
 
 }  // namespace

@@ -137,6 +137,8 @@ AgentStatus make_agent_status(RobotId robot, std::uint64_t seq) {
   status.plan_time_ms = 1.25;
   status.iterations = 17;
   status.aeb_active = seq % 3 == 0;
+  status.planning_cycles = 20 * seq;
+  status.safety_fallbacks = seq;
   status.detail = "robot " + std::to_string(robot) + " following";
   return status;
 }

@@ -58,6 +58,8 @@ void expect_safe_run(const nlohmann::json& m, const config::ScenarioConfig& scen
   EXPECT_EQ(metric(m, "assignment_conflicts"), 0.0);
   EXPECT_GE(metric(m, "min_robot_distance"), kMinRobotDistance);
   EXPECT_GT(metric(m, "planning_cycles"), 0.0);
+  // Every agent's status reached the sim_bridge with its planner counters.
+  EXPECT_TRUE(m.at("safety_fallbacks").is_number()) << "no safety fallback count from the agents";
   EXPECT_EQ(metric(m, "goal_reached"), 1.0);
   EXPECT_LT(metric(m, "time_to_goal_s"), scenario.duration_s);
 }

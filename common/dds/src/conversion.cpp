@@ -486,6 +486,8 @@ void to_msg(const AgentStatus& in, msg::AgentStatus& out) {
   out.plan_time_ms(in.plan_time_ms);
   out.iterations(in.iterations);
   out.aeb_active(in.aeb_active);
+  out.planning_cycles(in.planning_cycles);
+  out.safety_fallbacks(in.safety_fallbacks);
   out.detail(in.detail.substr(0, AgentStatus::kMaxDetailLength));
 }
 
@@ -502,6 +504,8 @@ std::optional<Rejection> check(const msg::AgentStatus& in, const RobotRoster& ro
   }
   rules.finite(in.plan_time_ms(), "plan_time_ms");
   rules.in_range(in.plan_time_ms() >= 0.0, "plan_time_ms", in.plan_time_ms(), ">= 0");
+  rules.in_range(in.safety_fallbacks() <= in.planning_cycles(), "safety_fallbacks",
+                 static_cast<double>(in.safety_fallbacks()), "<= planning_cycles");
   return std::move(rules).result();
 }
 
@@ -516,6 +520,8 @@ void from_msg(const msg::AgentStatus& in, AgentStatus& out) {
   out.plan_time_ms = in.plan_time_ms();
   out.iterations = in.iterations();
   out.aeb_active = in.aeb_active();
+  out.planning_cycles = in.planning_cycles();
+  out.safety_fallbacks = in.safety_fallbacks();
   out.detail = in.detail().to_string();
 }
 

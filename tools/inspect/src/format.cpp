@@ -243,6 +243,8 @@ json to_json(const AgentStatus& status) {
           {"plan_time_ms", status.plan_time_ms},
           {"iterations", status.iterations},
           {"aeb_active", status.aeb_active},
+          {"planning_cycles", status.planning_cycles},
+          {"safety_fallbacks", status.safety_fallbacks},
           {"detail", status.detail}};
 }
 
@@ -329,7 +331,8 @@ std::string to_text(const AgentStatus& status) {
        << (faults.empty() ? std::string("none") : join(faults, ",")) << " formation "
        << status.formation_id << " trajectory " << status.trajectory_seq << " plan "
        << status.plan_time_ms << " ms iterations " << status.iterations << " aeb "
-       << (status.aeb_active ? "on" : "off");
+       << (status.aeb_active ? "on" : "off") << " fallbacks " << status.safety_fallbacks << "/"
+       << status.planning_cycles;
   // Quoted and escaped as a JSON string: free text must not break the one-line-per-sample rule.
   if (!status.detail.empty()) {
     line << " detail " << dump_line(json(status.detail));

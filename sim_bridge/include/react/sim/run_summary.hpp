@@ -52,8 +52,9 @@ struct RunSummary {
   double simulated_s = 0.0;  // the run's length [s]
   int planning_cycles = 0;
   int safety_fallbacks = 0;
-  // Whether safety_fallbacks was observed: the agents do not report it over DDS (their plans'
-  // outcomes stay inside them), so the sim_bridge's runs print it as null / "not observed".
+  // Whether safety_fallbacks was observed: the sim_bridge has it from the agents' statuses
+  // (AgentStatus.safety_fallbacks, their counts since the run started as last reported), and
+  // prints it as null / "not observed" when an agent never reported.
   bool fallbacks_observed = true;
 };
 

@@ -46,6 +46,8 @@ struct AgentStatus {
   double plan_time_ms = 0.0;
   std::uint32_t iterations = 0;
   bool aeb_active = false;
+  std::uint64_t planning_cycles = 0;   // since the agent started
+  std::uint64_t safety_fallbacks = 0;  // of them, not the optimised plan; <= planning_cycles
   std::string detail;
 
   bool operator==(const AgentStatus&) const = default;
