@@ -520,8 +520,8 @@ RunSummary SimBridge::summary() const {
   s.time_to_goal_s = m.goal_time ? to_seconds(*m.goal_time - m.run_start) : s.simulated_s;
   std::lock_guard lock(m.observed->mutex);
   s.aeb_triggers = m.observed->aeb_triggers;
-  // The agents' own counts when every robot reported them (its status comes at least once a
-  // second, so the last second or so of the run may be missing), else the trajectory samples
+  // The agents' own counts when every robot reported them (a status comes at status_rate_hz,
+  // 5 Hz by default, so the run's last 0.2 s or so may be missing), else the trajectory samples
   // seen and no fallback count.
   s.fallbacks_observed = !m.scenario.robots.empty();
   std::uint64_t cycles = 0;

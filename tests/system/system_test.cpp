@@ -164,14 +164,14 @@ TEST(SystemNetworkNamespaces, ConvergenceAcrossNamespacesOverUdpOnly) {
   expect_safe_run(*run.metrics, scenario);
 }
 
-// Transition as processes: the crossing obstacle hit a robot in 2 of 5 runs on 2026-12-18 (4 with
-// tools/launch/run_simulation.sh, 1 in this test: robots 5 and 2 at 23.7 and 23.0 s) and in 1 of
-// about 5 on 2026-12-12: a robot
+// Transition as processes: the crossing obstacle hit a robot in 3 of 6 runs on 2026-12-18 (4 with
+// tools/launch/run_simulation.sh, 2 in this test: robot 5 at 23.7 s, robot 2 at 23.0 s, robot 5
+// at 24.5 s) and in 1 of about 5 on 2026-12-12: a robot
 // in its way brakes, braking violates the clearance as much as every other option, and the
 // obstacle does not yield. The harness passes.
 constexpr const char* kTransitionCrossing =
-    "transition: the crossing obstacle hits a robot that braked in its way in about one of three "
-    "multi-process runs (2026-12-18: 2 of 5); the in-process harness passes";
+    "transition: the crossing obstacle hits a robot that braked in its way in up to half of the "
+    "multi-process runs (2026-12-18: 3 of 6); the in-process harness passes";
 // Obstacle_rich as processes: in 2 of 4 runs on 2026-12-18 (3 with run_simulation.sh, 1 in this
 // test) robots jammed between the obstacles at x 9 to 10 m and stayed there, the formation's
 // centre going on to the goal without them (1 to 4 robots, 4 to 8 m off their slots, no
