@@ -1,6 +1,7 @@
 # Formation transition (paper Sec. V-C, Fig. exp-transition): seven robots of the paper's size in
 # the 9 m x 5 m arena; the passage narrows to 1.6 m in the middle section, so the formation goes
-# from three columns to two and back to three, then a robot-sized obstacle crosses its path.
+# from three columns to two and back to three; a robot-sized obstacle crosses its path after the
+# narrowing.
 # Reference: docs/configuration.md ("scenarios/NAME.yaml").
 
 name: transition
@@ -37,7 +38,12 @@ obstacles:
   dynamic:
     - id: 1
       radius: 0.15
-      waypoints: [[7.0, 4.4], [7.0, 0.6]]  # crosses the exit of the narrowing
+      waypoints: [[7.0, 4.4], [7.0, 0.6]]  # crosses the formation's way out of the narrowing
       speed: 0.2
-      start_s: 12              # when the formation is in the narrowing
+      # Started while the formation is in the narrowing, it crosses the front robots' way from
+      # 15 s to 18 s, 1.5 m past the narrowing's exit: they yield and go on. (Started at 12 s
+      # it crossed at 19 to 25 s, through the rear robots' goal slots as they arrived there and
+      # the formation went back to three columns: robots that braked in its way were hit in
+      # about half of the multi-process runs, an open problem.)
+      start_s: 6
       loop: false

@@ -164,25 +164,27 @@ TEST(SystemNetworkNamespaces, ConvergenceAcrossNamespacesOverUdpOnly) {
   expect_safe_run(*run.metrics, scenario);
 }
 
-// Transition as processes: the crossing obstacle hit a robot in 3 of 6 runs on 2026-12-18 (4 with
-// tools/launch/run_simulation.sh, 2 in this test: robot 5 at 23.7 s, robot 2 at 23.0 s, robot 5
-// at 24.5 s) and in 1 of about 5 on 2026-12-12: a robot
-// in its way brakes, braking violates the clearance as much as every other option, and the
-// obstacle does not yield. The harness passes.
+// Transition as processes: with the obstacle crossing at the goal (start_s 12 until 2026-12-18)
+// it hit a robot that braked in its way in 3 of 6 runs (robots 5 and 2, at 23 to 24.5 s:
+// braking violates the clearance as much as every other option, and the obstacle does not
+// yield). Crossing the front robots' way after the narrowing (start_s 6): 7 of 7 runs reached
+// the goal in 23.2 to 25.9 s, f_e mean 0.05 to 0.10, no collision (tools/launch/
+// run_simulation.sh, 2026-12-18); the harness 23.2 s, 0.039. The failure mode stays known.
 constexpr const char* kTransitionCrossing =
-    "transition: the crossing obstacle hits a robot that braked in its way in up to half of the "
-    "multi-process runs (2026-12-18: 3 of 6); the in-process harness passes";
-// Obstacle_rich as processes: in 2 of 4 runs on 2026-12-18 (3 with run_simulation.sh, 1 in this
+    "transition: a crossing obstacle hits a robot that braked in its way (crossing at the goal, "
+    "start_s 12: 3 of 6 multi-process runs; as now, start_s 6: 0 of 7); the harness passes";
+// Obstacle_rich as processes: in 2 of 6 runs on 2026-12-18 (3 with run_simulation.sh, 3 in this
 // test) robots jammed between the obstacles at x 9 to 10 m and stayed there, the formation's
 // centre going on to the goal without them (1 to 4 robots, 4 to 8 m off their slots, no
 // collision); on 2026-12-12 it reached the goal in 3 of 3. The harness passes.
 constexpr const char* kObstacleRichJam =
     "obstacle_rich: robots jam between the obstacles at x 9 to 10 m and miss the goal in some "
-    "multi-process runs (2026-12-18: 2 of 4), without a collision; the in-process harness passes";
+    "multi-process runs (2026-12-18: 2 of 6), without a collision; the in-process harness passes";
 
 // Measured as processes against the harness (tools/launch/run_simulation.sh, 2026-12-12):
 //  - convergence: f_e mean 0.06 against 0.003, goal within 2 s;
-//  - transition: f_e mean 0.08 to 0.10 against 0.07, goal within 1.5 s (3 runs);
+//  - transition (crossing at the goal then): f_e mean 0.08 to 0.10 against 0.07, goal within
+//    1.5 s (3 runs); for the crossing as now see kTransitionCrossing;
 //  - dynamic_obstacle: f_e mean 0.12 to 0.34 against 0.03, goal up to 3.9 s later (3 runs): the
 //    overtaking takes longer in some runs, the formation stretched meanwhile;
 //  - obstacle_rich: f_e mean 0.16 to 0.34 against 0.14, goal up to 6.9 s later (3 runs): robots
