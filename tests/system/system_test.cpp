@@ -179,15 +179,15 @@ TEST(SystemNetworkNamespaces, ConvergenceAcrossNamespacesOverUdpOnly) {
 // Transition as processes: with the obstacle crossing at the goal (start_s 12 until 2026-12-18)
 // it hit a robot that braked in its way in 3 of 6 runs (robots 5 and 2, at 23 to 24.5 s:
 // braking violates the clearance as much as every other option, and the obstacle does not
-// yield). Crossing the front robots' way after the narrowing (start_s 6): 7 of 8 runs reached
-// the goal in 23.2 to 25.9 s, f_e mean 0.05 to 0.10, no collision (tools/launch/
-// run_simulation.sh and this test, 2026-12-18; the harness 23.2 s, 0.039); in one robot 3 stayed
-// 0.61 m behind its front slot, jammed behind the centre robot after the change back to three
-// columns (the harness without the obstacle jams the same way).
+// yield). Crossing the front robots' way after the narrowing (start_s 6): 9 of 10 runs reached
+// the goal in 23.2 to 25.9 s, f_e mean 0.05 to 0.10, no collision (7 with tools/launch/
+// run_simulation.sh, ./react demo, 2 in this test, 2026-12-18; the harness 23.2 s, 0.039); in
+// one robot 3 stayed 0.61 m behind its front slot, jammed behind the centre robot after the
+// change back to three columns (the harness without the obstacle jams the same way).
 constexpr const char* kTransitionCrossing =
     "transition: a crossing obstacle hits a robot that braked in its way (crossing at the goal, "
-    "start_s 12: 3 of 6 multi-process runs; as now, start_s 6: 0 of 8), or a robot jams behind "
-    "another at the goal after the change back to three columns (1 of 8); the harness passes";
+    "start_s 12: 3 of 6 multi-process runs; as now, start_s 6: 0 of 10), or a robot jams behind "
+    "another at the goal after the change back to three columns (1 of 10); the harness passes";
 // Obstacle_rich as processes: in 3 of 7 runs on 2026-12-18 (3 with run_simulation.sh, 4 in this
 // test) robots jammed between the obstacles at x 9 to 10 m, the formation's centre going on to
 // the goal without them: twice they stayed there (1 and 4 robots, 4 to 8 m off their slots),
