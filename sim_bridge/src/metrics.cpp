@@ -10,7 +10,7 @@
 namespace react::sim {
 namespace {
 
-enum ContactKind : int { kRobot = 0, kGrid = 1, kStatic = 2, kDynamic = 3 };
+using With = CollisionEvent::With;
 
 double distance_to_static(const vehicle::OrientedBox& body,
                           const config::StaticObstacle& obstacle) {
@@ -94,17 +94,14 @@ void GroundTruthMetrics::note_contact(const Contact& contact, TimeNs stamp,
   if (!now.insert(contact).second) return;
   if (contacts_.count(contact) != 0) return;  // touching since the previous step
   ++summary_.collisions;
-  const auto [kind, robot, other] = contact;
-  if (kind == kRobot) {
+  const auto [with, robot, other] = contact;
+  if (with == With::kRobot) {
     ++summary_.robot_collisions;
   } else {
     ++summary_.obstacle_collisions;
   }
   if (summary_.collision_events.size() < MetricsSummary::kMaxCollisionEvents) {
-    static constexpr CollisionEvent::With kWith[] = {
-        CollisionEvent::With::kRobot, CollisionEvent::With::kMap,
-        CollisionEvent::With::kStaticObstacle, CollisionEvent::With::kDynamicObstacle};
-    summary_.collision_events.push_back({stamp, robot, kWith[kind], other, position});
+    summary_.collision_events.push_back({stamp, robot, with, other, position});
   }
 }
 
@@ -144,7 +141,7 @@ void GroundTruthMetrics::add_step(TimeNs stamp, std::span<const RobotState> robo
       summary_.min_robot_gap = std::min(summary_.min_robot_gap, gap);
       if (gap < 0.0) {
         const auto [a, b] = std::minmax(robots[i].robot_id, robots[j].robot_id);
-        note_contact({kRobot, a, b}, stamp,
+        note_contact({With::kRobot, a, b}, stamp,
                      (robots[i].pose.position + robots[j].pose.position) / 2.0, now);
       }
     }
@@ -157,20 +154,22 @@ void GroundTruthMetrics::add_step(TimeNs stamp, std::span<const RobotState> robo
     if (grid_ != nullptr && grid_->width > 0 && grid_->height > 0) {
       const double d = grid_clearance(body);
       clearance = std::min(clearance, d);
-      if (d < 0.0) note_contact({kGrid, id, 0}, stamp, robots[i].pose.position, now);
+      if (d < 0.0) note_contact({With::kMap, id, 0}, stamp, robots[i].pose.position, now);
     }
     for (std::size_t k = 0; k < static_obstacles_.size(); ++k) {
       const double d = distance_to_static(body, static_obstacles_[k]);
       clearance = std::min(clearance, d);
       if (d < 0.0) {
-        note_contact({kStatic, id, static_cast<std::uint32_t>(k)}, stamp, robots[i].pose.position,
-                     now);
+        note_contact({With::kStaticObstacle, id, static_cast<std::uint32_t>(k)}, stamp,
+                     robots[i].pose.position, now);
       }
     }
     for (const auto& obstacle : obstacles.obstacles) {
       const double d = vehicle::signed_distance(body, obstacle.position) - obstacle.radius;
       clearance = std::min(clearance, d);
-      if (d < 0.0) note_contact({kDynamic, id, obstacle.id}, stamp, robots[i].pose.position, now);
+      if (d < 0.0)
+        note_contact({With::kDynamicObstacle, id, obstacle.id}, stamp, robots[i].pose.position,
+                     now);
     }
     if (clearance < summary_.min_obstacle_clearance) {
       summary_.min_obstacle_clearance = clearance;

@@ -104,8 +104,8 @@ class GroundTruthMetrics {
   const MetricsSummary& summary() const { return summary_; }
 
  private:
-  // A contact: kind (robot-robot, grid, static, dynamic) and the two ids involved.
-  using Contact = std::tuple<int, std::uint32_t, std::uint32_t>;
+  // A contact: what the robot touched (CollisionEvent::With), the robot's id and the other's.
+  using Contact = std::tuple<CollisionEvent::With, std::uint32_t, std::uint32_t>;
 
   // Smallest distance from `body` to the grid's occupied cells (capped), and whether it touches.
   double grid_clearance(const vehicle::OrientedBox& body) const;
