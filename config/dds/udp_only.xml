@@ -1,9 +1,10 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  REACT fleet UDP-only Fast DDS profile: no shared-memory transport.
-  Use it between docker containers that do not share an IPC namespace (Fast DDS shared memory
-  fails silently there: Fast-DDS issues 2624 and 5265), across network namespaces, and on
-  robots that talk to other hosts only.
+  REACT fleet default Fast DDS profile (config/react.yaml, dds.profiles_file): UDPv4 only, no
+  shared-memory transport; multicast discovery.
+  It works between docker containers that do not share an IPC namespace (Fast DDS shared memory
+  fails silently there: Fast-DDS issues 2624 and 5265) and across network namespaces, and on one
+  2-core host it costs less CPU than shared memory (see shared_memory.xml).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

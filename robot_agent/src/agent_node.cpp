@@ -73,6 +73,14 @@ void check_options(const AgentNodeOptions& o) {
 
 }  // namespace
 
+// Every other agent's plan. Their freshness is judged by their stamps (FormationPlanner), so no
+// deadline and liveliness timers on every sample of every robot.
+dds::Subscriber<dds::TrajectoryTopic>::Options others_plans(const dds::RobotRoster& roster) {
+  auto options = dds::Subscriber<dds::TrajectoryTopic>::Options::for_roster(roster);
+  options.watch_writers = false;
+  return options;
+}
+
 struct AgentNode::Impl {
   Impl(dds::Participant& participant, const AgentNodeOptions& o)
       : options(o),
@@ -84,8 +92,7 @@ struct AgentNode::Impl {
                   dds::Subscriber<dds::RobotStateTopic>::Options::for_roster(
                       o.roster, dds::RobotFilter::with_others_every(
                                     o.robot_id, from_seconds(o.others_state_period_s)))),
-        trajectory_sub(participant,
-                       dds::Subscriber<dds::TrajectoryTopic>::Options::for_roster(o.roster)),
+        trajectory_sub(participant, others_plans(o.roster)),
         scan_sub(participant, dds::Subscriber<dds::ScanTopic>::Options::for_roster(
                                   o.roster, dds::RobotFilter::only(o.robot_id))),
         obstacle_sub(participant,
@@ -410,12 +417,18 @@ void AgentNode::Impl::recover(const SupervisedCommand& command, TimeNs steady_no
 
 void AgentNode::Impl::control_loop() {
   const Clock::duration period = period_of(options.control_rate_hz);
-  const auto max_wait = std::chrono::milliseconds(2);  // the driver's PDOs are due every 10 ms
+  const TimeNs period_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(period).count();
   driver.start(canopen::steady_now());
   Clock::time_point next = Clock::now();
   while (running.load()) {
+    // Frames as they come, until the next control cycle or what the driver has due (its
+    // heartbeat and RPDOs), whichever is first: no wake-up for nothing.
+    const TimeNs steady = canopen::steady_now();
+    const std::chrono::nanoseconds driver_wait(
+        std::clamp<TimeNs>(driver.next_due(steady) - steady, 0, period_ns));
     const auto wait =
-        std::clamp<Clock::duration>(next - Clock::now(), Clock::duration::zero(), max_wait);
+        std::clamp<Clock::duration>(std::min<Clock::duration>(next - Clock::now(), driver_wait),
+                                    Clock::duration::zero(), period);
     canopen::pump(*bus, driver, wait, canopen::steady_now);
     if (Clock::now() < next) continue;
     if (advance(next, period)) {

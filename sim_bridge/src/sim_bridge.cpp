@@ -282,9 +282,12 @@ void SimBridge::Impl::start_drives() {
       robot->steering.power_on(now);
     }
     SimRobot* r = robot.get();
+    // Frames as they come. The drives' own timers (heartbeat, TPDO event timer) run in the
+    // physics step, which updates them at physics_rate_hz: this thread only waits for frames
+    // (stop_drives() wakes it).
     r->thread = std::thread([this, r] {
       while (drives_running.load()) {
-        canopen::pump(*r->bus, r->drives, std::chrono::milliseconds(5), canopen::steady_now);
+        canopen::pump(*r->bus, r->drives, std::chrono::milliseconds(200), canopen::steady_now);
       }
     });
   }
@@ -292,6 +295,7 @@ void SimBridge::Impl::start_drives() {
 
 void SimBridge::Impl::stop_drives() {
   drives_running = false;
+  for (auto& robot : robots) robot->bus->wake();
   for (auto& robot : robots) {
     if (robot->thread.joinable()) robot->thread.join();
   }

@@ -67,6 +67,10 @@ TEST(UdpBus, SenderDoesNotReceiveItsOwnFrames) {
   auto first = next_frame(*a);
   ASSERT_TRUE(first.has_value());
   EXPECT_EQ(*first, marker());
+  // They never reached a's queue: the kernel's echo filter dropped them (read back, they would
+  // have come before the marker and been counted here).
+  EXPECT_EQ(a->stats().looped_back, 0U);
+  EXPECT_EQ(b->stats().looped_back, 0U);
 }
 
 TEST(UdpBus, EveryParticipantSeesEveryOtherParticipant) {
@@ -315,6 +319,30 @@ TEST(UdpBus, FullReceiveQueueReportsDroppedFrames) {
   // <=: on a loaded machine the backlog may still lose a few, which only the kernel counts.
   EXPECT_LE(static_cast<std::uint64_t>(frames) + dropped, sent_ok);
   EXPECT_GT(frames, 0);
+}
+
+// The kernel counts what the echo filter drops among a socket's lost datagrams (SO_RXQ_OVFL);
+// the bus takes its own sends off, so that a busy sender does not report losses it never had.
+TEST(UdpBus, OwnFramesDroppedByTheEchoFilterAreNotLosses) {
+  const std::string name = unique_bus_name("echo");
+  auto a = open_or_die(udp_options(name));
+  auto b = open_or_die(udp_options(name));
+  constexpr int kFrames = 200;
+  for (int i = 0; i < kFrames; ++i) {
+    ASSERT_TRUE(a->send(make_frame(0x180, {static_cast<std::uint8_t>(i)}).value()).ok());
+    if (i % 20 == 19) {  // b keeps up with it, so b loses nothing either
+      for (int k = 0; k < 20; ++k) ASSERT_TRUE(next_frame(*b).has_value());
+    }
+  }
+  ASSERT_TRUE(b->send(marker()).ok());
+  std::vector<BusEvent> events;
+  auto got = next_frame(*a, kGenerous, &events);
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(*got, marker());
+  EXPECT_TRUE(events.empty());
+  EXPECT_EQ(a->stats().dropped, 0U);
+  EXPECT_EQ(a->stats().looped_back, 0U);
+  EXPECT_EQ(b->stats().dropped, 0U);
 }
 
 TEST(UdpBus, SendRejectsInvalidFrames) {

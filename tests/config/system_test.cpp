@@ -33,7 +33,7 @@ TEST(System, LoadsTheNamedFilesRelativeToReactYaml) {
   EXPECT_EQ(system.vehicle, load_vehicle(config_dir() / "vehicle.yaml"));
   EXPECT_EQ(system.planner, load_planner(config_dir() / "planner.yaml"));
   ASSERT_TRUE(system.dds.profiles_file.has_value());
-  EXPECT_EQ(*system.dds.profiles_file, config_dir() / "dds" / "default.xml");
+  EXPECT_EQ(*system.dds.profiles_file, config_dir() / "dds" / "udp_only.xml");
   EXPECT_EQ(system.dds.participant_profile, "react_participant");
   EXPECT_FALSE(system.dds.domain_id.has_value());
 }

@@ -88,10 +88,10 @@ TEST_P(ExchangeEveryTopic, TestToPeer) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Profiles, ExchangeEveryTopic,
-                         ::testing::Values("", "default.xml", "udp_only.xml"),
+                         ::testing::Values("", "shared_memory.xml", "udp_only.xml"),
                          [](const auto& param_info) {
                            return param_info.param.empty() ? std::string("FastDdsDefaults")
-                                  : param_info.param == "default.xml" ? std::string("DefaultXml")
+                                  : param_info.param == "shared_memory.xml" ? std::string("SharedMemoryXml")
                                                                       : std::string("UdpOnlyXml");
                          });
 

@@ -38,14 +38,14 @@ TEST_P(ShippedProfile, ConfiguresTheParticipant) {
   // The same file again is fine; another file is refused rather than silently ignored.
   Participant second(with_profiles(kProfilesDir + GetParam()));
   EXPECT_EQ(second.profile_used(), "react_participant");
-  const std::string other = GetParam() == "default.xml" ? "udp_only.xml" : "default.xml";
+  const std::string other = GetParam() == "shared_memory.xml" ? "udp_only.xml" : "shared_memory.xml";
   EXPECT_THROW(Participant third(with_profiles(kProfilesDir + other)), DdsError);
 }
 
 INSTANTIATE_TEST_SUITE_P(ConfigDds, ShippedProfile,
-                         ::testing::Values("default.xml", "udp_only.xml"),
+                         ::testing::Values("shared_memory.xml", "udp_only.xml"),
                          [](const auto& param_info) {
-                           return param_info.param == "default.xml" ? std::string("Default")
+                           return param_info.param == "shared_memory.xml" ? std::string("SharedMemory")
                                                                     : std::string("UdpOnly");
                          });
 
@@ -82,7 +82,7 @@ TEST(Participant, MissingProfilesFileIsAClearError) {
 }
 
 TEST(Participant, MissingProfileNameIsAClearError) {
-  ParticipantOptions options = with_profiles(kProfilesDir + "default.xml");
+  ParticipantOptions options = with_profiles(kProfilesDir + "shared_memory.xml");
   options.profile = "no_such_profile";
   try {
     Participant participant(options);

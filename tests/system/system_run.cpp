@@ -70,7 +70,7 @@ SystemRunResult run_system(const SystemRunOptions& options) {
   std::filesystem::create_directories(dir);
   write(dir / "fleet.yaml", fleet_yaml(stem, options.can_udp_address));
   const std::filesystem::path profile =
-      options.dds_profile.empty() ? kSource / "config/dds/default.xml" : options.dds_profile;
+      options.dds_profile.empty() ? kSource / "config/dds/udp_only.xml" : options.dds_profile;
   write(dir / "planner.yaml", planner_yaml());
   write(dir / "react.yaml",
         "fleet_file: fleet.yaml\nvehicle_file: " + (kSource / "config/vehicle.yaml").string() +

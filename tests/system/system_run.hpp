@@ -16,7 +16,7 @@ namespace react::test {
 struct SystemRunOptions {
   std::filesystem::path scenario;       // config/scenarios/NAME.yaml
   std::filesystem::path launcher;       // default tools/launch/run_simulation.sh
-  std::filesystem::path dds_profile;    // default config/dds/default.xml
+  std::filesystem::path dds_profile;    // default config/dds/udp_only.xml
   std::vector<std::string> extra_args;  // passed to the launcher
   // The robots' UDP CAN buses go to this address (fleet.yaml can.udp_address); empty: loopback.
   std::string can_udp_address;

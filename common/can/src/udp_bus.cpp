@@ -12,11 +12,18 @@
 // through bus-off and error passive without kernel CAN. The mutex is only held for queue and
 // counter updates: sendto() on the non-blocking socket and the candump log (a queue with its
 // own writer thread) run outside it. wake() is an eventfd in receive()'s poll set.
+//
+// The multicast loop and broadcast on loopback hand a sender its own datagrams too. A socket
+// filter (classic BPF) drops those in the kernel, by the sender id, so that a participant's own
+// frames never wake it: on a bus with a 50 Hz controller that is half of what it would read.
+// The check in read_one() stays, for a kernel that refuses the filter.
 
 #include <arpa/inet.h>
+#include <linux/filter.h>
 #include <netinet/in.h>
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <deque>
 #include <mutex>
 #include <random>
@@ -40,17 +47,41 @@ std::uint64_t random_sender_id() {
   return (std::uint64_t{device()} << 32) ^ device();
 }
 
+// Drops the datagrams whose sender id is `sender` (udp_wire.hpp: 8 bytes at offset 16, network
+// byte order); passes everything else, short datagrams included (read_one() rejects them with a
+// reason). The filter sees the datagram after its 8-byte UDP header. 0 or the errno.
+int attach_echo_filter(int fd, std::uint64_t sender) {
+  constexpr std::uint32_t kSender = 8 + 16;  // UDP header + offset in the datagram
+  const auto high = static_cast<std::uint32_t>(sender >> 32);
+  const auto low = static_cast<std::uint32_t>(sender & 0xFFFFFFFFU);
+  sock_filter code[] = {
+      BPF_STMT(BPF_LD | BPF_W | BPF_LEN, 0),
+      BPF_JUMP(BPF_JMP | BPF_JGE | BPF_K, kSender + 8, 0, 5),  // shorter: pass
+      BPF_STMT(BPF_LD | BPF_W | BPF_ABS, kSender),
+      BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, high, 0, 3),  // another sender: pass
+      BPF_STMT(BPF_LD | BPF_W | BPF_ABS, kSender + 4),
+      BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, low, 0, 1),  // another sender: pass
+      BPF_STMT(BPF_RET | BPF_K, 0),                    // ours: drop
+      BPF_STMT(BPF_RET | BPF_K, 0xFFFFFFFFU),          // pass, whole
+  };
+  sock_fprog program{};
+  program.len = static_cast<unsigned short>(std::size(code));
+  program.filter = code;
+  return set_option(fd, SOL_SOCKET, SO_ATTACH_FILTER, program);
+}
+
 class UdpBus final : public CanBus {
  public:
   UdpBus(const BusOptions& options, std::unique_ptr<CandumpLogger> logger, UniqueFd fd,
-         sockaddr_in destination, Waker waker)
+         sockaddr_in destination, Waker waker, std::uint64_t sender, bool echo_filtered)
       : name_(options.interface),
         hash_(bus_hash(options.interface)),
-        sender_(random_sender_id()),
+        sender_(sender),
         logger_(std::move(logger)),
         fd_(std::move(fd)),
         destination_(destination),
         waker_(std::move(waker)),
+        echo_filtered_(echo_filtered),
         filters_(options.filters) {}
 
   Result<bool> send(const CanFrame& frame) override {
@@ -159,10 +190,16 @@ class UdpBus final : public CanBus {
   // sendto() without blocking; 0 or the errno.
   int send_datagram(const Datagram& datagram) {
     const auto bytes = encode_datagram(datagram);
+    // Counted before it can come back (loopback may drop the echo before sendto() returns), so
+    // that read_one() never takes an echo for a lost frame.
+    if (echo_filtered_) own_sent_.fetch_add(1);
     const ssize_t sent =
         ::sendto(fd_.get(), bytes.data(), bytes.size(), MSG_DONTWAIT,
                  reinterpret_cast<const sockaddr*>(&destination_), sizeof destination_);
-    return sent == static_cast<ssize_t>(bytes.size()) ? 0 : (sent < 0 ? errno : EMSGSIZE);
+    const int error =
+        sent == static_cast<ssize_t>(bytes.size()) ? 0 : (sent < 0 ? errno : EMSGSIZE);
+    if (error != 0 && echo_filtered_) own_sent_.fetch_sub(1);
+    return error;
   }
 
   Error send_error(int error) const {
@@ -188,15 +225,19 @@ class UdpBus final : public CanBus {
     }
     const TimeNs stamp = info.stamp.value_or(system_now_ns());
     std::unique_lock lock(mutex_);
-    if (info.drop_count && *info.drop_count != last_drop_count_) {
-      const std::uint32_t lost = *info.drop_count - last_drop_count_;
-      last_drop_count_ = *info.drop_count;
-      stats_.dropped += lost;
+    // The kernel's drop count (SO_RXQ_OVFL) includes the echo filter's drops, one per datagram
+    // we sent: what is left are frames a full queue lost. Echoes on their way make it smaller for
+    // a moment, never larger; mod 2^32 like the kernel's counter.
+    const std::uint32_t queue_drops =
+        info.drop_count ? *info.drop_count - own_sent_.load() : reported_drops_;
+    if (const auto lost = static_cast<std::int32_t>(queue_drops - reported_drops_); lost > 0) {
+      reported_drops_ = queue_drops;
+      stats_.dropped += static_cast<std::uint64_t>(lost);
       BusEvent event;
       event.kind = EventKind::kFramesDropped;
       event.state = state_;
       event.stamp = stamp;
-      event.dropped = lost;
+      event.dropped = static_cast<std::uint64_t>(lost);
       events_.push_back(event);
     }
     if (truncated) {
@@ -217,7 +258,10 @@ class UdpBus final : public CanBus {
       ++stats_.foreign;
       return;
     }
-    if (datagram.sender == sender_) return;  // our own frame, looped back
+    if (datagram.sender == sender_) {  // our own frame, looped back past the echo filter
+      ++stats_.looped_back;
+      return;
+    }
     if (datagram.error) {
       // As on SocketCAN: error frames pass whatever the data filters say.
       ++stats_.error_frames;
@@ -261,6 +305,8 @@ class UdpBus final : public CanBus {
   const UniqueFd fd_;
   const sockaddr_in destination_;
   const Waker waker_;
+  const bool echo_filtered_;                // attach_echo_filter() succeeded
+  std::atomic<std::uint32_t> own_sent_{0};  // datagrams sent, while echo_filtered_ (mod 2^32)
 
   mutable std::mutex mutex_;  // guards everything below
   std::vector<CanFilter> filters_;
@@ -268,7 +314,7 @@ class UdpBus final : public CanBus {
   std::deque<BusEvent> events_;
   std::optional<Received> pending_frame_;  // behind events_
   BusStats stats_;
-  std::uint32_t last_drop_count_ = 0;
+  std::uint32_t reported_drops_ = 0;  // lost frames reported so far (kFramesDropped)
   log::RateLimiter log_limit_{10 * kNanosecondsPerSecond};
 };
 
@@ -345,10 +391,16 @@ Result<std::unique_ptr<CanBus>> open_udp(const BusOptions& options,
     set_option(s, IPPROTO_IP, IP_MULTICAST_LOOP, static_cast<unsigned char>(1));
     set_option(s, IPPROTO_IP, IP_MULTICAST_TTL, static_cast<unsigned char>(0));
   }
+  const std::uint64_t sender = random_sender_id();
+  const int filter_error = attach_echo_filter(s, sender);
+  if (filter_error != 0) {
+    spdlog::warn("{}: no echo filter ({}): its own frames are read back and skipped", where,
+                 errno_text(filter_error));
+  }
   auto waker = Waker::create(where);
   if (!waker) return waker.error();
-  return std::unique_ptr<CanBus>(
-      new UdpBus(options, std::move(logger), std::move(fd), address, std::move(waker.value())));
+  return std::unique_ptr<CanBus>(new UdpBus(options, std::move(logger), std::move(fd), address,
+                                            std::move(waker.value()), sender, filter_error == 0));
 }
 
 }  // namespace react::can::detail

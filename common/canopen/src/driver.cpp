@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -466,6 +467,22 @@ void Cia402Driver::update(TimeNs now) {
   }
   step_phase(now);
   refresh_status();
+}
+
+TimeNs Cia402Driver::next_due(TimeNs now) const {
+  switch (status_.phase) {
+    case DriverPhase::kIdle:
+      return std::numeric_limits<TimeNs>::max();
+    case DriverPhase::kRunning:
+      return std::min(next_heartbeat_, next_pdo_);
+    case DriverPhase::kRetryWait:
+      return std::min(next_heartbeat_, phase_deadline_);
+    case DriverPhase::kResetting:
+    case DriverPhase::kConfiguring:
+    case DriverPhase::kStarting:
+      break;
+  }
+  return std::min(next_heartbeat_, now + kBringUpPoll);
 }
 
 // --- output and status -------------------------------------------------------------------------

@@ -61,6 +61,17 @@ void emit(const std::function<void(const EndpointEvent&)>& callback, EventKind k
 // The writer of our own samples, for the publisher's SequenceGate.
 inline constexpr WriterId kSelf{};
 
+// A reader's QoS: the topic's, without deadline and liveliness lease unless it watches writers.
+template <class Options>
+TopicQos reader_topic_qos(const TopicQos& topic, const Options& options) {
+  TopicQos qos = topic;
+  if (!options.watch_writers) {
+    qos.deadline.reset();
+    qos.liveliness_lease.reset();
+  }
+  return qos;
+}
+
 }  // namespace detail
 
 // ---------------------------------------------------------------------------------- Publisher
@@ -276,8 +287,9 @@ struct Subscriber<Topic>::Impl final : public fdds::DataReaderListener {
       }
       description = filtered;
     }
-    reader = participant.subscriber->create_datareader(description, reader_qos(Topic::qos()), this,
-                                                       fdds::StatusMask::all());
+    reader = participant.subscriber->create_datareader(
+        description, reader_qos(detail::reader_topic_qos(Topic::qos(), options)), this,
+        fdds::StatusMask::all());
     if (reader == nullptr) {
       if (filtered != nullptr) participant.participant->delete_contentfilteredtopic(filtered);
       participant.release_topic(topic_name);

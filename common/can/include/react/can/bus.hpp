@@ -110,6 +110,8 @@ struct BusStats {
                                       //   kernel frames with a DLC above 8
   std::uint64_t foreign = 0;          // UDP: datagrams of another bus that shares the port
   std::uint64_t filtered = 0;         // UDP: frames the user-space filters dropped
+  std::uint64_t looped_back = 0;      // UDP: own frames read back (0 while the kernel's echo
+                                      //   filter drops them, see udp_bus.cpp)
   std::uint64_t log_dropped = 0;      // candump log lines dropped: the file did not keep up
 };
 

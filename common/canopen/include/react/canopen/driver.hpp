@@ -77,7 +77,7 @@ struct Cia402DriverOptions {
   // heartbeat_period, whole ms, <= 65535 ms; default 60 ms (with a 6 m/s^2 quick stop, a drive
   // at 0.5 m/s stands still within 200 ms of losing the agent).
   TimeNs heartbeat_timeout = 60'000'000;
-  TimeNs pdo_period = 10'000'000;    // [ns] RPDO cycle and TPDO event timer; default 10 ms
+  TimeNs pdo_period = 20'000'000;    // [ns] RPDO cycle and TPDO event timer; default 20 ms
   TimeNs sdo_timeout = 100'000'000;  // [ns] per SDO request; default 100 ms
   int sdo_retries = 2;               // SDO requests sent again after a timeout; default 2
   // [ns] each of: boot-up after NMT reset, operational after NMT start (both fail the bring-up),
@@ -198,6 +198,14 @@ class Cia402Driver final : public CanNode {
   void on_frame(const can::CanFrame& frame, TimeNs now) override;
   void on_event(const can::BusEvent& event, TimeNs now) override;
   void update(TimeNs now) override;
+
+  // When update() is next due, for a loop that sleeps until then or until a frame comes. Running:
+  // our next heartbeat or RPDO cycle, which also bounds how late a lost drive heartbeat, a stall
+  // or a missed enable is noticed (one pdo_period at most). Bringing the drives up: `now` +
+  // kBringUpPoll (SDO exchanges, boot-up and operational waits have their own timeouts). Waiting
+  // to retry a bring-up: the retry or our heartbeat. Idle: never (max()).
+  TimeNs next_due(TimeNs now) const;
+  static constexpr TimeNs kBringUpPoll = 2'000'000;  // [ns]
 
   const DriverStatus& status() const { return status_; }
   const Cia402DriverOptions& options() const { return options_; }

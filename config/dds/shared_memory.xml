@@ -1,9 +1,12 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  REACT fleet default Fast DDS profile: Fast DDS's built-in transports (UDPv4 and, between
-  processes on one host, shared memory), multicast discovery.
-  Selected by config/react.yaml (dds.profiles_file) or FASTRTPS_DEFAULT_PROFILES_FILE.
-  Use udp_only.xml between docker containers without a shared IPC namespace.
+  REACT fleet Fast DDS profile with Fast DDS's built-in transports: UDPv4 and, between
+  processes on one host, shared memory; multicast discovery. Select it with dds.profiles_file in
+  config/react.yaml (or FASTRTPS_DEFAULT_PROFILES_FILE).
+  Not the default: on a 2-core host the simulation costs more CPU with it than with
+  udp_only.xml (react_bench system --robots 15, 2026-12-18: 189 % against 177 % total, 1.4 %
+  against 1.0 % missed planning cycles). Never between docker containers without a shared IPC
+  namespace, where shared memory fails silently.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
