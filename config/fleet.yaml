@@ -24,8 +24,9 @@ drives:
   max_steering_acceleration: 30.0   # [rad/s^2], > 0
   heartbeat_period_ms: 20           # 1..65535: the agent's and each drive's heartbeat
   heartbeat_timeout_ms: 60          # 1..65535, > heartbeat_period_ms: lost heartbeat after
-  pdo_period_ms: 20                 # 1..1000: RPDO cycle and TPDO event timer (the 50 Hz
-                                    # controller commands every 20 ms)
+  pdo_period_ms: 10                 # 1..1000: RPDO cycle and TPDO event timer (20 ms, the
+                                    # controller's period, adds up to 10 ms of command and
+                                    # feedback delay: obstacle_rich then jammed in 3 of 3 runs)
   sdo_timeout_ms: 100               # 1..60000: per SDO request during configuration
   command_timeout_ms: 100           # 1..60000: control loop silent this long -> quick stop
 

@@ -135,7 +135,7 @@ TEST(Driver, BringUpOnTheWire) {
   r.probe.clear();
   r.rig.sim.run_for(200 * kMs);
   EXPECT_EQ(r.probe.count(0x77F), 10U);
-  EXPECT_EQ(r.probe.count(0x201), 10U);  // an RPDO every 20 ms
+  EXPECT_EQ(r.probe.count(0x201), 20U);  // an RPDO every 10 ms
 }
 
 TEST(Driver, RetriesWhenADriveIsMissing) {

@@ -52,7 +52,7 @@ void bring_up_to_operation_enabled(const BusFactory& make) {
     const VirtualDriveParameters& p = drive->parameters();
     EXPECT_EQ(p.producer_heartbeat_ms, 20);
     EXPECT_EQ(p.consumer_heartbeat, 127U << 16 | 60U);  // our node id, our heartbeat timeout
-    EXPECT_EQ(p.tpdo1_event_timer_ms, 20);              // our pdo_period
+    EXPECT_EQ(p.tpdo1_event_timer_ms, 10);              // our pdo_period
     EXPECT_EQ(p.abort_connection_option, 1);
   }
   // Traction: 333333.3 counts per metre (gear 10, 1000 counts/rad, wheel radius 0.03 m).
@@ -237,7 +237,7 @@ void control_loop_stall_quick_stops(const BusFactory& make) {
   const TimeNs reaction = rig.sim.now() - last;
   EXPECT_EQ(rig.traction->state(), DriveState::kQuickStopActive);
   EXPECT_EQ(rig.steering->state(), DriveState::kQuickStopActive);
-  // command_timeout (100 ms), then at most one RPDO period (20 ms) and a 1 ms step.
+  // command_timeout (100 ms), then at most one RPDO period (10 ms) and a 1 ms step.
   const Cia402DriverOptions& o = rig.driver->options();
   EXPECT_GT(reaction, o.command_timeout);
   EXPECT_LE(reaction, o.command_timeout + o.pdo_period + kMs);

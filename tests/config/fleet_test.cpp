@@ -231,7 +231,7 @@ TEST(Fleet, DrivesDefaultToTheDocumentedValues) {
   EXPECT_EQ(drives.max_steering_acceleration, 30.0);
   EXPECT_EQ(drives.heartbeat_period_ms, 20U);
   EXPECT_EQ(drives.heartbeat_timeout_ms, 60U);
-  EXPECT_EQ(drives.pdo_period_ms, 20U);
+  EXPECT_EQ(drives.pdo_period_ms, 10U);
   EXPECT_EQ(drives.sdo_timeout_ms, 100U);
   EXPECT_EQ(drives.command_timeout_ms, 100U);
 }

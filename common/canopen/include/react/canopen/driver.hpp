@@ -77,7 +77,7 @@ struct Cia402DriverOptions {
   // heartbeat_period, whole ms, <= 65535 ms; default 60 ms (with a 6 m/s^2 quick stop, a drive
   // at 0.5 m/s stands still within 200 ms of losing the agent).
   TimeNs heartbeat_timeout = 60'000'000;
-  TimeNs pdo_period = 20'000'000;    // [ns] RPDO cycle and TPDO event timer; default 20 ms
+  TimeNs pdo_period = 10'000'000;    // [ns] RPDO cycle and TPDO event timer; default 10 ms
   TimeNs sdo_timeout = 100'000'000;  // [ns] per SDO request; default 100 ms
   int sdo_retries = 2;               // SDO requests sent again after a timeout; default 2
   // [ns] each of: boot-up after NMT reset, operational after NMT start (both fail the bring-up),

@@ -74,7 +74,7 @@ struct DriveConfig {
   // heartbeat_timeout_ms: how long a drive waits for the agent's heartbeat and the agent for a
   // drive's, 1..65535 and > heartbeat_period_ms; default 60
   std::uint32_t heartbeat_timeout_ms = 60;
-  std::uint32_t pdo_period_ms = 20;    // pdo_period_ms: 1..1000; default 20
+  std::uint32_t pdo_period_ms = 10;    // pdo_period_ms: 1..1000; default 10
   std::uint32_t sdo_timeout_ms = 100;  // sdo_timeout_ms: 1..60000; default 100
   // command_timeout_ms: the control loop stalled this long -> quick stop, 1..60000; default 100
   std::uint32_t command_timeout_ms = 100;
