@@ -324,6 +324,31 @@ TEST(Driver, RefusesNonFiniteCommandsAndStallsWithoutGoodOnes) {
   EXPECT_EQ(r.status().goal, DriveGoal::kQuickStop);
 }
 
+// A command does not wait for the RPDO cycle: it goes out with the next update(), and the cycle
+// goes on from there.
+TEST(Driver, ACommandGoesOutWithTheNextUpdate) {
+  ProbedRig r;
+  ASSERT_TRUE(r.rig.bring_up());
+  r.rig.control(0.2, 0.0);
+  r.rig.sim.run_for(200 * kMs);
+  r.rig.stop_control();
+  // Just after an RPDO to the traction drive: the next one is a whole cycle away.
+  const std::size_t before = r.probe.count(0x201);
+  ASSERT_TRUE(r.rig.sim.run_until([&] { return r.probe.count(0x201) > before; }, kSecond));
+  r.rig.sim.run_for(2 * kMs);
+  const TimeNs at = r.rig.sim.now();
+  r.rig.driver->command(0.5, 0.0, at);
+  r.rig.sim.step();
+  const auto sent = r.probe.with_id(0x201);
+  ASSERT_FALSE(sent.empty());
+  EXPECT_LE(sent.back().at, at + kMs);
+  EXPECT_EQ(decode_rpdo1(sent.back().frame).value().target, 166667);  // 0.5 m/s in counts/s
+  // Then every pdo_period again.
+  r.probe.clear();
+  r.rig.sim.run_for(100 * kMs);
+  EXPECT_EQ(r.probe.count(0x201), 10U);
+}
+
 TEST(Driver, QuickStopHoldsUntilEnable) {
   ProbedRig r;
   ASSERT_TRUE(r.rig.bring_up());

@@ -183,6 +183,8 @@ void Cia402Driver::command(double speed_mps, double steering_rad, TimeNs now) {
       std::clamp(steering_rad, -options_.max_steering_angle, options_.max_steering_angle);
   last_command_ = now;
   commanded_ = true;
+  // Out with the next update(), not up to a pdo_period later: the RPDO cycle restarts here.
+  if (status_.phase == DriverPhase::kRunning) next_pdo_ = std::min(next_pdo_, now);
 }
 
 void Cia402Driver::quick_stop(TimeNs /*now*/) {

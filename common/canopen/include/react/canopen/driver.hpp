@@ -28,10 +28,11 @@
 //      timer 0x1800:05, the drive's heartbeat 0x1017 and its consumer of ours 0x1016:01 (our
 //      node id, heartbeat_timeout).
 //   3. NMT start; wait until both drives' heartbeats say operational.
-//   4. Running: an RPDO1 to each drive every pdo_period, with the controlword that moves it
-//      toward operation enabled (cia402.hpp master_controlword) and the commanded wheel speed
-//      (m/s -> counts/s) or steering angle (rad -> counts, with the profile position set-point
-//      handshake); TPDO1s give the measured speed and steering angle.
+//   4. Running: an RPDO1 to each drive every pdo_period, and at the next update() after each
+//      command() (the cycle restarts there, so a command waits for no cycle), with the controlword
+//      that moves it toward operation enabled (cia402.hpp master_controlword) and the commanded
+//      wheel speed (m/s -> counts/s) or steering angle (rad -> counts, with the profile position
+//      set-point handshake); TPDO1s give the measured speed and steering angle.
 // All along: our heartbeat every heartbeat_period from start() on, and each drive's heartbeat
 // watched with heartbeat_timeout once configured. A drive that reboots (boot-up message) has
 // lost its configuration: bring-up starts again. A running drive that reports pre-operational
@@ -185,7 +186,7 @@ class Cia402Driver final : public CanNode {
 
   // The control loop's command: wheel speed [m/s] and steering angle [rad], clamped to the
   // limits. Also what keeps the stall watchdog quiet. A non-finite value is refused (recorded in
-  // last_error) and does not count as a command.
+  // last_error) and does not count as a command. Running, it goes out with the next update().
   void command(double speed_mps, double steering_rad, TimeNs now);
   // Quick stop both drives and hold them there (goal quick stop) until enable()/fault_reset().
   void quick_stop(TimeNs now);
