@@ -33,6 +33,46 @@ Eigen::MatrixXd desired_from_positions(const PositionsRef& desired_positions,
   return laplacian(desired_positions, options.a, options.kind);
 }
 
+// The pass over the pairs u < v of evaluate_normalized() on raw column-major storage (x: 2 x n,
+// desired: n x n), with accumulators in registers: returns sum 2 E_uv^2 and, with kGradient, adds
+// M_uv S_uv to c_u and c_v and the 2 M_uv r_u r_v dw_uv / dx part of the gradient to h (2 x n).
+template <bool kGradient>
+double pair_pass(Eigen::Index n, const double* x, const double* r, const double* desired, double* c,
+                 double* h) {
+  double f = 0.0;
+  for (Eigen::Index u = 0; u < n; ++u) {
+    const double r_u = r[u];
+    const double xu = x[2 * u];
+    const double yu = x[2 * u + 1];
+    const double* desired_u = desired + u * n;  // column u: L*_vu
+    double c_u = 0.0, hx = 0.0, hy = 0.0;
+    for (Eigen::Index v = u + 1; v < n; ++v) {
+      const double dx = xu - x[2 * v];
+      const double dy = yu - x[2 * v + 1];
+      const double r_uv = r_u * r[v];
+      const double s_uv = (dx * dx + dy * dy) * r_uv;
+      const double e_uv = -s_uv - desired_u[v];
+      f += 2.0 * e_uv * e_uv;
+      if constexpr (kGradient) {
+        const double m_s = -2.0 * e_uv * s_uv;  // M_uv S_uv
+        c_u += m_s;
+        c[v] += m_s;
+        const double t = -8.0 * e_uv * r_uv;  // 2 M_uv r_u r_v times dw/dx_u = 2 (x_u - x_v)
+        hx += t * dx;
+        hy += t * dy;
+        h[2 * v] -= t * dx;
+        h[2 * v + 1] -= t * dy;
+      }
+    }
+    if constexpr (kGradient) {
+      c[u] += c_u;
+      h[2 * u] += hx;
+      h[2 * u + 1] += hy;
+    }
+  }
+  return f;
+}
+
 }  // namespace
 
 FormationError::FormationError(const PositionsRef& desired_positions,
@@ -197,39 +237,14 @@ double FormationError::evaluate_normalized(const PositionsRef& positions,
     const double degree = nd * x_.col(u).squaredNorm() - 2.0 * x_.col(u).dot(sum_x) + sum_sq;
     inv_sqrt_degree_(u) = 1.0 / std::sqrt(degree);
   }
-  c_.setZero();
-  const bool with_gradient = gradient != nullptr;
-  if (with_gradient) h_.setZero(2, n);
-  for (Eigen::Index u = 0; u < n; ++u) {
-    const double r_u = inv_sqrt_degree_(u);
-    const double xu = x_(0, u);
-    const double yu = x_(1, u);
-    double c_u = 0.0, hx = 0.0, hy = 0.0;
-    for (Eigen::Index v = u + 1; v < n; ++v) {
-      const double dx = xu - x_(0, v);
-      const double dy = yu - x_(1, v);
-      const double r_uv = r_u * inv_sqrt_degree_(v);
-      const double s_uv = (dx * dx + dy * dy) * r_uv;
-      const double e_uv = -s_uv - desired_(v, u);
-      f += 2.0 * e_uv * e_uv;
-      const double m_uv = -2.0 * e_uv;
-      c_u += m_uv * s_uv;
-      c_(v) += m_uv * s_uv;
-      if (with_gradient) {
-        const double t = 4.0 * m_uv * r_uv;  // 2 M_uv r_u r_v times dw/dx_u = 2 (x_u - x_v)
-        hx += t * dx;
-        hy += t * dy;
-        h_(0, v) -= t * dx;
-        h_(1, v) -= t * dy;
-      }
-    }
-    c_(u) += c_u;
-    if (with_gradient) {
-      h_(0, u) += hx;
-      h_(1, u) += hy;
-    }
+  if (gradient == nullptr) {
+    return f + pair_pass<false>(n, x_.data(), inv_sqrt_degree_.data(), desired_.data(), nullptr,
+                                nullptr);
   }
-  if (!with_gradient) return f;
+  c_.setZero();
+  h_.setZero();
+  f +=
+      pair_pass<true>(n, x_.data(), inv_sqrt_degree_.data(), desired_.data(), c_.data(), h_.data());
   c_.array() *= inv_sqrt_degree_.array().square();
   const double sum_c = c_.sum();
   const Eigen::Vector2d sum_cx = x_ * c_;
