@@ -71,15 +71,16 @@ void check_options(const AgentNodeOptions& o) {
   }
 }
 
-}  // namespace
-
-// Every other agent's plan. Their freshness is judged by their stamps (FormationPlanner), so no
-// deadline and liveliness timers on every sample of every robot.
+// Every other agent's plan. The planner evaluates each at global time (its absolute start time)
+// and nothing here uses deadline or liveliness events, so no timers restarted on every sample of
+// every robot.
 dds::Subscriber<dds::TrajectoryTopic>::Options others_plans(const dds::RobotRoster& roster) {
   auto options = dds::Subscriber<dds::TrajectoryTopic>::Options::for_roster(roster);
   options.watch_writers = false;
   return options;
 }
+
+}  // namespace
 
 struct AgentNode::Impl {
   Impl(dds::Participant& participant, const AgentNodeOptions& o)

@@ -15,7 +15,8 @@
 //
 // The multicast loop and broadcast on loopback hand a sender its own datagrams too. A socket
 // filter (classic BPF) drops those in the kernel, by the sender id, so that a participant's own
-// frames never wake it: on a bus with a 50 Hz controller that is half of what it would read.
+// frames never wake it: with the CiA 402 driver and its two drives that is about half of what
+// each of them would read.
 // The check in read_one() stays, for a kernel that refuses the filter.
 
 #include <arpa/inet.h>

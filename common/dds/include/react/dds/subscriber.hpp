@@ -50,8 +50,8 @@ class Subscriber {
     std::optional<RobotFilter> filter;
     // Request the topic's deadline and liveliness lease (TopicQos) from its writers, and report
     // their misses as events. Fast DDS restarts a timer on every sample for each, so a reader of
-    // many writers at a high rate that judges freshness by the samples' stamps (an agent reading
-    // every other agent's plans) turns this off; writers still offer both. Default true.
+    // many writers at a high rate that does not use those events (an agent reading every other
+    // agent's plans) turns this off; writers still offer both. Default true.
     bool watch_writers = true;
 
     static Options for_roster(RobotRoster roster, std::optional<RobotFilter> filter = {}) {
