@@ -167,9 +167,10 @@ void GroundTruthMetrics::add_step(TimeNs stamp, std::span<const RobotState> robo
     for (const auto& obstacle : obstacles.obstacles) {
       const double d = vehicle::signed_distance(body, obstacle.position) - obstacle.radius;
       clearance = std::min(clearance, d);
-      if (d < 0.0)
+      if (d < 0.0) {
         note_contact({With::kDynamicObstacle, id, obstacle.id}, stamp, robots[i].pose.position,
                      now);
+      }
     }
     if (clearance < summary_.min_obstacle_clearance) {
       summary_.min_obstacle_clearance = clearance;

@@ -62,10 +62,9 @@ void emit(const std::function<void(const EndpointEvent&)>& callback, EventKind k
 inline constexpr WriterId kSelf{};
 
 // A reader's QoS: the topic's, without deadline and liveliness lease unless it watches writers.
-template <class Options>
-TopicQos reader_topic_qos(const TopicQos& topic, const Options& options) {
+inline TopicQos reader_topic_qos(const TopicQos& topic, bool watch_writers) {
   TopicQos qos = topic;
-  if (!options.watch_writers) {
+  if (!watch_writers) {
     qos.deadline.reset();
     qos.liveliness_lease.reset();
   }
@@ -288,8 +287,8 @@ struct Subscriber<Topic>::Impl final : public fdds::DataReaderListener {
       description = filtered;
     }
     reader = participant.subscriber->create_datareader(
-        description, reader_qos(detail::reader_topic_qos(Topic::qos(), options)), this,
-        fdds::StatusMask::all());
+        description, reader_qos(detail::reader_topic_qos(Topic::qos(), options.watch_writers)),
+        this, fdds::StatusMask::all());
     if (reader == nullptr) {
       if (filtered != nullptr) participant.participant->delete_contentfilteredtopic(filtered);
       participant.release_topic(topic_name);
