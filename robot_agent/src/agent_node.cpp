@@ -258,14 +258,7 @@ void AgentNode::Impl::plan_once(TimeNs now) {
   }
   const planning::SafePlan& safe = out->plan;
   if (safe.outcome != planning::PlanOutcome::kOptimized && fallback_log.allow(now)) {
-    const planning::SafetyReport& why = safe.candidate_report;
-    spdlog::debug(
-        "safety fallback ({}): the candidate {}: {:.3f} against {:.3f} at +{:.2f} s{}",
-        safe.outcome == planning::PlanOutcome::kKeptPrevious  ? "kept the previous plan"
-        : safe.outcome == planning::PlanOutcome::kLeastUnsafe ? "nothing safe, the least unsafe"
-                                                              : "braking",
-        out->solver_ok ? planning::to_string(why.violation) : "failed to solve", why.value,
-        why.limit, to_seconds(why.time - now), out->solver_ok ? "" : ": " + out->solver_error);
+    spdlog::debug("safety fallback ({})", planning::describe_fallback(*out, now));
   }
   std::lock_guard lock(shared_mutex);
   ++counters.planning_cycles;

@@ -6,7 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <vector>
 
 namespace react::experiment {
 namespace {
@@ -75,6 +78,71 @@ TEST(Experiment, ObstacleRichReachesTheGoalWithoutCollisions) {
   EXPECT_GT(result->min_robot_distance, 0.3);
   EXPECT_GT(result->min_obstacle_clearance, 0.0);
   EXPECT_EQ(result->assignment_conflicts, 0);
+}
+
+// Sec. V-C 3 from starts a few centimetres off the scenario's, as the multi-process runs never
+// start exactly where it says: two sets of start poses (drawn with a sigma of 3 cm and 0.03 rad)
+// that went wrong before 2026-12-18, as the processes did in about 1 run in 5.
+//  - robot 4, right behind the obstacle, trailed it for 20 s: a straight-line guess and warm
+//    start through it, whose P_obs gradient pushes to neither side; the guide path went round
+//    static points only. Now it goes round each tracked obstacle's sweep over the horizon too;
+//  - robot 1 stopped in front of the obstacle (its candidates 5 % over the curvature limit),
+//    which then hit it: the AEB braked for it coming from behind, and the safety check ranked
+//    braking, whose clearance broke later than the candidate's curvature, above getting away.
+//    Now the AEB leaves out what braking cannot escape, braking is checked standing after the
+//    stop, and with nothing safe the least severe clearance violation is taken.
+// Both overtake and reach the goal as from the scenario's own starts (19.3 s).
+TEST(Experiment, DynamicObstacleFromPerturbedStartsOvertakesAndReachesTheGoal) {
+  const config::ScenarioConfig scenario =
+      config::load_scenario(kConfig / "scenarios" / "dynamic_obstacle.yaml");
+  const std::vector<std::vector<Pose2>> starts = {{{{2.165, 2.467}, 0.010},
+                                                   {{1.792, 1.874}, -0.017},
+                                                   {{1.784, 3.097}, 0.012},
+                                                   {{1.530, 2.506}, 0.033},
+                                                   {{1.213, 1.902}, -0.008},
+                                                   {{1.170, 3.051}, -0.004},
+                                                   {{0.893, 2.508}, 0.008}},
+                                                  {{{2.072, 2.507}, 0.039},
+                                                   {{1.846, 1.935}, 0.001},
+                                                   {{1.810, 3.093}, -0.039},
+                                                   {{1.486, 2.528}, 0.007},
+                                                   {{1.191, 1.868}, -0.003},
+                                                   {{1.183, 3.101}, 0.015},
+                                                   {{0.832, 2.497}, -0.044}}};
+  for (const std::vector<Pose2>& poses : starts) {
+    config::ScenarioConfig perturbed = scenario;
+    ASSERT_EQ(perturbed.robots.size(), poses.size());
+    for (std::size_t i = 0; i < poses.size(); ++i) perturbed.robots[i].pose = poses[i];
+    const Result<ExperimentResult> result = run_experiment(perturbed, options());
+    ASSERT_TRUE(result.ok()) << result.error().message;
+    EXPECT_TRUE(result->goal_reached) << "robot 4 at " << poses[3].position.transpose();
+    EXPECT_LT(result->time_to_goal_s, 25.0);
+    EXPECT_EQ(result->collisions, 0);
+    EXPECT_GT(result->min_obstacle_clearance, 0.0);
+    EXPECT_GT(result->min_robot_distance, 0.3);
+  }
+}
+
+TEST(Experiment, StartPerturbationIsDeterministicAndChecked) {
+  const config::ScenarioConfig scenario =
+      config::load_scenario(kConfig / "scenarios" / "convergence.yaml");
+  EXPECT_EQ(*perturb_starts(scenario, {}), scenario);  // sigmas 0: unchanged
+  const StartPerturbation p{7, 0.03, 0.05};
+  const config::ScenarioConfig a = *perturb_starts(scenario, p);
+  EXPECT_EQ(*perturb_starts(scenario, p), a);
+  EXPECT_NE(*perturb_starts(scenario, {8, 0.03, 0.05}), a);
+  double largest = 0.0;
+  for (std::size_t i = 0; i < a.robots.size(); ++i) {
+    EXPECT_EQ(a.robots[i].id, scenario.robots[i].id);
+    const double moved = (a.robots[i].pose.position - scenario.robots[i].pose.position).norm();
+    EXPECT_GT(moved, 0.0);
+    largest = std::max(largest, moved);
+  }
+  EXPECT_LT(largest, 0.03 * 6.0);  // six sigma of two offsets
+  const Result<config::ScenarioConfig> bad = perturb_starts(scenario, {0, -0.1, 0.0});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("sigma"), std::string::npos) << bad.error().message;
+  EXPECT_FALSE(perturb_starts(scenario, {0, 0.0, std::nan("")}).ok());
 }
 
 TEST(Experiment, ABadScenarioIsAnErrorNotACrash) {

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 namespace react::planning {
@@ -259,6 +261,77 @@ TEST(RobotPlanner, AWallAcrossTheWayIsPassedAlongTheGuidePath) {
   const Eigen::Vector2d without = run(0.0, guided);
   EXPECT_FALSE(guided);
   EXPECT_LT(without.x(), 1.5) << without.transpose();
+}
+
+// A robot right behind an obstacle driving its way at a third of its speed (scenario
+// dynamic_obstacle): the straight line and the warm start run through the obstacle, and P_obs
+// pushes them back, not aside. The guide path round the obstacle's sweep over the horizon seeds
+// a way past it, and the robot overtakes with its clearance kept.
+TEST(RobotPlanner, ARobotRightBehindASlowObstacleOvertakesRoundItsSweep) {
+  const std::vector<TrackedObstacle> obstacles = {
+      TrackedObstacle{1, {0.8, 0.0}, {0.15, 0.0}, 0.15}};
+  const auto centre = [&](TimeNs t) {
+    return Eigen::Vector2d(obstacles[0].position + obstacles[0].velocity * to_seconds(t));
+  };
+  RobotPlanner planner(test_options());
+  Eigen::Vector2d p(0.0, 0.0), v(0.15, 0.0), a(0.0, 0.0);
+  double clearance = 1e9;
+  bool guided = false;
+  for (int cycle = 0; cycle < 200; ++cycle) {  // 10 s
+    const TimeNs now = cycle * kCycle;
+    PlannerInput input = road_input(now, p, v, a, planner.options().horizon_s);
+    input.obstacles = &obstacles;
+    input.obstacles_stamp = 0;
+    const Result<PlannerOutput> out = planner.plan(input);
+    ASSERT_TRUE(out.ok()) << out.error().message;
+    guided = guided || out->initial_guess == InitialGuess::kGuidePath;
+    const PlannedTrajectory& t = out->plan.trajectory;
+    for (TimeNs s = now; s <= now + kCycle; s += 5'000'000) {
+      clearance = std::min(clearance, (t.position_at(s) - centre(s)).norm() - 0.15);
+    }
+    p = t.position_at(now + kCycle);
+    v = t.velocity_at(now + kCycle);
+    a = t.acceleration_at(now + kCycle);
+  }
+  EXPECT_TRUE(guided);
+  EXPECT_GT(p.x(), centre(200 * kCycle).x() + 1.0) << "still behind the obstacle at " << p.x();
+  EXPECT_GE(clearance, planner.options().d_thr_obs) << "clearance " << clearance;
+}
+
+// The start state (RobotPlannerOptions::continuity_tolerance): replanning a robot at rest, whose
+// measured acceleration is 0, goes on from the previous plan's velocity and acceleration at
+// now instead of from rest with no acceleration again (which never got a robot going).
+TEST(RobotPlanner, AReplanGoesOnFromThePreviousPlansStateWhileTheRobotFollowsIt) {
+  const Eigen::Vector2d here(0.0, 0.0), rest(0.0, 0.0);
+  const auto replan = [&](double tolerance, const Eigen::Vector2d& measured_velocity) {
+    RobotPlannerOptions options = test_options();
+    options.continuity_tolerance = tolerance;
+    RobotPlanner planner(options);
+    const Result<PlannerOutput> first = planner.plan(road_input(0, here, rest, rest, 4.0));
+    EXPECT_TRUE(first.ok());
+    const Result<PlannerOutput> second =
+        planner.plan(road_input(kCycle, here, measured_velocity, rest, 4.0));
+    EXPECT_TRUE(second.ok());
+    return std::make_pair(*first, *second);
+  };
+  auto [first, second] = replan(0.3, rest);
+  const Eigen::Vector2d a_then = first.plan.trajectory.acceleration_at(kCycle);
+  ASSERT_GT(a_then.x(), 0.1);  // the first plan accelerates
+  EXPECT_TRUE(second.continued_previous);
+  EXPECT_TRUE(second.plan.trajectory.acceleration_at(kCycle).isApprox(a_then, 1e-9));
+  EXPECT_TRUE(second.plan.trajectory.velocity_at(kCycle).isApprox(
+      first.plan.trajectory.velocity_at(kCycle), 1e-9));
+  // Off: from the measured rest again.
+  std::tie(first, second) = replan(0.0, rest);
+  EXPECT_FALSE(second.continued_previous);
+  EXPECT_LT(second.plan.trajectory.acceleration_at(kCycle).norm(), 1e-9);
+  // A robot that does not follow (0.5 m/s off the plan): from its measured state.
+  std::tie(first, second) = replan(0.3, Eigen::Vector2d(0.0, 0.5));
+  EXPECT_FALSE(second.continued_previous);
+  EXPECT_TRUE(second.plan.trajectory.velocity_at(kCycle).isApprox(Eigen::Vector2d(0.0, 0.5), 1e-9));
+  RobotPlannerOptions bad;
+  bad.continuity_tolerance = -1.0;
+  EXPECT_THROW(RobotPlanner{bad}, std::invalid_argument);
 }
 
 TEST(RobotPlanner, ObstacleOnThePathNeverGivesAnUnsafeTrajectory) {

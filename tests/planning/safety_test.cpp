@@ -95,6 +95,18 @@ TEST(SafetyCheck, RejectsLimitViolations) {
   EXPECT_EQ(check_trajectory(PlannedTrajectory{}, 0, {}, limits).violation, Violation::kNonFinite);
 }
 
+TEST(BrakingTrajectory, StandsAfterTheStopForTheHold) {
+  const PlannedTrajectory braking =
+      braking_trajectory({1.0, 2.0}, {0.6, 0.0}, Eigen::Vector2d::Zero(), 0, 2.0, 1.5);
+  ASSERT_EQ(braking.pieces.size(), 2u);
+  const TimeNs stop = from_seconds(braking.pieces[0].duration);
+  EXPECT_NEAR(to_seconds(braking.end_time() - stop), 1.5, 1e-9);
+  for (const double t : {0.0, 0.7, 1.5}) {
+    EXPECT_TRUE(braking.position_at(stop + from_seconds(t)).isApprox(braking.position_at(stop)));
+    EXPECT_LT(braking.velocity_at(stop + from_seconds(t)).norm(), 1e-9);
+  }
+}
+
 TEST(BrakingTrajectory, StopsFromTheCurrentStateWithinTheDeceleration) {
   const Eigen::Vector2d p(1.0, 2.0);
   const Eigen::Vector2d v(0.6, 0.0);
@@ -133,10 +145,10 @@ TEST(ChooseSafeTrajectory, KeepsThePreviousOneOrBrakes) {
   EXPECT_EQ(fine.outcome, PlanOutcome::kOptimized);
 }
 
-TEST(ChooseSafeTrajectory, WithNothingSafeTheFirstViolationAsLateAsPossible) {
-  // At 1 m/s towards a point 0.3 m ahead, braking (2 m/s^2) stops 0.25 m on: within 0.15 m of
-  // it after about 0.2 s. A candidate that creeps up to the point is within 0.15 m only after
-  // 2 s: with nothing safe, it is taken.
+TEST(ChooseSafeTrajectory, WithNothingSafeTheLeastSevereThenTheLatestFirstViolation) {
+  // At 1 m/s towards a point 0.3 m ahead, braking (2 m/s^2, a quintic stop 0.47 m on) runs
+  // through the point within 0.3 s. A candidate that creeps up to the point is as deep into
+  // its clearance only after 4 s, and within it only after 2 s: less severe, it is taken.
   const std::vector<Eigen::Vector2d> wall = {{0.3, 0.0}};
   SafetyEnvironment environment;
   environment.static_points = &wall;
@@ -146,11 +158,46 @@ TEST(ChooseSafeTrajectory, WithNothingSafeTheFirstViolationAsLateAsPossible) {
   ASSERT_EQ(plan.candidate_report.violation, Violation::kObstacleClearance);
   EXPECT_EQ(plan.outcome, PlanOutcome::kLeastUnsafe);
   EXPECT_EQ(plan.trajectory, creep);
-  // A candidate that fails at once (twice the speed limit) leaves braking in place.
+  // Severity: 0.15 m deep at 4 s, (0.15 m) / (4 s + 0.5 s).
+  EXPECT_NEAR(clearance_severity(creep, 0, environment, {}), 0.15 / 4.5, 1e-9);
+  // A candidate that fails at once (twice the speed limit) and runs through the point as soon
+  // as braking does leaves braking in place.
   const SafePlan braking = choose_safe_trajectory(line({0, 0}, {1.2, 0.0}, 0.6), std::nullopt,
                                                   {0, 0}, {1.0, 0}, {0, 0}, 0, environment, {});
   EXPECT_EQ(braking.candidate_report.violation, Violation::kSpeed);
   EXPECT_EQ(braking.outcome, PlanOutcome::kBraking);
+  // One that fails at once too but stops 0.1 m on, out of the point's clearance, is taken: a
+  // speed limit broken weighs less than a clearance.
+  const PlannedTrajectory short_stop = line({0, 0}, {0.1, 0.0}, 0.05);
+  const SafePlan stop = choose_safe_trajectory(short_stop, std::nullopt, {0, 0}, {1.0, 0}, {0, 0},
+                                               0, environment, {});
+  EXPECT_EQ(stop.candidate_report.violation, Violation::kSpeed);
+  EXPECT_EQ(clearance_severity(short_stop, 0, environment, {}), 0.0);
+  EXPECT_EQ(stop.outcome, PlanOutcome::kLeastUnsafe);
+  EXPECT_EQ(stop.trajectory, short_stop);
+}
+
+TEST(ChooseSafeTrajectory, WithAnObstacleComingFromBehindTheRobotGetsOutOfItsWay) {
+  // A disc (radius 0.1 m) closing in from 0.45 m behind at 0.5 m/s on a robot at 0.2 m/s:
+  // braking holds the robot in its way until it is hit. A candidate that drives off at
+  // 1.2 m/s breaks the speed limit at once, but never comes into the clearance: it is taken.
+  // (Ranked by the first violation alone, braking stayed: its clearance broken 0.4 s on is
+  // later than the candidate's speed now.)
+  const std::vector<TrackedObstacle> obstacles = {
+      TrackedObstacle{1, {-0.45, 0.0}, {0.5, 0.0}, 0.1}};
+  SafetyEnvironment environment;
+  environment.obstacles = &obstacles;
+  const PlannedTrajectory drive_off = line({0, 0}, {4.8, 0.0}, 4.0);
+  const SafePlan plan =
+      choose_safe_trajectory(drive_off, std::nullopt, {0, 0}, {0.2, 0}, {0, 0}, 0, environment, {});
+  EXPECT_EQ(plan.candidate_report.violation, Violation::kSpeed);
+  EXPECT_EQ(plan.outcome, PlanOutcome::kLeastUnsafe);
+  EXPECT_EQ(plan.trajectory, drive_off);
+  // Braking stands 2 cm on, where the disc runs it over (held as choose_safe_trajectory does).
+  const PlannedTrajectory brake = braking_trajectory({0, 0}, {0.2, 0}, {0, 0}, 0, 2.0, 1.5);
+  EXPECT_NEAR(brake.position_at(from_seconds(1.5)).x(), 0.019, 1e-3);
+  EXPECT_GT(clearance_severity(brake, 0, environment, {}), 0.15 / (1.5 + 0.5));
+  EXPECT_EQ(clearance_severity(drive_off, 0, environment, {}), 0.0);
 }
 
 }  // namespace

@@ -126,6 +126,43 @@ TEST(Aeb, ObstacleComingAtTheRobotBrakesAndIsPredictedFromItsStamp) {
   EXPECT_TRUE(brake().update(in).braking);
 }
 
+// Braking must help (aeb.hpp): an obstacle catching up from behind, or a robot closing in on
+// the ego's tail, reaches the ego at rest sooner than the moving ego; braking would hold the
+// robot in its way until it is hit. They are no threat; the same ones ahead, head-on, are.
+TEST(Aeb, ObjectsThatBrakingCannotEscapeAreNoThreat) {
+  EmergencyBrake aeb = brake();
+  AebInputs in = inputs_for(ego(0, 0, 0, 0.1));
+  const double rear = 0.035;  // the body's rear behind the rear axle (VehicleOptions)
+  const std::vector<TrackedObstacle> behind = {obstacle(-rear - 0.1 - 0.2, 0.0, 0.5, 0.0, 0.1)};
+  in.obstacles = behind;
+  TimeToCollision t = ttc(in);
+  EXPECT_TRUE(std::isinf(t.ttc)) << t.ttc;
+  EXPECT_TRUE(t.braking_cannot_help);
+  EXPECT_FALSE(aeb.update(in).braking);
+  // The robot at rest: still nothing braking can do, the AEB lets the command through.
+  in = inputs_for(ego(0, 0, 0, 0.0));
+  in.command.speed = 0.5;
+  in.obstacles = behind;
+  EXPECT_FALSE(aeb.update(in).braking);
+  EXPECT_EQ(aeb.update(in).command.speed, 0.5);
+  // A robot closing in on the tail at 0.5 m/s.
+  in = inputs_for(ego(0, 0, 0, 0.1));
+  const std::vector<RobotState> tailgating = {robot(2, -rear - kFront - 0.1, 0.0, 0.0, 0.5)};
+  in.robots = tailgating;
+  t = ttc(in);
+  EXPECT_TRUE(std::isinf(t.ttc)) << t.ttc;
+  EXPECT_TRUE(t.braking_cannot_help);
+
+  // Ahead and coming at the ego: at rest it arrives later, braking helps.
+  in = inputs_for(ego(0, 0, 0, 0.1));
+  const std::vector<TrackedObstacle> ahead = {obstacle(kFront + 0.1 + 0.2, 0.0, -0.5, 0.0, 0.1)};
+  in.obstacles = ahead;
+  t = ttc(in);
+  EXPECT_LT(t.ttc, 0.5);
+  EXPECT_FALSE(t.braking_cannot_help);
+  EXPECT_TRUE(brake().update(in).braking);
+}
+
 TEST(Aeb, CrossingRobotBrakes) {
   // A robot from the right heading for the point the ego reaches at the same time.
   EmergencyBrake aeb = brake();
@@ -393,7 +430,7 @@ TEST(Aeb, RandomScenesMatchABruteForceSearch) {
     return std::uniform_real_distribution<double>(low, high)(random);
   };
   const int count = static_cast<int>(std::ceil(options.horizon_s / options.step_s));
-  int threats = 0, second_arc_lower = 0;
+  int threats = 0, second_arc_lower = 0, braking_cannot_help = 0;
   for (int scene = 0; scene < 200; ++scene) {
     const VehicleState start = ego(0, 0, uniform(-kPi, kPi), uniform(0.0, 1.0), uniform(-0.5, 0.5));
     const double commanded_steering = scene % 2 == 0 ? start.steering : uniform(-0.5, 0.5);
@@ -446,13 +483,23 @@ TEST(Aeb, RandomScenesMatchABruteForceSearch) {
       for (const Eigen::Vector2d& p : points) {
         expected = std::min(expected, first([&](int k) { return signed_distance(bodies[k], p); }));
       }
+      // An obstacle counts unless it reaches the ego at rest no later (braking cannot help).
+      const OrientedBox at_rest = footprint_at(start.pose, no_lag);
       for (const TrackedObstacle& o : obstacles) {
-        expected =
-            std::min(expected, first([&](int k) {
-                       return signed_distance(bodies[k],
-                                              Eigen::Vector2d(o.position + o.velocity * times[k])) -
-                              o.radius;
-                     }));
+        const auto clearance_from = [&](const auto& body_at) {
+          return [&, body_at](int k) {
+            return signed_distance(body_at(k),
+                                   Eigen::Vector2d(o.position + o.velocity * times[k])) -
+                   o.radius;
+          };
+        };
+        const double moving = first(clearance_from([&](int k) { return bodies[k]; }));
+        const double resting = first(clearance_from([&](int) { return at_rest; }));
+        if (resting > moving) {
+          expected = std::min(expected, moving);
+        } else if (std::isfinite(moving)) {
+          ++braking_cannot_help;
+        }
       }
       return expected;
     };
@@ -470,7 +517,8 @@ TEST(Aeb, RandomScenesMatchABruteForceSearch) {
   }
   EXPECT_GT(threats, 40);  // the scenes are not all trivially clear
   EXPECT_LT(threats, 190);
-  EXPECT_GT(second_arc_lower, 10);  // and the commanded arc often decides
+  EXPECT_GT(second_arc_lower, 10);     // and the commanded arc often decides
+  EXPECT_GT(braking_cannot_help, 10);  // and obstacles that braking cannot escape are common
 }
 
 // The reviewer's probe: at rest, wheels straight, a scan point 15 cm ahead of the front and 9 cm
@@ -666,7 +714,10 @@ TEST(Aeb, ClosedLoopDrivesOffWhenTheReferenceTurnsAwayAfterTheStop) {
 TEST(Aeb, StaleRobotStatesAreStaticAtTheirLastPose) {
   std::vector<RobotState> others = {robot(2, 0.4, -0.3, kPi / 2.0, 0.5)};
   others[0].steering = 0.5;  // circle of 0.275 m through the ego's body
-  AebInputs in = inputs_for(ego(0, 0, 0, 0.0));
+  // The ego about to drive off, wheels turned left, away from the robot's last pose (at rest
+  // for good it could not brake for anything: see Aeb.ObjectsThatBrakingCannotEscapeAreNoThreat).
+  AebInputs in = inputs_for(ego(0, 0, 0, 0.0, 0.5));
+  in.command.speed = 0.3;
   in.robots = others;
   AebOptions unlimited;
   unlimited.max_state_age_s = 1e9;  // the old behaviour
@@ -682,10 +733,14 @@ TEST(Aeb, StaleRobotStatesAreStaticAtTheirLastPose) {
               alarms, alarms_unlimited);
   EXPECT_EQ(alarms, 0);
   EXPECT_GT(alarms_unlimited, 50);
-  // Fresh (0.4 s old), it is still predicted along its arc: it is coming at the ego.
+  // Fresh (0.4 s old), it is still predicted along its arc: it comes at the ego, which at rest
+  // for good cannot brake for it (a threat left out: braking cannot help).
+  in = inputs_for(ego(0, 0, 0, 0.0));
   in.now = from_seconds(0.4);
+  in.robots = others;
   EXPECT_EQ(ttc(in).stale, 0u);
-  EXPECT_LT(ttc(in).ttc, AebOptions{}.brake_ttc_s);
+  EXPECT_TRUE(std::isinf(ttc(in).ttc));
+  EXPECT_TRUE(ttc(in).braking_cannot_help);
   // A stamp in the future by more than max_state_age_s is stale too, and so is one so far off
   // that now - stamp overflows int64.
   in.now = 0;

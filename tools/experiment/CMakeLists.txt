@@ -4,7 +4,7 @@
 react_library(react_experiment_core
   SOURCES src/experiment.cpp
   DEPS react_config react_core react_sim_core react_render
-  PRIVATE_DEPS react_agent_core react_manager_core react_planning react_vehicle)
+  PRIVATE_DEPS react_agent_core react_manager_core react_planning react_vehicle spdlog::spdlog)
 react_executable(react_experiment
   SOURCES main.cpp
   DEPS react_experiment_core react_render react_app react_config CLI11::CLI11)

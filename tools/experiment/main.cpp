@@ -1,6 +1,6 @@
 // react_experiment: the in-process harness (simulated time, no DDS), for one scenario.
 //   react_experiment run SCENARIO [--json] [--render DIR] [--max-duration S] [--config FILE]
-//                    [--log-level L]
+//                    [--log-level L] [--start-sigma M] [--heading-sigma RAD] [--seed N]
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
@@ -28,6 +28,17 @@ int main(int argc, char** argv) {
   run->add_option("--max-duration", max_duration, "stop after this many simulated seconds")
       ->check(CLI::NonNegativeNumber);
   run->add_flag("--json", json, "print JSON instead of the table");
+  react::experiment::StartPerturbation perturbation;
+  run->add_option("--start-sigma", perturbation.position_sigma_m,
+                  "Monte Carlo: move each robot's start by normal offsets of this sigma [m] in x "
+                  "and y (default 0: as in the scenario)")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--heading-sigma", perturbation.heading_sigma_rad,
+                  "Monte Carlo: turn each robot's start heading by a normal offset of this sigma "
+                  "[rad] (default 0)")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--seed", perturbation.seed,
+                  "the perturbation's random seed (default 0; the same seed, the same run)");
   std::filesystem::path render_dir;
   run->add_option("--render", render_dir,
                   "write DIR/demo.mp4 (top-down video), DIR/demo.png (snapshots) and "
@@ -48,7 +59,12 @@ int main(int argc, char** argv) {
     std::cerr << "react_experiment: " << e.what() << "\n";
     return 2;
   }
-  const auto result = react::experiment::run_experiment(scenario, options);
+  const auto perturbed = react::experiment::perturb_starts(scenario, perturbation);
+  if (!perturbed.ok()) {
+    std::cerr << "react_experiment: " << perturbed.error().message << "\n";
+    return 2;
+  }
+  const auto result = react::experiment::run_experiment(*perturbed, options);
   if (!result.ok()) {
     std::cerr << "react_experiment: " << scenario.name << ": " << result.error().message << "\n";
     return 1;

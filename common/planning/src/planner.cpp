@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <utility>
 
@@ -89,6 +91,12 @@ const RobotPlannerOptions& validated(const RobotPlannerOptions& o) {
   if (!(o.dynamics_margin >= 0.0 && o.dynamics_margin < 1.0)) {
     throw std::invalid_argument("RobotPlanner: dynamics_margin must be in [0, 1)");
   }
+  if (!(std::isfinite(o.continuity_tolerance) && o.continuity_tolerance >= 0.0)) {
+    throw std::invalid_argument("RobotPlanner: continuity_tolerance must be finite and >= 0");
+  }
+  if (!(std::isfinite(o.safety.severity_time_s) && o.safety.severity_time_s > 0.0)) {
+    throw std::invalid_argument("RobotPlanner: safety.severity_time_s must be finite and > 0");
+  }
   const PlannerWeights& w = o.weights;
   for (const double v : {w.inter, w.obs, w.dyn, w.form, w.ctrl, w.time}) {
     if (!std::isfinite(v) || v < 0.0) {
@@ -101,6 +109,10 @@ const RobotPlannerOptions& validated(const RobotPlannerOptions& o) {
 // Scan points this close to a tracked obstacle's disc are taken as its returns [m] (the scan is
 // up to a scan period older than the track).
 constexpr double kGuideObstacleMargin = 0.2;
+// A tracked obstacle's sweep in the guide search: at most this many steps along it and points
+// on each ring (a 1 m/s obstacle over a 4 s horizon at 0.1 m cells takes 40; 0.6 m radius 38).
+constexpr int kMaxGuideSweepSteps = 64;
+constexpr int kMaxGuideRingPoints = 64;
 
 // Linear interpolation of a polyline whose vertex k is at time k * step.
 Eigen::Vector2d interpolate(const std::vector<Eigen::Vector2d>& path, double step, double t) {
@@ -114,6 +126,30 @@ Eigen::Vector2d interpolate(const std::vector<Eigen::Vector2d>& path, double ste
 }
 
 }  // namespace
+
+std::string describe_fallback(const PlannerOutput& output, TimeNs now) {
+  const SafePlan& safe = output.plan;
+  const char* used = nullptr;
+  switch (safe.outcome) {
+    case PlanOutcome::kOptimized:
+      return "";
+    case PlanOutcome::kKeptPrevious:
+      used = "kept the previous plan";
+      break;
+    case PlanOutcome::kBraking:
+      used = "braking";
+      break;
+    case PlanOutcome::kLeastUnsafe:
+      used = "nothing safe, the least unsafe";
+      break;
+  }
+  if (!output.solver_ok) return std::string(used) + ": failed to solve: " + output.solver_error;
+  const SafetyReport& why = safe.candidate_report;
+  char numbers[96];
+  std::snprintf(numbers, sizeof numbers, ": %.3f against %.3f at +%.2f s", why.value, why.limit,
+                to_seconds(why.time - now));
+  return std::string(used) + ": the candidate " + std::string(to_string(why.violation)) + numbers;
+}
 
 SafetyLimits default_planner_safety_limits() {
   SafetyLimits limits;  // the vehicle limits are SafetyLimits' own defaults
@@ -305,21 +341,28 @@ void RobotPlanner::initial_guess(const PlannerInput& input, PlannerOutput& outpu
 
 void RobotPlanner::try_guide_path(const PlannerInput& input, PlannerOutput& output,
                                   double best_cost) {
-  if (input.static_points == nullptr || !guide_search_) return;
-  // The guide goes round the static structure only: scan points on a tracked (moving) obstacle
-  // are left out, P_obs predicts that one in time (a path round where it is now would lead
-  // into where it is going).
+  if (!guide_search_ || (input.static_points == nullptr && input.obstacles == nullptr)) return;
+  // The guide goes round the static structure and round the whole stretch each tracked
+  // obstacle sweeps over the horizon: a path round where it is now would lead into where it is
+  // going, and a robot right behind an obstacle driving its way has a straight-line guess (and
+  // a warm start) through it, whose P_obs gradient has no side to push the robot to. Scan
+  // points on a tracked obstacle are left out (its sweep stands for them).
   guide_points_.clear();
   const double t_obs = to_seconds(input.now) - to_seconds(input.obstacles_stamp);
-  for (const Eigen::Vector2d& q : *input.static_points) {
-    bool moving = false;
-    if (input.obstacles != nullptr) {
-      for (const TrackedObstacle& o : *input.obstacles) {
-        const Eigen::Vector2d centre = o.position + o.velocity * t_obs;
-        if ((q - centre).norm() <= o.radius + kGuideObstacleMargin) moving = true;
+  if (input.static_points != nullptr) {
+    for (const Eigen::Vector2d& q : *input.static_points) {
+      bool moving = false;
+      if (input.obstacles != nullptr) {
+        for (const TrackedObstacle& o : *input.obstacles) {
+          const Eigen::Vector2d centre = o.position + o.velocity * t_obs;
+          if ((q - centre).norm() <= o.radius + kGuideObstacleMargin) moving = true;
+        }
       }
+      if (!moving) guide_points_.push_back(q);
     }
-    if (!moving) guide_points_.push_back(q);
+  }
+  if (input.obstacles != nullptr) {
+    for (const TrackedObstacle& o : *input.obstacles) add_swept_disc(o, t_obs);
   }
   if (!guide_search_->search(input.position, problem_.tail.col(0), guide_points_, guide_path_)) {
     return;
@@ -381,6 +424,33 @@ Eigen::Vector2d RobotPlanner::feasible_start_acceleration(const Eigen::Vector2d&
                                           : a;
 }
 
+void RobotPlanner::add_swept_disc(const TrackedObstacle& obstacle, double t_obs) {
+  // Its centre every guide cell along the constant-velocity prediction from now to the horizon,
+  // and a ring of its radius round each (the search grows every point by d_thr_obs: the ring's
+  // points, a cell apart, cover the disc grown by it up to a few millimetres).
+  const double cell = guide_search_->options().cell;
+  if (!obstacle.position.allFinite() || !obstacle.velocity.allFinite() ||
+      !std::isfinite(obstacle.radius) || obstacle.radius < 0.0 || !std::isfinite(t_obs)) {
+    return;
+  }
+  const Eigen::Vector2d from = obstacle.position + obstacle.velocity * t_obs;
+  const Eigen::Vector2d sweep = obstacle.velocity * options_.horizon_s;
+  const int steps = std::min(kMaxGuideSweepSteps, static_cast<int>(std::ceil(sweep.norm() / cell)));
+  const int ring =
+      obstacle.radius > 0.0
+          ? std::min(kMaxGuideRingPoints,
+                     static_cast<int>(std::ceil(2.0 * std::numbers::pi * obstacle.radius / cell)))
+          : 0;
+  for (int k = 0; k <= steps; ++k) {
+    const Eigen::Vector2d c = steps == 0 ? from : Eigen::Vector2d(from + sweep * k / steps);
+    guide_points_.push_back(c);
+    for (int j = 0; j < ring; ++j) {
+      const double phi = 2.0 * std::numbers::pi * j / ring;
+      guide_points_.push_back(c + obstacle.radius * Eigen::Vector2d(std::cos(phi), std::sin(phi)));
+    }
+  }
+}
+
 Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
   if (!input.position.allFinite() || !input.velocity.allFinite() ||
       !input.acceleration.allFinite()) {
@@ -394,9 +464,24 @@ Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
   }
 
   PlannerOutput output;
-  const Eigen::Vector2d start_acceleration = feasible_start_acceleration(input.acceleration);
+  // The start state: the measured position, and the velocity and acceleration the previous
+  // trajectory has now while the robot follows it (RobotPlannerOptions::continuity_tolerance).
+  Eigen::Vector2d start_velocity = input.velocity;
+  Eigen::Vector2d start_acceleration = input.acceleration;
+  if (options_.continuity_tolerance > 0.0 && previous_ && !previous_->pieces.empty() &&
+      previous_->start_time <= input.now && input.now < previous_->end_time()) {
+    const Eigen::Vector2d v = previous_->velocity_at(input.now);
+    const Eigen::Vector2d a = previous_->acceleration_at(input.now);
+    if (v.allFinite() && a.allFinite() &&
+        (v - input.velocity).norm() <= options_.continuity_tolerance) {
+      start_velocity = v;
+      start_acceleration = a;
+      output.continued_previous = true;
+    }
+  }
+  start_acceleration = feasible_start_acceleration(start_acceleration);
   problem_.head.col(0) = input.position;
-  problem_.head.col(1) = input.velocity;
+  problem_.head.col(1) = start_velocity;
   problem_.head.col(2) = start_acceleration;
   output.goal = adjusted_goal(input);
   output.goal_adjusted = output.goal != input.goal_position;
@@ -450,7 +535,7 @@ Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
   environment.static_points = input.static_points;
   environment.obstacles = input.obstacles;
   environment.obstacles_stamp = input.obstacles_stamp;
-  output.plan = choose_safe_trajectory(output.candidate, previous_, input.position, input.velocity,
+  output.plan = choose_safe_trajectory(output.candidate, previous_, input.position, start_velocity,
                                        start_acceleration, input.now, environment, options_.safety);
   if (output.plan.outcome == PlanOutcome::kBraking) {
     output.plan.trajectory.seq = output.candidate.seq;

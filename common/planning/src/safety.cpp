@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace react::planning {
 
@@ -25,6 +26,81 @@ std::string_view to_string(Violation violation) {
   return "unknown";
 }
 
+namespace {
+
+// How long choose_safe_trajectory's braking trajectory stands after its stop when the check
+// looks at whole trajectories (check_horizon_s 0) [s].
+constexpr double kBrakingHoldS = 1.5;
+
+// The checked span of `trajectory` from `from`: [begin, end] every `step` (end included).
+struct CheckSpan {
+  TimeNs begin = 0;
+  TimeNs end = 0;
+  TimeNs step = 1;
+};
+
+CheckSpan check_span(const PlannedTrajectory& trajectory, TimeNs from, const SafetyLimits& limits) {
+  CheckSpan span;
+  span.begin = std::max(from, trajectory.start_time);
+  span.end = trajectory.end_time();
+  if (limits.check_horizon_s > 0.0 && std::isfinite(limits.check_horizon_s)) {
+    span.end = std::min(span.end, from + from_seconds(limits.check_horizon_s));
+  }
+  span.step = std::max<TimeNs>(1, from_seconds(limits.check_step_s));
+  return span;
+}
+
+// Calls visit(violation, d, limit, d_begin) for each clearance of position p at time t: to
+// every other robot, static point and tracked obstacle, with d_begin the same clearance from
+// p_begin at `begin`; stops at the first call that returns true and returns true then.
+template <class Visit>
+bool visit_clearances(TimeNs t, const Eigen::Vector2d& p, TimeNs begin,
+                      const Eigen::Vector2d& p_begin, const SafetyEnvironment& environment,
+                      const SafetyLimits& limits, Visit visit) {
+  if (environment.others != nullptr) {
+    for (const PlannedTrajectory& other : *environment.others) {
+      if (other.pieces.empty()) continue;
+      const double d = (other.position_at(t) - p).norm();
+      if (d < limits.min_robot_distance &&
+          visit(Violation::kRobotDistance, d, limits.min_robot_distance,
+                (other.position_at(begin) - p_begin).norm())) {
+        return true;
+      }
+    }
+  }
+  if (environment.static_points != nullptr) {
+    for (const Eigen::Vector2d& point : *environment.static_points) {
+      const double d = (point - p).norm();
+      if (d < limits.min_obstacle_clearance &&
+          visit(Violation::kObstacleClearance, d, limits.min_obstacle_clearance,
+                (point - p_begin).norm())) {
+        return true;
+      }
+    }
+  }
+  if (environment.obstacles != nullptr) {
+    const double dt = to_seconds(t - environment.obstacles_stamp);
+    const double dt_begin = to_seconds(begin - environment.obstacles_stamp);
+    for (const TrackedObstacle& obstacle : *environment.obstacles) {
+      const double d = (obstacle.position + obstacle.velocity * dt - p).norm() - obstacle.radius;
+      if (d < limits.min_obstacle_clearance &&
+          visit(Violation::kObstacleClearance, d, limits.min_obstacle_clearance,
+                (obstacle.position + obstacle.velocity * dt_begin - p_begin).norm() -
+                    obstacle.radius)) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+// The next sample time after t in `span` (end + 1 past the end).
+TimeNs next_sample(TimeNs t, const CheckSpan& span) {
+  return t == span.end ? span.end + 1 : std::min(span.end, t + span.step);
+}
+
+}  // namespace
+
 SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
                               const SafetyEnvironment& environment, const SafetyLimits& limits) {
   SafetyReport report;
@@ -33,12 +109,7 @@ SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
     report.time = from;
     return report;
   }
-  const TimeNs begin = std::max(from, trajectory.start_time);
-  TimeNs end = trajectory.end_time();
-  if (limits.check_horizon_s > 0.0 && std::isfinite(limits.check_horizon_s)) {
-    end = std::min(end, from + from_seconds(limits.check_horizon_s));
-  }
-  const TimeNs step = std::max<TimeNs>(1, from_seconds(limits.check_step_s));
+  const CheckSpan span = check_span(trajectory, from, limits);
   const double slack = 1.0 + limits.tolerance;
   const auto fail = [&report](Violation v, TimeNs t, double value, double limit) {
     report = SafetyReport{v, t, value, limit};
@@ -46,11 +117,8 @@ SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
   // Already closer than a threshold at the start (after a stop beside another robot, or
   // tracking error): not a violation as long as the trajectory gets no closer than it is, or no
   // plan could ever pass and the robots would stay stuck where they are.
-  const Eigen::Vector2d p_begin = trajectory.position_at(begin);
-  const auto too_close = [](double d, double limit, double d_begin) {
-    return d < limit && d < d_begin;
-  };
-  for (TimeNs t = begin; t <= end; t = (t == end) ? end + 1 : std::min(end, t + step)) {
+  const Eigen::Vector2d p_begin = trajectory.position_at(span.begin);
+  for (TimeNs t = span.begin; t <= span.end; t = next_sample(t, span)) {
     const Eigen::Vector2d p = trajectory.position_at(t);
     const Eigen::Vector2d v = trajectory.velocity_at(t);
     const Eigen::Vector2d a = trajectory.acceleration_at(t);
@@ -74,50 +142,41 @@ SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
         return report;
       }
     }
-    if (environment.others != nullptr) {
-      for (const PlannedTrajectory& other : *environment.others) {
-        if (other.pieces.empty()) continue;
-        const double d = (other.position_at(t) - p).norm();
-        if (d < limits.min_robot_distance &&
-            too_close(d, limits.min_robot_distance, (other.position_at(begin) - p_begin).norm())) {
-          fail(Violation::kRobotDistance, t, d, limits.min_robot_distance);
-          return report;
-        }
-      }
-    }
-    if (environment.static_points != nullptr) {
-      for (const Eigen::Vector2d& point : *environment.static_points) {
-        const double d = (point - p).norm();
-        if (d < limits.min_obstacle_clearance &&
-            too_close(d, limits.min_obstacle_clearance, (point - p_begin).norm())) {
-          fail(Violation::kObstacleClearance, t, d, limits.min_obstacle_clearance);
-          return report;
-        }
-      }
-    }
-    if (environment.obstacles != nullptr) {
-      const double dt = to_seconds(t - environment.obstacles_stamp);
-      const double dt_begin = to_seconds(begin - environment.obstacles_stamp);
-      for (const TrackedObstacle& obstacle : *environment.obstacles) {
-        const Eigen::Vector2d at = obstacle.position + obstacle.velocity * dt;
-        const double d = (at - p).norm() - obstacle.radius;
-        if (d < limits.min_obstacle_clearance &&
-            too_close(d, limits.min_obstacle_clearance,
-                      (obstacle.position + obstacle.velocity * dt_begin - p_begin).norm() -
-                          obstacle.radius)) {
-          fail(Violation::kObstacleClearance, t, d, limits.min_obstacle_clearance);
-          return report;
-        }
-      }
+    const auto too_close = [&](Violation violation, double d, double limit, double d_begin) {
+      if (d >= d_begin) return false;
+      fail(violation, t, d, limit);
+      return true;
+    };
+    if (visit_clearances(t, p, span.begin, p_begin, environment, limits, too_close)) {
+      return report;
     }
   }
   return report;
 }
 
+double clearance_severity(const PlannedTrajectory& trajectory, TimeNs from,
+                          const SafetyEnvironment& environment, const SafetyLimits& limits) {
+  if (trajectory.pieces.empty()) return std::numeric_limits<double>::infinity();
+  const CheckSpan span = check_span(trajectory, from, limits);
+  const Eigen::Vector2d p_begin = trajectory.position_at(span.begin);
+  double severity = 0.0;
+  for (TimeNs t = span.begin; t <= span.end; t = next_sample(t, span)) {
+    const Eigen::Vector2d p = trajectory.position_at(t);
+    if (!p.allFinite()) return std::numeric_limits<double>::infinity();
+    const double urgency = 1.0 / (to_seconds(t - span.begin) + limits.severity_time_s);
+    visit_clearances(t, p, span.begin, p_begin, environment, limits,
+                     [&](Violation, double d, double limit, double d_begin) {
+                       severity = std::max(severity, (std::min(limit, d_begin) - d) * urgency);
+                       return false;
+                     });
+  }
+  return severity;
+}
+
 PlannedTrajectory braking_trajectory(const Eigen::Vector2d& position,
                                      const Eigen::Vector2d& velocity,
                                      const Eigen::Vector2d& acceleration, TimeNs now,
-                                     double max_deceleration) {
+                                     double max_deceleration, double hold_s) {
   // A rest-to-rest-like quintic from (p, v, a) to (p + d u, 0, 0): with duration T and stop
   // distance d = v T / 2 the mean deceleration is v / T; T = 1.875 v / a_max keeps the peak of
   // the quintic's deceleration profile near a_max. A standing robot gets a short hold.
@@ -151,6 +210,13 @@ PlannedTrajectory braking_trajectory(const Eigen::Vector2d& position,
   braking.start_time = now;
   braking.stamp = now;
   braking.pieces = {piece};
+  if (hold_s > 0.0 && std::isfinite(hold_s)) {
+    QuinticPiece hold;
+    hold.duration = hold_s;
+    hold.coefficients.setZero();
+    hold.coefficients.col(0) = end;
+    braking.pieces.push_back(hold);
+  }
   return braking;
 }
 
@@ -172,25 +238,44 @@ SafePlan choose_safe_trajectory(const PlannedTrajectory& candidate,
     plan.outcome = PlanOutcome::kKeptPrevious;
     return plan;
   }
+  // Standing after the stop for as long as the check looks ahead: a robot braking in the way
+  // of an obstacle that will hit it once it stands must not pass.
   plan.trajectory =
-      braking_trajectory(position, velocity, acceleration, now, limits.max_acceleration);
+      braking_trajectory(position, velocity, acceleration, now, limits.max_acceleration,
+                         limits.check_horizon_s > 0.0 ? limits.check_horizon_s : kBrakingHoldS);
   plan.trajectory.robot_id = candidate.robot_id;
   plan.trajectory.formation_id = candidate.formation_id;
   plan.outcome = PlanOutcome::kBraking;
   const SafetyReport braking = check_trajectory(plan.trajectory, now, environment, limits);
   if (braking.ok()) return plan;
-  // Nothing is safe: delay the first violation as long as possible. The candidate and the
-  // previous plan take over only when strictly later (and not for a non-finite trajectory).
-  TimeNs latest = braking.time;
+  // Nothing is safe: the least severe clearance violation (safety.hpp), then the latest first
+  // violation. The candidate and the previous plan take over only when strictly better (and
+  // never a non-finite trajectory).
+  struct Rank {
+    double severity;
+    TimeNs first_violation;
+    bool better_than(const Rank& other) const {
+      constexpr double kEqual = 1e-9;  // [m/s]
+      if (severity < other.severity - kEqual) return true;
+      return severity <= other.severity + kEqual && first_violation > other.first_violation;
+    }
+  };
+  const auto rank = [&](const PlannedTrajectory& t, const SafetyReport& r) {
+    return Rank{clearance_severity(t, now, environment, limits), r.time};
+  };
+  Rank best = rank(plan.trajectory, braking);
   const auto usable = [](const SafetyReport& r) { return r.violation != Violation::kNonFinite; };
-  if (usable(plan.candidate_report) && plan.candidate_report.time > latest) {
-    latest = plan.candidate_report.time;
-    plan.trajectory = candidate;
-    plan.outcome = PlanOutcome::kLeastUnsafe;
+  if (usable(plan.candidate_report)) {
+    const Rank r = rank(candidate, plan.candidate_report);
+    if (r.better_than(best)) {
+      best = r;
+      plan.trajectory = candidate;
+      plan.outcome = PlanOutcome::kLeastUnsafe;
+    }
   }
   if (previous && !previous->pieces.empty() && previous->end_time() > now) {
     const SafetyReport kept = check_trajectory(*previous, now, environment, limits);
-    if (usable(kept) && kept.time > latest) {
+    if (usable(kept) && rank(*previous, kept).better_than(best)) {
       plan.trajectory = *previous;
       plan.outcome = PlanOutcome::kKeptPrevious;
     }

@@ -298,6 +298,30 @@ TimeToCollision time_to_collision(const AebInputs& inputs, const VehicleOptions&
     return false;
   };
 
+  // The ego at rest where it is: what a moving object does to it if it brakes (aeb.hpp,
+  // "Braking must help").
+  EgoSamples at_rest;
+  at_rest.count = samples.count;
+  at_rest.step = samples.step;
+  const OrientedBox body_now = footprint_at(ego.pose, vehicle);
+  for (int k = 0; k <= at_rest.count; ++k) {
+    at_rest.time[k] = std::min(options.horizon_s, k * options.step_s);
+    at_rest.body[k] = body_now;
+  }
+  // A moving object's threat at `ttc` counts unless it reaches the ego at rest no later:
+  // then braking cannot delay the contact (it comes from behind or the side, faster than the
+  // ego leaves), and is left to the planner, which can get the robot out of the way.
+  const auto braking_helps = [&](double ttc, double closing_at_rest, auto clearance_at_rest) {
+    if (!std::isfinite(ttc) || ttc >= result.ttc) return true;  // `consider` drops it anyway
+    const double at_rest_ttc = first_threat(at_rest, options.margin, closing_at_rest,
+                                            ttc + options.step_s, clearance_at_rest);
+    if (at_rest_ttc <= ttc) {
+      result.braking_cannot_help = true;
+      return false;
+    }
+    return true;
+  };
+
   for (int arc = 0; arc < arcs; ++arc) {
     ArcMotion ego_motion;
     ego_motion.start = ego.pose;
@@ -320,12 +344,17 @@ TimeToCollision time_to_collision(const AebInputs& inputs, const VehicleOptions&
       const double reach = ego_reach + velocity.norm() * options.horizon_s + o.radius;
       if ((centre - here).norm() > reach) continue;
       const double closing = samples.max_speed + velocity.norm();
-      consider(first_threat(samples, options.margin, closing, result.ttc,
-                            [&](int k) {
-                              const Eigen::Vector2d c = centre + velocity * samples.time[k];
-                              return signed_distance(samples.body[k], c) - o.radius;
-                            }),
-               ThreatKind::kObstacle, i);
+      const auto clearance_to = [&](const EgoSamples& at) {
+        return [&](int k) {
+          const Eigen::Vector2d c = centre + velocity * at.time[k];
+          return signed_distance(at.body[k], c) - o.radius;
+        };
+      };
+      const double ttc =
+          first_threat(samples, options.margin, closing, result.ttc, clearance_to(samples));
+      if (braking_helps(ttc, velocity.norm(), clearance_to(at_rest))) {
+        consider(ttc, ThreatKind::kObstacle, i);
+      }
     }
 
     // Other robots.
@@ -338,14 +367,17 @@ TimeToCollision time_to_collision(const AebInputs& inputs, const VehicleOptions&
       const double from = stale ? 0.0 : age;  // static at the last pose: no extrapolation
       const double reach = ego_reach + std::abs(motion.speed) * options.horizon_s + ego_body_reach;
       if ((motion.at(from).position - here).norm() > reach) continue;
-      const double closing = samples.max_speed + fastest_point(motion, ego_body_reach);
-      consider(first_threat(samples, options.margin, closing, result.ttc,
-                            [&](int k) {
-                              return signed_distance(
-                                  samples.body[k],
-                                  footprint_at(motion.at(from + samples.time[k]), vehicle));
-                            }),
-               ThreatKind::kRobot, i);
+      const double other_speed = fastest_point(motion, ego_body_reach);
+      const auto clearance_to = [&](const EgoSamples& at) {
+        return [&](int k) {
+          return signed_distance(at.body[k], footprint_at(motion.at(from + at.time[k]), vehicle));
+        };
+      };
+      const double ttc = first_threat(samples, options.margin, samples.max_speed + other_speed,
+                                      result.ttc, clearance_to(samples));
+      if (braking_helps(ttc, other_speed, clearance_to(at_rest))) {
+        consider(ttc, ThreatKind::kRobot, i);
+      }
     }
 
     for (std::size_t i = 0; i < inputs.scan_points.size(); ++i) {

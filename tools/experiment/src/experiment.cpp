@@ -1,11 +1,14 @@
 #include "react/experiment/experiment.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <memory>
 #include <optional>
+#include <random>
 #include <vector>
 
 #include "react/agent/controller.hpp"
@@ -44,6 +47,27 @@ struct Robot {
 };
 
 }  // namespace
+
+Result<config::ScenarioConfig> perturb_starts(const config::ScenarioConfig& scenario,
+                                              const StartPerturbation& perturbation) {
+  const auto valid = [](double sigma) { return std::isfinite(sigma) && sigma >= 0.0; };
+  if (!valid(perturbation.position_sigma_m) || !valid(perturbation.heading_sigma_rad)) {
+    return Error{"start perturbation: the sigmas must be finite and >= 0, got position " +
+                 std::to_string(perturbation.position_sigma_m) + " m, heading " +
+                 std::to_string(perturbation.heading_sigma_rad) + " rad"};
+  }
+  config::ScenarioConfig perturbed = scenario;
+  std::mt19937_64 generator(perturbation.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (config::ScenarioRobot& robot : perturbed.robots) {
+    const double dx = normal(generator);
+    const double dy = normal(generator);
+    const double dheading = normal(generator);
+    robot.pose.position += perturbation.position_sigma_m * Eigen::Vector2d(dx, dy);
+    robot.pose.heading += perturbation.heading_sigma_rad * dheading;
+  }
+  return perturbed;
+}
 
 Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
                                         const ExperimentOptions& options) {
@@ -206,7 +230,14 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
                        " at t = " + std::to_string(to_seconds(now)) + " s: " + out.error().message};
         }
         ++result.planning_cycles;
-        if (out->plan.outcome != planning::PlanOutcome::kOptimized) ++result.safety_fallbacks;
+        if (out->plan.outcome != planning::PlanOutcome::kOptimized) {
+          ++result.safety_fallbacks;
+          if (spdlog::should_log(spdlog::level::debug)) {
+            spdlog::debug("t {:.2f} s: robot {} at ({:.2f}, {:.2f}): safety fallback ({})",
+                          to_seconds(now - start), r.id, r.state.pose.position.x(),
+                          r.state.pose.position.y(), planning::describe_fallback(*out, now));
+          }
+        }
         chosen[i] = out->plan.trajectory;
       }
       for (std::size_t i = 0; i < robots.size(); ++i) robots[i].trajectory = std::move(chosen[i]);

@@ -73,13 +73,25 @@ struct RobotPlannerOptions {
   // O(N^2) cost per sample of f_e.
   int formation_neighbours = 8;
   bool optimize_durations = true;  // false: JSTP-Spatial
+  // The start state's velocity and acceleration come from the previous trajectory at `now`
+  // while its velocity there is within this of the measured one [m/s], >= 0 (0: always the
+  // measured state); the position is always the measured one. Replanning every cycle from a
+  // robot at rest, whose measured acceleration is 0, starts every plan at rest with zero
+  // acceleration: the controller tracks the first 50 ms of each, which barely move, and the
+  // robot never gets going (robot 6 of dynamic_obstacle after an AEB stop, 2026-12-18). From the
+  // previous trajectory's state the plan goes on where the last one was; a robot that does not
+  // follow it (held by the AEB, or blocked) is planned from its measured state again. Default
+  // 0.3: above the drive's lag behind a reference accelerating at a_max (2 m/s^2 x its 0.1 s
+  // speed time constant).
+  double continuity_tolerance = 0.3;
   // Move a goal that lies within d_thr_obs + penalty_margin of an obstacle (static point, or a
   // dynamic obstacle predicted to the horizon) radially out of it: a goal inside an obstacle
   // makes every trajectory ending there unsafe, and the safety check would reject them all.
   bool adjust_goal = true;
   // Guide path (DESIGN.md: an optimiser stuck beside an obstacle stops the robot; "seed from a
-  // collision-free path"): with static obstacle points, a grid search (A*, 8-connected) from the
-  // robot to the goal around the points, each grown by d_thr_obs, gives a third initial guess
+  // collision-free path"): with static obstacle points or tracked obstacles, a grid search (A*,
+  // 8-connected) from the robot to the goal around the points and the stretch each tracked
+  // obstacle sweeps over the horizon, grown by d_thr_obs, gives a third initial guess
   // (the path resampled evenly over the horizon) next to the warm start and the straight line;
   // the cheapest of them is used (GuidePathSearch, with clearance d_thr_obs). guide_cell: the
   // search grid's cell [m], > 0 (0: no guide); guide_margin: how far the search box extends
@@ -143,12 +155,19 @@ struct PlannerOutput {
   InitialGuess initial_guess = InitialGuess::kStraightLine;
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();  // the tail position used (after adjust_goal)
   bool goal_adjusted = false;
+  // The start velocity and acceleration were the previous trajectory's (continuity_tolerance).
+  bool continued_previous = false;
   bool solver_ok = false;       // false: JSTP failed (solver_error); the plan is a fallback
   std::string solver_error;     // empty when solver_ok
   JstpResult solver;            // stats of the solve (iterations, evaluations, cost, time_capped)
   PlannerTermValues terms;      // at the solution (zero when !solver_ok)
   PlannedTrajectory candidate;  // the optimised trajectory before the safety check
 };
+
+// One line on a cycle's safety fallback for the logs: what was used instead of the candidate
+// and why the candidate failed, e.g. "braking: the candidate too close to an obstacle: 0.291
+// against 0.300 at +1.42 s" (or the solver's error); "" when the candidate was used.
+std::string describe_fallback(const PlannerOutput& output, TimeNs now);
 
 // The formation columns P_form is built on for robot `ego`: ego and the `neighbours` columns
 // whose offsets are nearest to ego's (ties by index), in ascending order; every column when
@@ -181,6 +200,9 @@ class RobotPlanner {
   // evenly resampled as the M - 1 initial points) if there is one and it is cheaper than
   // best_cost (the current guess's cost).
   void try_guide_path(const PlannerInput& input, PlannerOutput& output, double best_cost);
+  // Adds to guide_points_ what `obstacle` (tracked, t_obs after its stamp) sweeps over the
+  // horizon under its constant-velocity prediction; a non-finite obstacle adds nothing.
+  void add_swept_disc(const TrackedObstacle& obstacle, double t_obs);
   Result<bool> prepare_formation(const PlannerInput& input);
   Eigen::Vector2d adjusted_goal(const PlannerInput& input) const;
   // The start acceleration MINCO and the fallbacks use: the measured one, scaled back to
@@ -207,7 +229,8 @@ class RobotPlanner {
   Eigen::Matrix2Xd warm_points_;             // the warm start while the straight line is tried
   Eigen::Matrix2Xd best_points_;             // the cheapest guess so far
   // The guide path search (none when guide_cell is 0), its input (the static points without
-  // the tracked obstacles' returns) and its polyline; reused: no allocation once grown.
+  // the tracked obstacles' returns, and the tracked obstacles' sweeps) and its polyline;
+  // reused: no allocation once grown.
   std::optional<GuidePathSearch> guide_search_;
   std::vector<Eigen::Vector2d> guide_points_;
   std::vector<Eigen::Vector2d> guide_path_;

@@ -32,6 +32,10 @@ struct SafetyLimits {
   // obstacle of scenario transition hit a robot that braked in its way.)
   double check_horizon_s = 0.0;
   double curvature_min_speed = 0.05;  // [m/s]; below it curvature is not checked (undefined)
+  // clearance_severity's time offset [s], > 0: a clearance broken now weighs as much as one
+  // broken (1 + t / severity_time_s) times as deep t from now. Default 0.5: the time a stop
+  // from full speed takes.
+  double severity_time_s = 0.5;
 };
 
 // What the trajectory is checked against. Pointers are not owned and may be null (= none).
@@ -67,20 +71,36 @@ struct SafetyReport {
 SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
                               const SafetyEnvironment& environment, const SafetyLimits& limits);
 
+// How severely `trajectory` breaks the clearances over the span check_trajectory samples
+// [m/s]: the largest (min(limit, d_begin) - d) / (t - begin + severity_time_s) over its samples
+// t and over the other robots, static points and tracked obstacles, where d is a clearance under
+// its limit and d_begin the same clearance at the span's start `begin` (a trajectory that starts
+// too close is measured from where it starts). How deep, over how soon: a stop in the way of an
+// obstacle that will hit the robot is far more severe than squeezing past it, and running into
+// a wall now more than creeping up to it. 0 when every clearance is kept, +infinity for an empty
+// or non-finite trajectory. The speed, acceleration and curvature limits are not part of it.
+double clearance_severity(const PlannedTrajectory& trajectory, TimeNs from,
+                          const SafetyEnvironment& environment, const SafetyLimits& limits);
+
 // A single quintic from the current state (p, v, a) to rest, straight along the current
-// velocity, decelerating within max_deceleration: the fallback when nothing else is safe.
+// velocity, decelerating within max_deceleration: the fallback when nothing else is safe. With
+// hold_s > 0 a second piece stands still there for hold_s [s], so that checks, and the other
+// robots, see the robot stand after the stop (choose_safe_trajectory holds it for the check
+// horizon).
 PlannedTrajectory braking_trajectory(const Eigen::Vector2d& position,
                                      const Eigen::Vector2d& velocity,
                                      const Eigen::Vector2d& acceleration, TimeNs now,
-                                     double max_deceleration);
+                                     double max_deceleration, double hold_s = 0.0);
 
 enum class PlanOutcome {
   kOptimized,     // the new trajectory passed the check
   kKeptPrevious,  // it failed; the previous trajectory is still safe from now on
   kBraking,       // both failed (or there was no previous one): braking
-  // Braking failed too (a tracked obstacle comes at the robot): of the three, the one whose
-  // first violation is latest, so that a robot gets out of a crossing obstacle's way rather
-  // than stopping in it. Never chosen while braking passes.
+  // Braking failed too (a tracked obstacle comes at the robot): of the three, the one with the
+  // smallest clearance_severity, then the latest first violation, so that a robot gets out of
+  // the way of an obstacle coming at it rather than stopping in it; a speed, acceleration or
+  // curvature limit exceeded by the candidate weighs less than a clearance. Never chosen while
+  // braking passes. (kKeptPrevious when the previous trajectory is the least unsafe.)
   kLeastUnsafe,
 };
 

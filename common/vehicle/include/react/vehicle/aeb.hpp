@@ -49,6 +49,14 @@
 // look static, would trigger the AEB at every formation speed. Only fresh states (age <=
 // max_mask_age_s) mask points; older ones are still predicted but hide nothing.
 //
+// Braking must help: a moving object (tracked obstacle, other robot) that reaches the robot at
+// rest where it is now no later than it reaches the robot on its predicted arc is no threat for
+// the AEB. Braking cannot delay that contact, and a stopped robot with an obstacle coming from
+// behind or the side would stay braked (the TTC only shrinks) until it is hit; getting out of
+// the way is the planner's job. An object that comes head-on, or that the robot drives into,
+// reaches the robot at rest later (or never) and stays a threat; static scan points never
+// reach a robot at rest.
+//
 // Collision test: the robot's body box (footprint.hpp) at the predicted pose against each
 // object, sampled every step_s up to horizon_s. An object is a threat at time t when its
 // clearance to the body falls below `margin` and is smaller than it is now: an object that does not
@@ -125,6 +133,9 @@ struct TimeToCollision {
   std::size_t index = 0;    // its index in scan_points, obstacles or robots
   std::size_t ignored = 0;  // non-finite or non-physical inputs skipped
   std::size_t stale = 0;    // robot states and obstacles older than max_state_age_s (static)
+  // A moving object's threat was left out: it reaches the ego at rest no later than the moving
+  // ego, braking cannot help (see "Braking must help" above).
+  bool braking_cannot_help = false;
 };
 
 // The TTC of `inputs` (see above). Invalid `vehicle` or `options` give TTC 0, kInvalidInput.

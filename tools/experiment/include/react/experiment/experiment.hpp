@@ -45,6 +45,22 @@ struct ExperimentResult : sim::RunSummary {
   std::optional<render::RunRecord> record;
 };
 
+// Monte Carlo over the start poses (the multi-process runs never start two robots exactly
+// where the scenario puts them, and their timing differs from run to run): each robot's start
+// pose moved by independent normal offsets, x and y with position_sigma_m, the heading with
+// heading_sigma_rad, drawn in the scenario's robot order from a generator seeded with `seed`.
+// Deterministic: the same seed and sigmas give the same poses. Sigmas of 0 change nothing.
+struct StartPerturbation {
+  std::uint64_t seed = 0;
+  double position_sigma_m = 0.0;   // [m], finite and >= 0
+  double heading_sigma_rad = 0.0;  // [rad], finite and >= 0
+};
+
+// `scenario` with its robots' start poses perturbed (a robot moved into an obstacle shows as
+// a collision at the start). Errors: a sigma that is negative or not finite.
+Result<config::ScenarioConfig> perturb_starts(const config::ScenarioConfig& scenario,
+                                              const StartPerturbation& perturbation);
+
 // Runs `scenario`. Errors: the map or an obstacle cannot be loaded, the manager cannot form the
 // formation, a planner or controller rejects its options.
 Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
