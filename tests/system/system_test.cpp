@@ -183,17 +183,21 @@ TEST(SystemNetworkNamespaces, ConvergenceAcrossNamespacesOverUdpOnly) {
 // the goal in 23.2 to 25.9 s, f_e mean 0.05 to 0.10, no collision (7 with tools/launch/
 // run_simulation.sh, ./react demo, 2 in this test, 2026-12-18; the harness 23.2 s, 0.039); in
 // one robot 3 stayed 0.61 m behind its front slot, jammed behind the centre robot after the
-// change back to three columns (the harness without the obstacle jams the same way).
+// change back to three columns (the harness without the obstacle jams the same way). At
+// c34eeb8: 8 of 9 in 23.2 to 29.2 s (8 with run_simulation.sh, 1 in this test); in one robot 6
+// stayed 1.1 m off its slot after the change back to three columns.
 constexpr const char* kTransitionCrossing =
     "transition: a crossing obstacle hits a robot that braked in its way (crossing at the goal, "
     "start_s 12: 3 of 6 multi-process runs; as now, start_s 6: 0 of 10), or a robot jams behind "
-    "another at the goal after the change back to three columns (1 of 10); the harness passes";
+    "another at the goal after the change back to three columns (1 of 10, at c34eeb8 1 of 9); "
+    "the harness passes";
 // Obstacle_rich as processes: in 3 of 7 runs on 2026-12-18 (3 with run_simulation.sh, 4 in this
 // test) robots jammed between the obstacles at x 9 to 10 m, the formation's centre going on to
 // the goal without them: twice they stayed there (1 and 4 robots, 4 to 8 m off their slots),
 // once they got free and the goal came at 54.7 s against the harness's 31.3 s (f_e mean 0.66
 // against 0.14); no collision. On 2026-12-12 it reached the goal in time in 3 of 3. The
-// harness passes.
+// harness passes. At c34eeb8: 6 of 6 reached the goal, 5 at 31.26 s as the harness, one at
+// 40.6 s (5 with run_simulation.sh, 1 in this test).
 constexpr const char* kObstacleRichJam =
     "obstacle_rich: robots jam between the obstacles at x 9 to 10 m and miss the goal or reach it "
     "late in some multi-process runs (2026-12-18: 3 of 7), without a collision; the in-process "
@@ -203,14 +207,17 @@ constexpr const char* kObstacleRichJam =
 //  - convergence: f_e mean 0.06 against 0.003, goal within 2 s;
 //  - transition (crossing at the goal then): f_e mean 0.08 to 0.10 against 0.07, goal within
 //    1.5 s (3 runs); for the crossing as now see kTransitionCrossing;
-//  - dynamic_obstacle: f_e mean 0.12 to 0.34 against 0.03, goal up to 3.9 s later (3 runs): the
-//    overtaking takes longer in some runs, the formation stretched meanwhile;
+//  - dynamic_obstacle: f_e mean 0.12 to 0.34 against 0.03, goal up to 3.9 s later (3 runs), and
+//    on 2026-12-18 the goal missed in 2 of 11 runs (robot 4 trailing the obstacle for 20 s).
+//    With the planner and AEB changes of c34eeb8 (the in-process Monte Carlo from perturbed
+//    starts found the same failure): 9 of 9 at 19.34 s as the harness, f_e mean 0.021 to 0.034
+//    against 0.028 (8 with run_simulation.sh, 1 in this test), so it is held to the defaults;
 //  - obstacle_rich: f_e mean 0.16 to 0.34 against 0.14, goal up to 6.9 s later (3 runs): robots
 //    wait beside obstacles longer.
 INSTANTIATE_TEST_SUITE_P(Scenarios, SystemTest,
                          ::testing::Values(Expectation{"convergence"},
                                            Expectation{"transition", 0.1, 0.0, kTransitionCrossing},
-                                           Expectation{"dynamic_obstacle", 0.4, 0.25},
+                                           Expectation{"dynamic_obstacle"},
                                            Expectation{"obstacle_rich", 0.4, 0.25,
                                                        kObstacleRichJam}),
                          [](const auto& p) { return std::string(p.param.scenario); });
