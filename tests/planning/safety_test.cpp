@@ -177,6 +177,29 @@ TEST(ChooseSafeTrajectory, WithNothingSafeTheLeastSevereThenTheLatestFirstViolat
   EXPECT_EQ(stop.trajectory, short_stop);
 }
 
+// Braking stands for the check horizon; the standing is checked against the tracked obstacles,
+// not the other robots: they see the braking trajectory and plan round the robot that stands.
+// (Checked against them too, robots stopped among others whose plans passed close found
+// nothing safe, drove on the least unsafe plans into each other and jammed under their AEBs:
+// transition with the obstacle crossing at the goal, in the harness and as processes.)
+TEST(ChooseSafeTrajectory, BrakingStandsAndTheOtherRobotsPlanRoundIt) {
+  const std::vector<PlannedTrajectory> others = {line({-1.0, 0.3}, {1.0, 0.3}, 2.0)};
+  SafetyEnvironment environment;
+  environment.others = &others;
+  SafetyLimits limits;
+  limits.min_robot_distance = 0.35;
+  limits.check_horizon_s = 1.5;
+  const PlannedTrajectory too_fast = line({0, 0}, {0, -2.4}, 2.0);  // 1.2 m/s
+  const SafePlan plan = choose_safe_trajectory(too_fast, std::nullopt, {0, 0}, {0, 0}, {0, 0}, 0,
+                                               environment, limits);
+  EXPECT_EQ(plan.candidate_report.violation, Violation::kSpeed);
+  EXPECT_EQ(plan.outcome, PlanOutcome::kBraking);
+  ASSERT_EQ(plan.trajectory.pieces.size(), 2u);  // the stop and the standing
+  // The other robot passes 0.3 m from where it stands, 1 s on: the standing alone fails the
+  // check against it.
+  EXPECT_FALSE(check_trajectory(plan.trajectory, 0, environment, limits).ok());
+}
+
 TEST(ChooseSafeTrajectory, WithAnObstacleComingFromBehindTheRobotGetsOutOfItsWay) {
   // A disc (radius 0.1 m) closing in from 0.45 m behind at 0.5 m/s on a robot at 0.2 m/s:
   // braking holds the robot in its way until it is hit. A candidate that drives off at

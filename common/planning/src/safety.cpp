@@ -238,15 +238,23 @@ SafePlan choose_safe_trajectory(const PlannedTrajectory& candidate,
     plan.outcome = PlanOutcome::kKeptPrevious;
     return plan;
   }
-  // Standing after the stop for as long as the check looks ahead: a robot braking in the way
-  // of an obstacle that will hit it once it stands must not pass.
+  // Braking, then standing for as long as the check looks ahead. The stop is checked against
+  // everything, the standing against the tracked obstacles only: the other robots plan round a
+  // standing robot (its trajectory tells them where it stands), an obstacle does not, and a
+  // robot that brakes in the way of one that will hit it once it stands must not pass.
   plan.trajectory =
       braking_trajectory(position, velocity, acceleration, now, limits.max_acceleration,
                          limits.check_horizon_s > 0.0 ? limits.check_horizon_s : kBrakingHoldS);
   plan.trajectory.robot_id = candidate.robot_id;
   plan.trajectory.formation_id = candidate.formation_id;
   plan.outcome = PlanOutcome::kBraking;
-  const SafetyReport braking = check_trajectory(plan.trajectory, now, environment, limits);
+  PlannedTrajectory stop = plan.trajectory;
+  stop.pieces.resize(1);
+  SafetyEnvironment obstacles_only;
+  obstacles_only.obstacles = environment.obstacles;
+  obstacles_only.obstacles_stamp = environment.obstacles_stamp;
+  SafetyReport braking = check_trajectory(stop, now, environment, limits);
+  if (braking.ok()) braking = check_trajectory(plan.trajectory, now, obstacles_only, limits);
   if (braking.ok()) return plan;
   // Nothing is safe: the least severe clearance violation (safety.hpp), then the latest first
   // violation. The candidate and the previous plan take over only when strictly better (and
@@ -263,7 +271,9 @@ SafePlan choose_safe_trajectory(const PlannedTrajectory& candidate,
   const auto rank = [&](const PlannedTrajectory& t, const SafetyReport& r) {
     return Rank{clearance_severity(t, now, environment, limits), r.time};
   };
-  Rank best = rank(plan.trajectory, braking);
+  Rank best{std::max(clearance_severity(stop, now, environment, limits),
+                     clearance_severity(plan.trajectory, now, obstacles_only, limits)),
+            braking.time};
   const auto usable = [](const SafetyReport& r) { return r.violation != Violation::kNonFinite; };
   if (usable(plan.candidate_report)) {
     const Rank r = rank(candidate, plan.candidate_report);

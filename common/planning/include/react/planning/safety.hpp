@@ -95,7 +95,10 @@ PlannedTrajectory braking_trajectory(const Eigen::Vector2d& position,
 enum class PlanOutcome {
   kOptimized,     // the new trajectory passed the check
   kKeptPrevious,  // it failed; the previous trajectory is still safe from now on
-  kBraking,       // both failed (or there was no previous one): braking
+  // Both failed (or there was no previous one): braking, then standing for the check horizon
+  // (braking_trajectory's hold). The stop passed the check against everything, the standing
+  // against the tracked obstacles (other robots plan round a standing robot, obstacles do not).
+  kBraking,
   // Braking failed too (a tracked obstacle comes at the robot): of the three, the one with the
   // smallest clearance_severity, then the latest first violation, so that a robot gets out of
   // the way of an obstacle coming at it rather than stopping in it; a speed, acceleration or
