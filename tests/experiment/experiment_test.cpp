@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace react::experiment {
@@ -21,6 +22,15 @@ ExperimentOptions options() {
   o.planner = config::load_planner(kConfig / "planner.yaml");
   o.vehicle = config::load_vehicle(kConfig / "vehicle.yaml");
   return o;
+}
+
+// At the goal, conflict-free, nobody touching anybody (0.3 m between robots) or anything.
+void expect_clean_run(const ExperimentResult& r) {
+  EXPECT_TRUE(r.goal_reached);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_EQ(r.assignment_conflicts, 0);
+  EXPECT_GT(r.min_robot_distance, 0.3);
+  EXPECT_GT(r.min_obstacle_clearance, 0.0);
 }
 
 TEST(Experiment, ConvergenceReachesTheGoalInFormationWithoutCollisions) {
@@ -57,12 +67,8 @@ TEST(Experiment, TransitionChangesColumnsTwiceAndReachesTheGoalWithoutCollisions
       config::load_scenario(kConfig / "scenarios" / "transition.yaml");
   const Result<ExperimentResult> result = run_experiment(scenario, options());
   ASSERT_TRUE(result.ok()) << result.error().message;
-  EXPECT_TRUE(result->goal_reached);
+  expect_clean_run(*result);
   EXPECT_EQ(result->formation_changes, 2);
-  EXPECT_EQ(result->assignment_conflicts, 0);
-  EXPECT_EQ(result->collisions, 0);
-  EXPECT_GT(result->min_robot_distance, 0.3);
-  EXPECT_GT(result->min_obstacle_clearance, 0.0);
 }
 
 // Sec. V-C 2: five robots through the dense obstacle field, seen only by their LiDARs. Robots
@@ -73,11 +79,7 @@ TEST(Experiment, ObstacleRichReachesTheGoalWithoutCollisions) {
       config::load_scenario(kConfig / "scenarios" / "obstacle_rich.yaml");
   const Result<ExperimentResult> result = run_experiment(scenario, options());
   ASSERT_TRUE(result.ok()) << result.error().message;
-  EXPECT_TRUE(result->goal_reached);
-  EXPECT_EQ(result->collisions, 0);
-  EXPECT_GT(result->min_robot_distance, 0.3);
-  EXPECT_GT(result->min_obstacle_clearance, 0.0);
-  EXPECT_EQ(result->assignment_conflicts, 0);
+  expect_clean_run(*result);
 }
 
 // Sec. V-C 3 from starts a few centimetres off the scenario's, as the multi-process runs never
@@ -115,11 +117,10 @@ TEST(Experiment, DynamicObstacleFromPerturbedStartsOvertakesAndReachesTheGoal) {
     for (std::size_t i = 0; i < poses.size(); ++i) perturbed.robots[i].pose = poses[i];
     const Result<ExperimentResult> result = run_experiment(perturbed, options());
     ASSERT_TRUE(result.ok()) << result.error().message;
-    EXPECT_TRUE(result->goal_reached) << "robot 4 at " << poses[3].position.transpose();
+    SCOPED_TRACE("robot 4 starting at " + std::to_string(poses[3].position.x()) + ", " +
+                 std::to_string(poses[3].position.y()));
+    expect_clean_run(*result);
     EXPECT_LT(result->time_to_goal_s, 25.0);
-    EXPECT_EQ(result->collisions, 0);
-    EXPECT_GT(result->min_obstacle_clearance, 0.0);
-    EXPECT_GT(result->min_robot_distance, 0.3);
   }
 }
 
