@@ -84,15 +84,18 @@ TEST(Experiment, ObstacleRichReachesTheGoalWithoutCollisions) {
 
 // Sec. V-C 3 from starts a few centimetres off the scenario's, as the multi-process runs never
 // start exactly where it says: two sets of start poses (drawn with a sigma of 3 cm and 0.03 rad)
-// that went wrong before 2026-12-18, as the processes did in about 1 run in 5.
-//  - robot 4, right behind the obstacle, trailed it for 20 s: a straight-line guess and warm
-//    start through it, whose P_obs gradient pushes to neither side; the guide path went round
-//    static points only. Now it goes round each tracked obstacle's sweep over the horizon too;
-//  - robot 1 stopped in front of the obstacle (its candidates 5 % over the curvature limit),
-//    which then hit it: the AEB braked for it coming from behind, and the safety check ranked
-//    braking, whose clearance broke later than the candidate's curvature, above getting away.
-//    Now the AEB leaves out what braking cannot escape, braking is checked standing after the
-//    stop, and with nothing safe the least severe clearance violation is taken.
+// that went wrong on the way to the changes of 2026-12-18 (c34eeb8, 8a32ab1):
+//  - the first, with the AEB and ranking changes below but not yet the guide round moving
+//    obstacles: robot 4, right behind the obstacle, trailed it for 20 s, as it did in 2 of 11
+//    multi-process runs before any change. Its straight-line guess and warm start run through the
+//    obstacle, whose P_obs gradient pushes to neither side; the guide path went round static
+//    points only. Now it also goes round each tracked obstacle's sweep over the horizon;
+//  - the second, before any change: robot 1 stopped in front of the obstacle (its candidates
+//    5 % over the curvature limit), which then hit it: the AEB braked for it coming from behind,
+//    and the safety check ranked braking, whose clearance broke later than the candidate's
+//    curvature, above getting away. Now the AEB leaves out what braking cannot escape, braking
+//    is checked standing after the stop, and with nothing safe the least severe clearance
+//    violation is taken.
 // Both overtake and reach the goal as from the scenario's own starts (19.3 s).
 TEST(Experiment, DynamicObstacleFromPerturbedStartsOvertakesAndReachesTheGoal) {
   const config::ScenarioConfig scenario =
