@@ -3,6 +3,9 @@
 # Every key is optional; the values below are the defaults.
 
 rate_hz: 20                    # replanning rate [Hz], > 0 (paper Sec. IV-D)
+continuity_tolerance_mps: 0.3  # a plan starts from the previous plan's velocity and acceleration
+                               #   while the robot's is within this [m/s], >= 0 (0: from the
+                               #   measured state, which at rest never gets a robot going)
 
 horizon:
   duration_s: 4.0              # initial total duration T_Sigma [s], > 0
@@ -42,3 +45,5 @@ safety:                        # explicit collision check before a plan is used
   check_horizon_s: 1.5         # [s] ahead, >= 0 (0 = the whole plan): the plan is replaced every
                                #   cycle and its later part checked again before it is reached;
                                #   3 x the 0.5 s a stop from full speed takes
+  severity_time_s: 0.5         # [s], > 0: with nothing safe the least severe clearance breach
+                               #   is taken, depth / (time until it + this)

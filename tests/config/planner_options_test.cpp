@@ -46,6 +46,8 @@ void expect_same(const planning::RobotPlannerOptions& a, const planning::RobotPl
   EXPECT_DOUBLE_EQ(a.safety.min_obstacle_clearance, b.safety.min_obstacle_clearance);
   EXPECT_DOUBLE_EQ(a.safety.check_step_s, b.safety.check_step_s);
   EXPECT_DOUBLE_EQ(a.safety.check_horizon_s, b.safety.check_horizon_s);
+  EXPECT_DOUBLE_EQ(a.safety.severity_time_s, b.safety.severity_time_s);
+  EXPECT_DOUBLE_EQ(a.continuity_tolerance, b.continuity_tolerance);
 }
 
 TEST(PlannerOptions, TheExampleFilesGiveThePlannersDefaults) {

@@ -39,6 +39,8 @@ TEST(Planner, DefaultsFollowThePaper) {
   EXPECT_EQ(planner.solver.lbfgs_memory, 8);
   EXPECT_DOUBLE_EQ(planner.safety.check_step_s, 0.02);
   EXPECT_DOUBLE_EQ(planner.safety.check_horizon_s, 1.5);
+  EXPECT_DOUBLE_EQ(planner.safety.severity_time_s, 0.5);
+  EXPECT_DOUBLE_EQ(planner.continuity_tolerance_mps, 0.3);
   // The collision terms an order of magnitude above the others (paper Sec. IV-D).
   EXPECT_GE(planner.weights.inter, 10.0 * planner.weights.dyn);
   EXPECT_GE(planner.weights.obs, 10.0 * planner.weights.dyn);
@@ -47,13 +49,14 @@ TEST(Planner, DefaultsFollowThePaper) {
 TEST(Planner, ReadsEveryKey) {
   const PlannerConfig planner = parse_planner(R"(
 rate_hz: 10
+continuity_tolerance_mps: 0
 horizon: {duration_s: 6, pieces: 12, samples_per_piece: 4}
 weights: {inter: 1, obs: 2, dyn: 3, form: 4, ctrl: 5, time: 0}
 collision: {d_thr_wmr: 0.5, d_thr_obs: 0.4, inter_robot_b: 0.25}
 formation: {a: 2.5, laplacian: plain, neighbours: 0}
 solver: {max_iterations: 30, time_cap_ms: 99.5, function_tolerance: 0, gradient_tolerance: 1e-8,
          lbfgs_memory: 3}
-safety: {check_step_s: 0.1, check_horizon_s: 0}
+safety: {check_step_s: 0.1, check_horizon_s: 0, severity_time_s: 2}
 )",
                                               "p");
   EXPECT_DOUBLE_EQ(planner.rate_hz, 10.0);
@@ -79,6 +82,8 @@ safety: {check_step_s: 0.1, check_horizon_s: 0}
   EXPECT_EQ(planner.solver.lbfgs_memory, 3);
   EXPECT_DOUBLE_EQ(planner.safety.check_step_s, 0.1);
   EXPECT_DOUBLE_EQ(planner.safety.check_horizon_s, 0.0);
+  EXPECT_DOUBLE_EQ(planner.safety.severity_time_s, 2.0);
+  EXPECT_DOUBLE_EQ(planner.continuity_tolerance_mps, 0.0);
 }
 
 TEST(Planner, LaplacianNames) {
@@ -177,6 +182,11 @@ TEST(Planner, SafetyCheckStep) {
   EXPECT_EQ(planner_error("safety: {check_horizon_s: 0.01}\n"),
             "config/planner.yaml: safety.check_horizon_s: must be 0 or >= check_step_s (0.02), got "
             "0.01 (line 1, column 27)");
+  EXPECT_EQ(planner_error("safety: {severity_time_s: 0}\n"),
+            "config/planner.yaml: safety.severity_time_s: must be > 0, got 0 (line 1, column 27)");
+  EXPECT_EQ(planner_error("continuity_tolerance_mps: -0.1\n"),
+            "config/planner.yaml: continuity_tolerance_mps: must be >= 0, got -0.1 (line 1, "
+            "column 27)");
 }
 
 }  // namespace

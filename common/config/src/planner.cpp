@@ -17,6 +17,7 @@ PlannerConfig read_planner(const detail::Document& document) {
   const auto non_negative = detail::at_least(0.0);
 
   root.optional("rate_hz", planner.rate_hz, positive);
+  root.optional("continuity_tolerance_mps", planner.continuity_tolerance_mps, non_negative);
 
   MapReader horizon = root.optional_map("horizon");
   horizon.optional("duration_s", planner.horizon.duration_s, positive);
@@ -76,6 +77,7 @@ PlannerConfig read_planner(const detail::Document& document) {
                                           format_number(planner.safety.check_step_s) + "), got " +
                                           format_number(planner.safety.check_horizon_s));
   }
+  safety.optional("severity_time_s", planner.safety.severity_time_s, positive);
   safety.finish();
 
   root.finish();

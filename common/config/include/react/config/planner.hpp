@@ -71,18 +71,25 @@ struct SolverSettings {
 
 // The explicit collision check of the result (planner.yaml safety).
 struct SafetyCheck {
-  double check_step_s = 0.02;  // check_step_s: time step [s], > 0 and <= horizon.duration_s;
-                               //   default 0.02
+  double check_step_s = 0.02;    // check_step_s: time step [s], > 0 and <= horizon.duration_s;
+                                 //   default 0.02
   double check_horizon_s = 1.5;  // check_horizon_s: how far ahead a plan is checked [s], >= 0,
                                  //   0 = to its end; default 1.5
+  double severity_time_s = 0.5;  // severity_time_s: with nothing safe, a clearance broken now
+                                 //   weighs as much as one (1 + t / this) times as deep t from
+                                 //   now [s], > 0; default 0.5 (SafetyLimits::severity_time_s)
 
   bool operator==(const SafetyCheck&) const = default;
 };
 
 // config/planner.yaml.
 struct PlannerConfig {
-  std::string source;       // file it was loaded from (for messages); not a key
-  double rate_hz = 20.0;    // rate_hz: replanning rate [Hz], > 0; default 20
+  std::string source;     // file it was loaded from (for messages); not a key
+  double rate_hz = 20.0;  // rate_hz: replanning rate [Hz], > 0; default 20
+  // continuity_tolerance_mps: a plan starts from the previous one's velocity and acceleration
+  // while the measured velocity is within this of it [m/s], >= 0 (0: always the measured
+  // state); default 0.3 (RobotPlannerOptions::continuity_tolerance)
+  double continuity_tolerance_mps = 0.3;
   PlanningHorizon horizon;  // horizon: optional
   CostWeights weights;      // weights: optional
   CollisionCost collision;  // collision: optional
