@@ -80,8 +80,8 @@
 // tracker reports that; magnitudes like 1e200 would make the clearances and closing speeds
 // infinite and the arithmetic on them undefined).
 //
-// Pure and deterministic (time is the caller's `now`); no allocation (the samples, about 24 KB,
-// live on the stack, and are reused for the second arc).
+// Pure and deterministic (time is the caller's `now`); no allocation (the samples of the moving
+// ego, reused for the second arc, and of the ego at rest, about 24 KB each, live on the stack).
 namespace react::vehicle {
 
 struct AebOptions {
