@@ -293,8 +293,7 @@ void RobotPlanner::initial_guess(const PlannerInput& input, PlannerOutput& outpu
   const int m = options_.pieces;
   const double dt = options_.horizon_s / m;
   problem_.initial_durations.setConstant(dt);
-  if (input.seed_path == nullptr && previous_ && !previous_->pieces.empty() &&
-      previous_->start_time <= input.now && input.now < previous_->end_time()) {
+  if (input.seed_path == nullptr && previous_covers(input.now)) {
     // Warm start: the previous trajectory shifted to now (its last point held beyond its end).
     for (int k = 1; k < m; ++k) {
       problem_.initial_points.col(k - 1) = previous_->position_at(input.now + from_seconds(k * dt));
@@ -468,8 +467,7 @@ Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
   // trajectory has now while the robot follows it (RobotPlannerOptions::continuity_tolerance).
   Eigen::Vector2d start_velocity = input.velocity;
   Eigen::Vector2d start_acceleration = input.acceleration;
-  if (options_.continuity_tolerance > 0.0 && previous_ && !previous_->pieces.empty() &&
-      previous_->start_time <= input.now && input.now < previous_->end_time()) {
+  if (options_.continuity_tolerance > 0.0 && previous_covers(input.now)) {
     const Eigen::Vector2d v = previous_->velocity_at(input.now);
     const Eigen::Vector2d a = previous_->acceleration_at(input.now);
     if (v.allFinite() && a.allFinite() &&

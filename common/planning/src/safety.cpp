@@ -232,8 +232,11 @@ SafePlan choose_safe_trajectory(const PlannedTrajectory& candidate,
     plan.outcome = PlanOutcome::kOptimized;
     return plan;
   }
-  if (previous && !previous->pieces.empty() && previous->end_time() > now &&
-      check_trajectory(*previous, now, environment, limits).ok()) {
+  // The previous trajectory, while it still runs, checked once for both uses below.
+  const bool has_previous = previous && !previous->pieces.empty() && previous->end_time() > now;
+  const SafetyReport kept =
+      has_previous ? check_trajectory(*previous, now, environment, limits) : SafetyReport{};
+  if (has_previous && kept.ok()) {
     plan.trajectory = *previous;
     plan.outcome = PlanOutcome::kKeptPrevious;
     return plan;
@@ -283,12 +286,9 @@ SafePlan choose_safe_trajectory(const PlannedTrajectory& candidate,
       plan.outcome = PlanOutcome::kLeastUnsafe;
     }
   }
-  if (previous && !previous->pieces.empty() && previous->end_time() > now) {
-    const SafetyReport kept = check_trajectory(*previous, now, environment, limits);
-    if (usable(kept) && rank(*previous, kept).better_than(best)) {
-      plan.trajectory = *previous;
-      plan.outcome = PlanOutcome::kKeptPrevious;
-    }
+  if (has_previous && usable(kept) && rank(*previous, kept).better_than(best)) {
+    plan.trajectory = *previous;
+    plan.outcome = PlanOutcome::kKeptPrevious;
   }
   return plan;
 }

@@ -194,6 +194,11 @@ class RobotPlanner {
 
  private:
   void initial_guess(const PlannerInput& input, PlannerOutput& output);
+  // The previous trajectory exists and runs at `now` (warm start, start-state continuity).
+  bool previous_covers(TimeNs now) const {
+    return previous_ && !previous_->pieces.empty() && previous_->start_time <= now &&
+           now < previous_->end_time();
+  }
   void guess_along_path(double step);
   double guess_cost() const;  // the objective at problem_'s initial guess
   // Replaces the initial guess by the guide path's (from the robot to the goal, problem_.tail,
