@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "react/planning/terms.hpp"
+
 namespace react::planning {
 namespace {
 
@@ -60,6 +62,47 @@ TEST(RobotPlanner, RejectsBadOptionsAndInput) {
   input.formation_index = 3;
   EXPECT_FALSE(planner.plan(input).ok());
   EXPECT_FALSE(planner.previous().has_value());
+}
+
+// P_dyn's curvature penalty for a sample at speed v whose true curvature is `factor` times the
+// check's limit, with the planner's P_dyn options (threshold (1 - dynamics_margin) x limit).
+double curvature_penalty(const RobotPlannerOptions& o, double v, double factor) {
+  DynamicsTermOptions dyn;
+  dyn.weight = 1.0;
+  dyn.max_curvature = (1.0 - o.dynamics_margin) * o.max_curvature;
+  dyn.curvature_speed_epsilon = o.curvature_speed_epsilon;
+  DynamicsTerm term(dyn);
+  SampleState state;
+  state.v = Eigen::Vector2d(v, 0.0);
+  state.a = Eigen::Vector2d(0.0, factor * o.safety.max_curvature * v * v);  // kappa = a_y / v^2
+  SampleGradient gradient;
+  return term.evaluate(state, gradient);
+}
+
+TEST(RobotPlanner, TheCurvaturePenaltyStartsBeforeTheCheckRejects) {
+  const RobotPlannerOptions defaults;
+  ASSERT_TRUE(penalty_covers_curvature_check(defaults));
+  EXPECT_NO_THROW(RobotPlanner{defaults});
+  // Up to 0.6 m/s, where the speed and acceleration (kappa v^2) stay below their penalties.
+  for (double v = defaults.safety.curvature_min_speed; v <= 0.6; v += 0.01) {
+    EXPECT_GT(curvature_penalty(defaults, v, 1.0 + 1e-6), 0.0) << "at " << v << " m/s";
+  }
+  // The earlier eps = 0.02 underestimated the curvature at 0.05 m/s by 20 %: 5 % over the limit
+  // went unpenalised there, and the check refused it.
+  RobotPlannerOptions old = defaults;
+  old.curvature_speed_epsilon = 0.02;
+  EXPECT_EQ(curvature_penalty(old, 0.05, 1.05), 0.0);
+  EXPECT_FALSE(penalty_covers_curvature_check(old));
+  EXPECT_THROW(RobotPlanner{old}, std::invalid_argument);
+  // A larger margin makes room for it again; a check at every speed needs eps = 0.
+  old.dynamics_margin = 0.25;
+  EXPECT_TRUE(penalty_covers_curvature_check(old));
+  EXPECT_GT(curvature_penalty(old, 0.05, 1.0 + 1e-6), 0.0);
+  RobotPlannerOptions every_speed = defaults;
+  every_speed.safety.curvature_min_speed = 0.0;
+  EXPECT_FALSE(penalty_covers_curvature_check(every_speed));
+  every_speed.curvature_speed_epsilon = 0.0;
+  EXPECT_TRUE(penalty_covers_curvature_check(every_speed));
 }
 
 TEST(FormationNeighbourhood, TheNearestSlotsWithTiesByIndex) {

@@ -66,6 +66,15 @@ std::vector<int> formation_neighbourhood(const Eigen::Matrix2Xd& offsets, int eg
   return columns;
 }
 
+bool penalty_covers_curvature_check(const RobotPlannerOptions& o) {
+  const double v = o.safety.curvature_min_speed;
+  const double eps = o.curvature_speed_epsilon;
+  if (v <= 0.0) return eps == 0.0;
+  const double ratio = v * v / (v * v + eps * eps);
+  const double underestimate = ratio * std::sqrt(ratio);  // (v^2 / (v^2 + eps^2))^(3/2)
+  return (1.0 - o.dynamics_margin) * o.max_curvature <= underestimate * o.safety.max_curvature;
+}
+
 namespace {
 
 const RobotPlannerOptions& validated(const RobotPlannerOptions& o) {
@@ -90,6 +99,14 @@ const RobotPlannerOptions& validated(const RobotPlannerOptions& o) {
   }
   if (!(o.dynamics_margin >= 0.0 && o.dynamics_margin < 1.0)) {
     throw std::invalid_argument("RobotPlanner: dynamics_margin must be in [0, 1)");
+  }
+  if (!(std::isfinite(o.curvature_speed_epsilon) && o.curvature_speed_epsilon >= 0.0)) {
+    throw std::invalid_argument("RobotPlanner: curvature_speed_epsilon must be finite and >= 0");
+  }
+  if (!penalty_covers_curvature_check(o)) {
+    throw std::invalid_argument(
+        "RobotPlanner: P_dyn's curvature penalty starts above the safety check's limit at "
+        "safety.curvature_min_speed: lower curvature_speed_epsilon or raise dynamics_margin");
   }
   if (!(std::isfinite(o.continuity_tolerance) && o.continuity_tolerance >= 0.0)) {
     throw std::invalid_argument("RobotPlanner: continuity_tolerance must be finite and >= 0");

@@ -50,17 +50,22 @@ struct RobotPlannerOptions {
   double horizon_s = 4.0;          // planning horizon [s]; initial durations horizon / M
   int samples_per_piece = 8;       // K_i, >= 1
   PlannerWeights weights;
-  double d_thr_wmr = 0.35;                // collision.d_thr_wmr [m]
-  double d_thr_obs = 0.30;                // collision.d_thr_obs [m]
-  double penalty_margin = 0.08;           // the penalties start at d_thr + margin (they are soft)
-  double inter_robot_b = 0.7;             // b of E = diag(1, b); with 0.5 the interlaced
-                                          //   diagonal neighbours (0.6 x 0.3 m) sit inside
-                                          //   d_thr_wmr + penalty_margin
-  double max_speed = 1.0;                 // vehicle limits [m/s]
-  double max_acceleration = 2.0;          // [m/s^2]
-  double max_curvature = 3.642;           // [1/m], tan(0.5) / 0.15
-  double curvature_speed_epsilon = 0.02;  // see DynamicsTermOptions (smaller than its default:
-                                          //   less underestimated curvature at low speed)
+  double d_thr_wmr = 0.35;        // collision.d_thr_wmr [m]
+  double d_thr_obs = 0.30;        // collision.d_thr_obs [m]
+  double penalty_margin = 0.08;   // the penalties start at d_thr + margin (they are soft)
+  double inter_robot_b = 0.7;     // b of E = diag(1, b); with 0.5 the interlaced
+                                  //   diagonal neighbours (0.6 x 0.3 m) sit inside
+                                  //   d_thr_wmr + penalty_margin
+  double max_speed = 1.0;         // vehicle limits [m/s]
+  double max_acceleration = 2.0;  // [m/s^2]
+  double max_curvature = 3.642;   // [1/m], tan(0.5) / 0.15
+  // eps of P_dyn's curvature (v x a) / (|v|^2 + eps^2)^(3/2) (DynamicsTermOptions), which
+  // underestimates the true curvature by (v^2 / (v^2 + eps^2))^(3/2) at speed v. Must keep
+  // penalty_covers_curvature_check(). With 0.02 the penalty started 6 % above the limit at the
+  // check's 0.05 m/s, and robots creeping into their slots had plan after plan refused for
+  // curvature (transition, 2026-12-18: 28.1 s to the goal and 487 fallbacks; with 0.01 24.5 s
+  // and 280).
+  double curvature_speed_epsilon = 0.01;
   // P_dyn penalises beyond (1 - dynamics_margin) * limit, in [0, 1): like penalty_margin, so
   // that the soft penalty keeps the limits the safety check enforces.
   double dynamics_margin = 0.15;
@@ -168,6 +173,13 @@ struct PlannerOutput {
 // and why the candidate failed, e.g. "braking: the candidate too close to an obstacle: 0.291
 // against 0.300 at +1.42 s" (or the solver's error); "" when the candidate was used.
 std::string describe_fallback(const PlannerOutput& output, TimeNs now);
+
+// Whether P_dyn's curvature penalty starts no later than the safety check rejects: at every
+// speed the check looks at (>= safety.curvature_min_speed), a curvature above
+// safety.max_curvature is penalised, (1 - dynamics_margin) max_curvature <=
+// (v^2 / (v^2 + eps^2))^(3/2) safety.max_curvature at v = curvature_min_speed (the worst one).
+// RobotPlanner refuses options without it.
+bool penalty_covers_curvature_check(const RobotPlannerOptions& options);
 
 // The formation columns P_form is built on for robot `ego`: ego and the `neighbours` columns
 // whose offsets are nearest to ego's (ties by index), in ascending order; every column when
