@@ -5,12 +5,13 @@ react_library(react_sim_core
   SOURCES
     src/map.cpp
     src/scripted_obstacles.cpp
+    src/free_space.cpp
     src/lidar.cpp
     src/metrics.cpp
     src/run_recorder.cpp
     src/run_summary.cpp
   DEPS react_core react_config react_vehicle react_formation react_render Eigen3::Eigen
-  PRIVATE_DEPS PNG::PNG nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS PNG::PNG nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 # react_sim_bridge_node: the simulator core wired to DDS and to the robots' CAN buses (the
 # process's object); react_sim_bridge: the thin main.
 react_library(react_sim_bridge_node

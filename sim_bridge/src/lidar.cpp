@@ -11,6 +11,9 @@ namespace react::sim {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// cast_grid jumps across a cell's free radius when it spans more than this many cells (fewer
+// are cheaper to step through).
+constexpr double kMinJumpCells = 2.0;
 
 Eigen::Vector2d rotate(const Eigen::Vector2d& v, double angle) {
   const double c = std::cos(angle);
@@ -79,8 +82,9 @@ Result<bool> validate(const LidarOptions& options) {
 
 std::optional<double> cast_grid(const OccupancyGrid& grid, const Eigen::Vector2d& origin,
                                 const Eigen::Vector2d& direction, double max_range,
-                                std::uint8_t occupied_threshold) {
+                                std::uint8_t occupied_threshold, const GridFreeSpace* free_space) {
   if (grid.width == 0 || grid.height == 0) return std::nullopt;
+  if (free_space != nullptr && !free_space->matches(grid, occupied_threshold)) free_space = nullptr;
   // In grid coordinates (cells) the ray is q(s) = q0 + s * u, s the world distance [m].
   const Eigen::Vector2d q0 = world_to_grid(grid, origin);
   const Eigen::Vector2d u = rotate(direction, -grid.origin.heading) / grid.resolution;
@@ -112,9 +116,23 @@ std::optional<double> cast_grid(const OccupancyGrid& grid, const Eigen::Vector2d
                        occupied_threshold);
   };
 
-  double t = enter;  // where the ray entered the current cell
+  double t = enter;  // where the ray entered the current cell (or jumped into it)
   while (true) {
     if (occupied(ix, iy)) return t;
+    if (free_space != nullptr) {
+      // Nothing occupied within the cell's free radius of any of its points: jump across it
+      // (into a free cell, as the radius is a strict bound) instead of stepping cell by cell.
+      const double r =
+          free_space->radius(static_cast<std::uint32_t>(ix), static_cast<std::uint32_t>(iy));
+      if (r > kMinJumpCells * grid.resolution) {
+        t += r;
+        if (t > exit) return std::nullopt;
+        const Eigen::Vector2d landing = q0 + t * u;
+        ix = start_cell(landing.x(), u.x(), grid.width);
+        iy = start_cell(landing.y(), u.y(), grid.height);
+        continue;
+      }
+    }
     const double tx = next_boundary(ix, q0.x(), u.x());
     const double ty = next_boundary(iy, q0.y(), u.y());
     if (tx < ty) {
@@ -207,7 +225,7 @@ LaserScan Lidar2D::scan(RobotId robot_id, const Pose2& robot_pose, TimeNs stamp,
     };
     if (scene.grid != nullptr) {
       take(cast_grid(*scene.grid, origin, direction, options_.range_max,
-                     options_.occupied_threshold));
+                     options_.occupied_threshold, scene.grid_free_space));
     }
     for (const auto& disc : scene.discs) take(cast_disc(disc, origin, direction));
     for (const auto& robot : scene.robots) {

@@ -30,7 +30,9 @@ double distance_to_static(const vehicle::OrientedBox& body,
 
 GroundTruthMetrics::GroundTruthMetrics(const MetricsOptions& options, const OccupancyGrid* grid,
                                        std::vector<config::StaticObstacle> static_obstacles)
-    : options_(options), grid_(grid), static_obstacles_(std::move(static_obstacles)) {}
+    : options_(options), grid_(grid), static_obstacles_(std::move(static_obstacles)) {
+  if (grid_ != nullptr) free_space_.emplace(*grid_, options_.occupied_threshold);
+}
 
 Result<bool> GroundTruthMetrics::set_desired_formation(const std::vector<RobotId>& ids,
                                                        const Eigen::Matrix2Xd& offsets) {
@@ -64,6 +66,14 @@ double GroundTruthMetrics::grid_clearance(const vehicle::OrientedBox& body) cons
   const double body_radius = std::hypot(body.half_length, body.half_width);
   const double cell_radius = grid.resolution * std::sqrt(0.5);
   const Eigen::Vector2d c = world_to_grid(grid, body.center);
+  // No occupied cell within the free radius of the cell under the body's centre: none within
+  // that radius less the body's of the body, which is the answer when it reaches the cap.
+  if (c.x() >= 0.0 && c.y() >= 0.0 && c.x() < grid.width && c.y() < grid.height &&
+      free_space_->radius(static_cast<std::uint32_t>(c.x()), static_cast<std::uint32_t>(c.y())) -
+              body_radius >=
+          cap) {
+    return cap;
+  }
   const double reach = (body_radius + cap + cell_radius) / grid.resolution;
   const auto lo = [](double v) { return static_cast<std::int64_t>(std::floor(std::max(v, 0.0))); };
   const auto hi = [](double v, std::uint32_t size) {

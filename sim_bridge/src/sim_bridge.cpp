@@ -167,6 +167,7 @@ struct SimBridge::Impl {
         scripted(value_or_throw(ScriptedObstacles::create(s.dynamic_obstacles, kNotStarted),
                                 "scenario " + s.name)),
         lidar(value_or_throw(Lidar2D::create(), "LiDAR")),
+        lidar_free_space(grid, lidar.options().occupied_threshold),
         kinematics(value_or_throw(vehicle::BicycleModel::create(kinematic(v)), "vehicle")),
         metrics(metrics_options(v), &grid, s.static_obstacles),
         map_pub(participant),
@@ -240,6 +241,7 @@ struct SimBridge::Impl {
   OccupancyGrid grid;
   ScriptedObstacles scripted;
   Lidar2D lidar;
+  GridFreeSpace lidar_free_space;    // of grid, for the LiDAR's threshold
   vehicle::BicycleModel kinematics;  // the drives carry the lag: the body is kinematic
   GroundTruthMetrics metrics;
   std::optional<RunRecorder> recorder;
@@ -338,6 +340,7 @@ void SimBridge::Impl::move_bodies(TimeNs now, double dt) {
 void SimBridge::Impl::publish_scans(TimeNs now, const TrackedObstacles& obstacles) {
   ScanScene scene;
   scene.grid = &grid;
+  scene.grid_free_space = &lidar_free_space;
   scene.discs = discs_of(obstacles);
   for (const auto& r : robots) {
     scene.robots.push_back({r->id, vehicle::footprint_at(r->state.pose, vehicle)});

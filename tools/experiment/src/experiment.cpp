@@ -87,6 +87,7 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
   Result<sim::Lidar2D> lidar_created = sim::Lidar2D::create();
   if (!lidar_created.ok()) return Error{lidar_created.error().message};
   sim::Lidar2D lidar = std::move(lidar_created).value();
+  const sim::GridFreeSpace free_space(grid, lidar.options().occupied_threshold);
 
   // The manager.
   const manager::ManagerSetup setup = manager::setup_from_scenario(scenario);
@@ -194,6 +195,7 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
     if (now % scan_period == 0) {
       sim::ScanScene scene;
       scene.grid = &grid;
+      scene.grid_free_space = &free_space;
       scene.discs = sim::discs_of(obstacles);
       for (const Robot& r : robots) {
         scene.robots.push_back({r.id, vehicle::footprint_at(r.state.pose, vehicle)});

@@ -14,6 +14,7 @@
 #include "react/core/result.hpp"
 #include "react/core/scan.hpp"
 #include "react/core/time.hpp"
+#include "react/sim/free_space.hpp"
 #include "react/vehicle/footprint.hpp"
 
 // A simulated 2-D LiDAR: exact ray casting against the occupancy grid's occupied cells (a grid
@@ -38,6 +39,10 @@ struct RobotBody {
 // What the rays can hit at one instant. The grid is optional (open space without one).
 struct ScanScene {
   const OccupancyGrid* grid = nullptr;
+  // Optional: the grid's free space (built once per map), which makes the grid traversal jump
+  // across free stretches; the returns are the same without it. Ignored unless it matches
+  // `grid` and the LiDAR's occupied_threshold.
+  const GridFreeSpace* grid_free_space = nullptr;
   std::vector<Disc> discs;
   std::vector<RobotBody> robots;
 };
@@ -76,9 +81,12 @@ Result<bool> validate(const LidarOptions& options);
 // The world distance along a ray from `origin` in unit direction `direction` to the first
 // occupied cell of `grid` within max_range, or nullopt. A ray starting in an occupied cell hits
 // at 0; a ray starting outside the grid enters it (or misses).
+// With `free_space` (of this grid and threshold; else it is not used) the traversal jumps
+// across the free radius of each cell it reaches, with the same result.
 std::optional<double> cast_grid(const OccupancyGrid& grid, const Eigen::Vector2d& origin,
                                 const Eigen::Vector2d& direction, double max_range,
-                                std::uint8_t occupied_threshold = OccupancyGrid::kOccupied);
+                                std::uint8_t occupied_threshold = OccupancyGrid::kOccupied,
+                                const GridFreeSpace* free_space = nullptr);
 // The same against a disc (0 from inside it) and an oriented box (0 from inside it).
 std::optional<double> cast_disc(const Disc& disc, const Eigen::Vector2d& origin,
                                 const Eigen::Vector2d& direction);

@@ -18,6 +18,7 @@
 #include "react/core/robot_state.hpp"
 #include "react/core/time.hpp"
 #include "react/formation/formation_error.hpp"
+#include "react/sim/free_space.hpp"
 #include "react/vehicle/footprint.hpp"
 #include "react/vehicle/options.hpp"
 
@@ -114,6 +115,7 @@ class GroundTruthMetrics {
 
   MetricsOptions options_;
   const OccupancyGrid* grid_ = nullptr;
+  std::optional<GridFreeSpace> free_space_;  // of grid_, when there is one
   std::vector<config::StaticObstacle> static_obstacles_;
   std::vector<RobotId> formation_ids_;
   std::optional<formation::FormationError> formation_;
