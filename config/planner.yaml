@@ -47,3 +47,9 @@ safety:                        # explicit collision check before a plan is used
                                #   3 x the 0.5 s a stop from full speed takes
   severity_time_s: 0.5         # [s], > 0: with nothing safe the least severe clearance breach
                                #   is taken, depth / (time until it + this)
+
+publication:                   # which new plans go on react/trajectory (send on delta)
+  tolerance_m: 0.02            # [m], >= 0: a plan within this of the last one sent over the
+                               #   window is not sent (the others keep that one; 0 = send all)
+  window_s: 1.5                # [s], > 0: how far ahead the two are compared
+  max_interval_s: 0.15         # [s], in (0, 0.2): sent at least this often (trajectory deadline)

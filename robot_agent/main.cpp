@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   options.planner =
       react::config::robot_planner_options(system->planner, system->vehicle, robot->id);
   options.planner_rate_hz = system->planner.rate_hz;
+  options.publication = react::config::plan_publication_options(system->planner);
   options.vehicle = react::config::vehicle_options(system->vehicle);
   options.bus = react::can::bus_options(robot->can, can_log);
   options.driver = react::canopen::driver_options(*robot);
@@ -63,9 +64,9 @@ int main(int argc, char** argv) {
     const react::agent::AgentCounters c = node.counters();
     spdlog::info(
         "{} planning cycles ({} late, {} safety fallbacks), {} control cycles ({} late), "
-        "{} AEB engagements, {} formations ({} refused)",
+        "{} AEB engagements, {} formations ({} refused), {} plans sent",
         c.planning_cycles, c.planning_deadline_misses, c.safety_fallbacks, c.control_cycles,
-        c.control_overruns, c.aeb_engagements, c.formations, c.formations_refused);
+        c.control_overruns, c.aeb_engagements, c.formations, c.formations_refused, c.plans_sent);
   } catch (const std::exception& e) {
     std::cerr << name << ": " << e.what() << "\n";
     return 1;

@@ -104,6 +104,7 @@ struct AgentNode::Impl {
         driver(*bus, o.driver),
         planner(make_planner(o)),
         controller(make_controller(o)),
+        publication(make_publication(o)),
         plan_failure_log(5 * kNanosecondsPerSecond),
         formation_log(kNanosecondsPerSecond) {}
 
@@ -112,6 +113,11 @@ struct AgentNode::Impl {
     planner.robot_id = o.robot_id;
     Result<FormationPlanner> created = FormationPlanner::create(planner, o.vehicle.wheelbase);
     if (!created.ok()) throw std::invalid_argument(created.error().message);
+    return std::move(created).value();
+  }
+  static planning::PlanPublication make_publication(const AgentNodeOptions& o) {
+    Result<planning::PlanPublication> created = planning::PlanPublication::create(o.publication);
+    if (!created.ok()) throw std::invalid_argument("agent: " + created.error().message);
     return std::move(created).value();
   }
   static Controller make_controller(const AgentNodeOptions& o) {
@@ -163,7 +169,8 @@ struct AgentNode::Impl {
   std::vector<Eigen::Vector2d> plan_points;
   std::vector<PlannedTrajectory> others;
   LaserScan plan_scan;
-  std::uint64_t published_seq = 0;
+  std::uint64_t stamped_seq = 0;
+  planning::PlanPublication publication;
   std::uint64_t formations_seen = 0;  // formation_sub's accepted count at the last look
   log::RateLimiter plan_failure_log;
   log::RateLimiter formation_log;
@@ -245,13 +252,15 @@ void AgentNode::Impl::plan_once(TimeNs now) {
     return;
   }
   PlannedTrajectory trajectory = std::move(out.value().plan.trajectory);
-  // A kept previous plan is the one already on the wire (same seq): not sent again.
-  const bool is_new = trajectory.seq > published_seq;
-  if (is_new) {
-    trajectory.stamp = canopen::system_now();  // when the plan was made: the solve has ended
-    published_seq = trajectory.seq;
+  // A new plan is stamped when it was made (the solve has ended). It goes on the wire unless it
+  // stays within the publication tolerance of the last one sent, which the others then keep; a
+  // kept previous plan (its seq) is never sent again.
+  if (trajectory.seq > stamped_seq) {
+    trajectory.stamp = canopen::system_now();
+    stamped_seq = trajectory.seq;
   }
-  if (const auto refused = is_new ? trajectory_pub.publish(trajectory) : std::nullopt) {
+  const bool send = publication.offer(trajectory, now);
+  if (const auto refused = send ? trajectory_pub.publish(trajectory) : std::nullopt) {
     if (plan_failure_log.allow(now)) {
       spdlog::error("trajectory {} refused by the publisher: {}", trajectory.seq, refused->detail);
     }
@@ -262,6 +271,7 @@ void AgentNode::Impl::plan_once(TimeNs now) {
   }
   std::lock_guard lock(shared_mutex);
   ++counters.planning_cycles;
+  if (send) ++counters.plans_sent;
   if (out->plan.outcome != planning::PlanOutcome::kOptimized) ++counters.safety_fallbacks;
   trajectory_seq = trajectory.seq;
   chosen = std::make_shared<const PlannedTrajectory>(std::move(trajectory));

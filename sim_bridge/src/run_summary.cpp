@@ -67,7 +67,8 @@ std::string to_json(const RunSummary& r) {
       {"simulated_s", r.simulated_s},
       {"planning_cycles", r.planning_cycles},
       {"safety_fallbacks",
-       r.fallbacks_observed ? nlohmann::json(r.safety_fallbacks) : nlohmann::json(nullptr)}};
+       r.fallbacks_observed ? nlohmann::json(r.safety_fallbacks) : nlohmann::json(nullptr)},
+      {"plans_sent", r.plans_sent}};
   return j.dump(2);
 }
 
@@ -102,7 +103,8 @@ std::string to_text(const RunSummary& r, std::string_view scenario) {
   } else {
     out << "not observed (" << r.planning_cycles << " plans)\n";
   }
-  out << "  plan time              median " << r.plan_ms.median << " ms  p99 " << r.plan_ms.p99
+  out << "  plans sent             " << r.plans_sent << "\n"
+      << "  plan time              median " << r.plan_ms.median << " ms  p99 " << r.plan_ms.p99
       << " ms\n";
   return out.str();
 }

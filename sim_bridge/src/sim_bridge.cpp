@@ -117,7 +117,7 @@ struct AgentObservations {
   std::map<RobotId, bool> aeb_active;
   int aeb_triggers = 0;
   std::vector<double> plan_ms;
-  int planning_cycles = 0;  // trajectory samples (new plans), all robots
+  int planning_cycles = 0;  // trajectory samples (the plans sent), all robots
   // Each agent's own counters (AgentStatus.planning_cycles, safety_fallbacks) as last reported,
   // and as they were when the run started: the run's share is the difference.
   struct PlannerCounters {
@@ -548,6 +548,7 @@ RunSummary SimBridge::summary() const {
     fallbacks += latest->second.fallbacks - (restarted ? 0 : base.fallbacks);
   }
   s.planning_cycles = m.observed->planning_cycles;
+  s.plans_sent = m.observed->planning_cycles;
   if (s.fallbacks_observed) {
     s.planning_cycles = static_cast<int>(cycles);
     s.safety_fallbacks = static_cast<int>(fallbacks);

@@ -60,6 +60,20 @@ TEST(PlannerOptions, TheExampleFilesGiveThePlannersDefaults) {
   EXPECT_NO_THROW(planning::RobotPlanner{robot_planner_options(planner, vehicle, 3)});
 }
 
+TEST(PlannerOptions, PublicationKeysReachThePublication) {
+  const planning::PlanPublicationOptions defaults =
+      plan_publication_options(load_planner(kConfigDir / "planner.yaml"));
+  EXPECT_DOUBLE_EQ(defaults.tolerance_m, planning::PlanPublicationOptions{}.tolerance_m);
+  EXPECT_DOUBLE_EQ(defaults.window_s, planning::PlanPublicationOptions{}.window_s);
+  EXPECT_DOUBLE_EQ(defaults.max_interval_s, planning::PlanPublicationOptions{}.max_interval_s);
+  const planning::PlanPublicationOptions o = plan_publication_options(parse_planner(
+      "publication: {tolerance_m: 0.05, window_s: 2, max_interval_s: 0.1}\n", "p.yaml"));
+  EXPECT_DOUBLE_EQ(o.tolerance_m, 0.05);
+  EXPECT_DOUBLE_EQ(o.window_s, 2.0);
+  EXPECT_DOUBLE_EQ(o.max_interval_s, 0.1);
+  EXPECT_TRUE(planning::PlanPublication::create(o).ok());
+}
+
 TEST(PlannerOptions, EveryKeyReachesThePlanner) {
   const PlannerConfig planner = parse_planner(R"(
 horizon: {duration_s: 6, pieces: 12, samples_per_piece: 4}

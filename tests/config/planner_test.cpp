@@ -57,6 +57,7 @@ formation: {a: 2.5, laplacian: plain, neighbours: 0}
 solver: {max_iterations: 30, time_cap_ms: 99.5, function_tolerance: 0, gradient_tolerance: 1e-8,
          lbfgs_memory: 3}
 safety: {check_step_s: 0.1, check_horizon_s: 0, severity_time_s: 2}
+publication: {tolerance_m: 0, window_s: 3, max_interval_s: 0.1}
 )",
                                               "p");
   EXPECT_DOUBLE_EQ(planner.rate_hz, 10.0);
@@ -84,6 +85,20 @@ safety: {check_step_s: 0.1, check_horizon_s: 0, severity_time_s: 2}
   EXPECT_DOUBLE_EQ(planner.safety.check_horizon_s, 0.0);
   EXPECT_DOUBLE_EQ(planner.safety.severity_time_s, 2.0);
   EXPECT_DOUBLE_EQ(planner.continuity_tolerance_mps, 0.0);
+  EXPECT_DOUBLE_EQ(planner.publication.tolerance_m, 0.0);
+  EXPECT_DOUBLE_EQ(planner.publication.window_s, 3.0);
+  EXPECT_DOUBLE_EQ(planner.publication.max_interval_s, 0.1);
+}
+
+TEST(Planner, PublicationWithinTheTrajectoryDeadline) {
+  EXPECT_EQ(planner_error("publication:\n  max_interval_s: 0.2\n"),
+            "config/planner.yaml: publication.max_interval_s: must be in (0, 0.2), got 0.2 "
+            "(line 2, column 19)");
+  EXPECT_EQ(planner_error("publication: {tolerance_m: -0.01}\n"),
+            "config/planner.yaml: publication.tolerance_m: must be >= 0, got -0.01 "
+            "(line 1, column 28)");
+  EXPECT_EQ(planner_error("publication: {window_s: 0}\n"),
+            "config/planner.yaml: publication.window_s: must be > 0, got 0 (line 1, column 25)");
 }
 
 TEST(Planner, LaplacianNames) {

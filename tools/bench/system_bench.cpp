@@ -585,14 +585,15 @@ const json kDefinitions = {
     {"missed_cycles",
      "cycle slots in which the planner did not run: per pair of consecutive trajectories X, Y of "
      "a robot, round((Y.stamp - X.stamp) / period) - (Y.seq - X.seq), at least 0. The planner "
-     "numbers every run (kept plans too) and the agent publishes only new plans, so a kept plan "
-     "or a lost sample is not a miss; a cycle the agent's loop skipped because it woke a period "
-     "late, or one without input (stale state), is. A gap > 1.5 periods with no run between is "
-     "gap / period - 1 missed cycles, as in the agent's own 'late' counter"},
+     "numbers every run (kept plans too) and the agent sends only the new plans that leave the "
+     "last one sent (planner.yaml publication), so a kept plan, one within the publication "
+     "tolerance or a lost sample is not a miss; a cycle the agent's loop skipped because it woke "
+     "a period late, or one without input (stale state), is. A gap > 1.5 periods with no run "
+     "between is gap / period - 1 missed cycles, as in the agent's own 'late' counter"},
     {"unpublished_plans",
      "planner runs between consecutive received trajectories that never arrived: kept previous "
-     "plans (safety fallback) or samples lost on the way (dds_samples_lost counts those DDS "
-     "saw)"},
+     "plans (safety fallback), new plans within planner.yaml's publication tolerance of the last "
+     "one sent, or samples lost on the way (dds_samples_lost counts those DDS saw)"},
     {"latency_ms",
      "trajectory age at receipt: the bench's system time in its react/trajectory callback - "
      "sample.stamp. The agent stamps a plan when its solve has ended, just before it publishes "

@@ -9,6 +9,10 @@ namespace {
 using detail::format_number;
 using detail::MapReader;
 
+// react/trajectory's deadline (TrajectoryTopic::qos in react_dds, which this library does not
+// depend on): a plan must be sent more often.
+constexpr double kTrajectoryDeadlineS = 0.2;
+
 PlannerConfig read_planner(const detail::Document& document) {
   PlannerConfig planner;
   planner.source = document.source.name;
@@ -79,6 +83,13 @@ PlannerConfig read_planner(const detail::Document& document) {
   }
   safety.optional("severity_time_s", planner.safety.severity_time_s, positive);
   safety.finish();
+
+  MapReader publication = root.optional_map("publication");
+  publication.optional("tolerance_m", planner.publication.tolerance_m, non_negative);
+  publication.optional("window_s", planner.publication.window_s, positive);
+  publication.optional("max_interval_s", planner.publication.max_interval_s,
+                       detail::in_open(0.0, kTrajectoryDeadlineS));
+  publication.finish();
 
   root.finish();
   return planner;

@@ -47,4 +47,12 @@ planning::RobotPlannerOptions robot_planner_options(const PlannerConfig& planner
   return options;
 }
 
+planning::PlanPublicationOptions plan_publication_options(const PlannerConfig& planner) {
+  planning::PlanPublicationOptions options;
+  options.tolerance_m = planner.publication.tolerance_m;
+  options.window_s = planner.publication.window_s;
+  options.max_interval_s = planner.publication.max_interval_s;
+  return options;
+}
+
 }  // namespace react::config

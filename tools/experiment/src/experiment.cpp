@@ -40,7 +40,9 @@ struct Robot {
   vehicle::VehicleState state;
   std::unique_ptr<agent::FormationPlanner> planner;
   std::unique_ptr<agent::Controller> controller;
-  PlannedTrajectory trajectory;  // the chosen one (what it broadcasts)
+  PlannedTrajectory trajectory;  // the chosen one (what it follows)
+  PlannedTrajectory published;   // the last one it sent (what the others see)
+  std::optional<planning::PlanPublication> publication;
   vehicle::VehicleCommand command;
   std::vector<Eigen::Vector2d> scan_points;
   bool aeb = false;  // the AEB is braking
@@ -115,6 +117,10 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
     Result<agent::Controller> controller = agent::Controller::create(vehicle);
     if (!controller.ok()) return Error{controller.error().message};
     robot.controller = std::make_unique<agent::Controller>(std::move(controller).value());
+    Result<planning::PlanPublication> publication =
+        planning::PlanPublication::create(config::plan_publication_options(options.planner));
+    if (!publication.ok()) return publication.error();
+    robot.publication.emplace(std::move(publication).value());
     robots.push_back(std::move(robot));
   }
 
@@ -213,8 +219,7 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
         Robot& r = robots[i];
         others.clear();
         for (std::size_t u = 0; u < robots.size(); ++u) {
-          if (u != i && !robots[u].trajectory.pieces.empty())
-            others.push_back(robots[u].trajectory);
+          if (u != i && !robots[u].published.pieces.empty()) others.push_back(robots[u].published);
         }
         agent::PlanningInputs inputs;
         inputs.now = now;
@@ -242,7 +247,15 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
         }
         chosen[i] = out->plan.trajectory;
       }
-      for (std::size_t i = 0; i < robots.size(); ++i) robots[i].trajectory = std::move(chosen[i]);
+      // What goes on react/trajectory: the others see the last plan each robot sent.
+      for (std::size_t i = 0; i < robots.size(); ++i) {
+        Robot& r = robots[i];
+        if (r.publication->offer(chosen[i], now)) {
+          r.published = chosen[i];
+          ++result.plans_sent;
+        }
+        r.trajectory = std::move(chosen[i]);
+      }
     }
 
     // Controllers.

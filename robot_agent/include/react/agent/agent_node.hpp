@@ -7,6 +7,7 @@
 #include "react/core/agent_status.hpp"
 #include "react/dds/participant.hpp"
 #include "react/dds/validation.hpp"
+#include "react/planning/plan_publication.hpp"
 #include "react/planning/planner.hpp"
 #include "react/vehicle/options.hpp"
 
@@ -49,6 +50,8 @@ struct AgentNodeOptions {
   double fault_reset_interval_s = 2.0;
   int max_fault_resets = 3;
   double fault_free_s = 10.0;
+  // Which new plans go on react/trajectory (plan_publication_options(planner.yaml)).
+  planning::PlanPublicationOptions publication;
 };
 
 // Counters since start, for the log at shutdown and for benchmarks.
@@ -56,6 +59,7 @@ struct AgentCounters {
   std::uint64_t planning_cycles = 0;
   std::uint64_t planning_deadline_misses = 0;  // cycles that started a period or more late
   std::uint64_t safety_fallbacks = 0;          // plans that were not the optimised candidate
+  std::uint64_t plans_sent = 0;                // new plans beyond the publication tolerance
   std::uint64_t control_cycles = 0;
   std::uint64_t control_overruns = 0;  // control steps a period or more late
   std::uint64_t aeb_engagements = 0;

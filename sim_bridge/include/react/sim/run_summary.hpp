@@ -56,6 +56,9 @@ struct RunSummary {
   // (AgentStatus.safety_fallbacks, their counts since the run started as last reported), and
   // prints it as null / "not observed" when an agent never reported.
   bool fallbacks_observed = true;
+  // Plans on react/trajectory (planner.yaml publication): the harness counts what the robots
+  // sent, the sim_bridge the trajectory samples it received in the run.
+  int plans_sent = 0;
 };
 
 // Copies the ground-truth part (formation error, distances, clearance, collisions; the

@@ -82,6 +82,19 @@ struct SafetyCheck {
   bool operator==(const SafetyCheck&) const = default;
 };
 
+// Which new plans go on react/trajectory (planner.yaml publication; PlanPublicationOptions).
+struct PlanPublication {
+  double tolerance_m = 0.02;     // tolerance_m: a plan within this of the last one sent over the
+                                 //   window is not sent [m], >= 0 (0 sends every new plan);
+                                 //   default 0.02
+  double window_s = 1.5;         // window_s: how far ahead the two are compared [s], > 0;
+                                 //   default 1.5
+  double max_interval_s = 0.15;  // max_interval_s: a plan is sent at least this often [s], > 0
+                                 //   and < react/trajectory's deadline (0.2 s); default 0.15
+
+  bool operator==(const PlanPublication&) const = default;
+};
+
 // config/planner.yaml.
 struct PlannerConfig {
   std::string source;     // file it was loaded from (for messages); not a key
@@ -90,12 +103,13 @@ struct PlannerConfig {
   // while the measured velocity is within this of it [m/s], >= 0 (0: always the measured
   // state); default 0.3 (RobotPlannerOptions::continuity_tolerance)
   double continuity_tolerance_mps = 0.3;
-  PlanningHorizon horizon;  // horizon: optional
-  CostWeights weights;      // weights: optional
-  CollisionCost collision;  // collision: optional
-  FormationCost formation;  // formation: optional
-  SolverSettings solver;    // solver: optional
-  SafetyCheck safety;       // safety: optional
+  PlanningHorizon horizon;      // horizon: optional
+  CostWeights weights;          // weights: optional
+  CollisionCost collision;      // collision: optional
+  FormationCost formation;      // formation: optional
+  SolverSettings solver;        // solver: optional
+  SafetyCheck safety;           // safety: optional
+  PlanPublication publication;  // publication: optional
 
   // 1 / rate_hz [s].
   double period_s() const { return 1.0 / rate_hz; }

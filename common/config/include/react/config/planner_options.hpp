@@ -3,6 +3,7 @@
 #include "react/config/planner.hpp"
 #include "react/config/vehicle.hpp"
 #include "react/core/ids.hpp"
+#include "react/planning/plan_publication.hpp"
 #include "react/planning/planner.hpp"
 
 // From the loaded planner.yaml and vehicle.yaml to the options of one robot's planner: the
@@ -16,5 +17,8 @@ namespace react::config {
 // are already validated, so this cannot fail.
 planning::RobotPlannerOptions robot_planner_options(const PlannerConfig& planner,
                                                     const VehicleConfig& vehicle, RobotId robot_id);
+
+// planner.yaml publication into PlanPublicationOptions (validated already, so this cannot fail).
+planning::PlanPublicationOptions plan_publication_options(const PlannerConfig& planner);
 
 }  // namespace react::config
