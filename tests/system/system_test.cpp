@@ -199,9 +199,11 @@ constexpr const char* kTransitionCrossing =
 // harness passes. At c34eeb8: 6 of 6 reached the goal, 5 at 31.26 s as the harness, one at
 // 40.6 s (5 with run_simulation.sh, 1 in this test).
 constexpr const char* kObstacleRichJam =
-    "obstacle_rich: robots jam between the obstacles at x 9 to 10 m and miss the goal or reach it "
-    "late in some multi-process runs (2026-12-18: 3 of 7), without a collision; the in-process "
-    "harness passes";
+    "obstacle_rich: robots jam in the obstacle field and miss the goal or reach it late in some "
+    "multi-process runs, without a collision (2026-12-18: 3 of 7 runs before c34eeb8, 2 of 22 "
+    "since: once 1 m short of the goal, once from 30 s on at x 7.8 to 8.7 m in front of the gap "
+    "between the post at (8.4, 3.6) and the box at (9.1, 4.7)); the in-process harness passes, "
+    "also from perturbed starts";
 
 // Measured as processes against the harness (tools/launch/run_simulation.sh, 2026-12-12):
 //  - convergence: f_e mean 0.06 against 0.003, goal within 2 s;
