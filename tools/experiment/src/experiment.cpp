@@ -41,7 +41,7 @@ struct Robot {
   std::unique_ptr<agent::FormationPlanner> planner;
   std::unique_ptr<agent::Controller> controller;
   PlannedTrajectory trajectory;  // the chosen one (what it follows)
-  PlannedTrajectory published;   // the last one it sent (what the others see)
+  // What it sends; the others see its last_sent().
   std::optional<planning::PlanPublication> publication;
   vehicle::VehicleCommand command;
   std::vector<Eigen::Vector2d> scan_points;
@@ -219,7 +219,8 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
         Robot& r = robots[i];
         others.clear();
         for (std::size_t u = 0; u < robots.size(); ++u) {
-          if (u != i && !robots[u].published.pieces.empty()) others.push_back(robots[u].published);
+          const auto& sent = robots[u].publication->last_sent();
+          if (u != i && sent && !sent->pieces.empty()) others.push_back(*sent);
         }
         agent::PlanningInputs inputs;
         inputs.now = now;
@@ -250,10 +251,7 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
       // What goes on react/trajectory: the others see the last plan each robot sent.
       for (std::size_t i = 0; i < robots.size(); ++i) {
         Robot& r = robots[i];
-        if (r.publication->offer(chosen[i], now)) {
-          r.published = chosen[i];
-          ++result.plans_sent;
-        }
+        if (r.publication->offer(chosen[i], now)) ++result.plans_sent;
         r.trajectory = std::move(chosen[i]);
       }
     }
