@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "child_process.hpp"
+#include "react/config/planner.hpp"
 #include "react/config/system.hpp"
 #include "react/dds/publisher.hpp"
 #include "react/dds/subscriber.hpp"
@@ -38,18 +39,26 @@ TEST_P(ShippedProfile, ConfiguresTheParticipant) {
   // The same file again is fine; another file is refused rather than silently ignored.
   Participant second(with_profiles(kProfilesDir + GetParam()));
   EXPECT_EQ(second.profile_used(), "react_participant");
-  const std::string other = GetParam() == "shared_memory.xml" ? "udp_only.xml" : "shared_memory.xml";
+  const std::string other =
+      GetParam() == "shared_memory.xml" ? "udp_only.xml" : "shared_memory.xml";
   EXPECT_THROW(Participant third(with_profiles(kProfilesDir + other)), DdsError);
 }
 
 INSTANTIATE_TEST_SUITE_P(ConfigDds, ShippedProfile,
                          ::testing::Values("shared_memory.xml", "udp_only.xml"),
                          [](const auto& param_info) {
-                           return param_info.param == "shared_memory.xml" ? std::string("SharedMemory")
-                                                                    : std::string("UdpOnly");
+                           return param_info.param == "shared_memory.xml"
+                                      ? std::string("SharedMemory")
+                                      : std::string("UdpOnly");
                          });
 
 // What every process does at start-up: the participant and the roster from config/react.yaml.
+TEST(TrajectoryTopic, DeadlineIsTheOnePlannerYamlKeepsPlansWithin) {
+  ASSERT_TRUE(TrajectoryTopic::qos().deadline.has_value());
+  EXPECT_EQ(std::chrono::duration<double>(*TrajectoryTopic::qos().deadline).count(),
+            config::kTrajectoryDeadlineS);
+}
+
 TEST(Participant, BuiltFromTheShippedSystemConfig) {
   const config::SystemConfig system =
       config::load_system(std::string(REACT_SOURCE_DIR) + "/config/react.yaml");

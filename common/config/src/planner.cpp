@@ -9,10 +9,6 @@ namespace {
 using detail::format_number;
 using detail::MapReader;
 
-// react/trajectory's deadline (TrajectoryTopic::qos in react_dds, which this library does not
-// depend on): a plan must be sent more often.
-constexpr double kTrajectoryDeadlineS = 0.2;
-
 PlannerConfig read_planner(const detail::Document& document) {
   PlannerConfig planner;
   planner.source = document.source.name;

@@ -82,6 +82,10 @@ struct SafetyCheck {
   bool operator==(const SafetyCheck&) const = default;
 };
 
+// react/trajectory's deadline [s] (TrajectoryTopic::qos in react_dds, which this library does
+// not depend on; a dds test keeps the two equal): publication.max_interval_s stays below it.
+inline constexpr double kTrajectoryDeadlineS = 0.2;
+
 // Which new plans go on react/trajectory (planner.yaml publication; PlanPublicationOptions).
 struct PlanPublication {
   double tolerance_m = 0.02;     // tolerance_m: a plan within this of the last one sent over the
