@@ -387,6 +387,10 @@ void AgentNode::Impl::control_once(TimeNs now, TimeNs steady_now) {
                        status.aeb_active != last_status.aeb_active ||
                        status.formation_id != last_status.formation_id;
   if (changed || now >= next_status) {
+    // What the AEB brakes for, named only in what is published (it allocates).
+    if (status.mode == AgentMode::kBraking && out.aeb.braking) {
+      status.detail = describe_aeb(out.aeb, inputs);
+    }
     if (changed && status.mode != last_status.mode) {
       spdlog::info("mode {}{}{}", to_string(status.mode), status.detail.empty() ? "" : ": ",
                    status.detail);

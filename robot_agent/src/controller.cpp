@@ -1,8 +1,53 @@
 #include "react/agent/controller.hpp"
 
+#include <cstdarg>
+#include <cstdio>
 #include <utility>
 
 namespace react::agent {
+
+namespace {
+
+__attribute__((format(printf, 1, 2))) std::string printed(const char* format, ...) {
+  char text[160];
+  std::va_list args;
+  va_start(args, format);
+  std::vsnprintf(text, sizeof text, format, args);
+  va_end(args);
+  return text;
+}
+
+}  // namespace
+
+std::string describe_aeb(const vehicle::AebDecision& aeb, const ControlInputs& inputs) {
+  if (!aeb.braking) return {};
+  const vehicle::TimeToCollision& t = aeb.ttc;
+  switch (t.kind) {
+    case vehicle::ThreatKind::kNone:
+      return "AEB: holding, no threat within the horizon";
+    case vehicle::ThreatKind::kInvalidInput:
+      return "AEB: invalid own state or options";
+    case vehicle::ThreatKind::kScanPoint:
+      if (t.index < inputs.scan_points.size()) {
+        const Eigen::Vector2d& p = inputs.scan_points[t.index];
+        return printed("AEB: scan point at (%.2f, %.2f), TTC %.2f s", p.x(), p.y(), t.ttc);
+      }
+      break;
+    case vehicle::ThreatKind::kObstacle:
+      if (t.index < inputs.obstacles.size()) {
+        const TrackedObstacle& o = inputs.obstacles[t.index];
+        return printed("AEB: obstacle %u at (%.2f, %.2f), TTC %.2f s", o.id, o.position.x(),
+                       o.position.y(), t.ttc);
+      }
+      break;
+    case vehicle::ThreatKind::kRobot:
+      if (t.index < inputs.robots.size()) {
+        return printed("AEB: robot %u, TTC %.2f s", inputs.robots[t.index].robot_id, t.ttc);
+      }
+      break;
+  }
+  return printed("AEB: %s, TTC %.2f s", std::string(vehicle::to_string(t.kind)).c_str(), t.ttc);
+}
 
 Result<Controller> Controller::create(const vehicle::VehicleOptions& vehicle,
                                       const vehicle::TrackingOptions& tracking,

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "react/vehicle/bicycle_model.hpp"
@@ -94,6 +95,43 @@ TEST(Controller, TheAebStopsBeforeAWallThePlanDrivesInto) {
   const double front = r.state.pose.position.x() + 0.22 - 0.035;
   EXPECT_LT(front, 1.5);
   EXPECT_GT(front, 1.2);  // and not absurdly early
+  // The status names what it braked for: a point of the wall straight ahead.
+  const std::string detail = describe_aeb(r.last.aeb, inputs);
+  EXPECT_EQ(detail.rfind("AEB: ", 0), 0U) << detail;
+  EXPECT_TRUE(detail == "AEB: holding, no threat within the horizon" ||
+              detail.rfind("AEB: scan point at (1.50, ", 0) == 0)
+      << detail;
+}
+
+TEST(Controller, TheAebDescriptionNamesTheThreat) {
+  ControlInputs inputs;
+  std::vector<RobotState> robots(2);
+  robots[1].robot_id = 7;
+  inputs.robots = robots;
+  const std::vector<Eigen::Vector2d> points = {{1.0, 2.0}, {8.414, 3.716}};
+  inputs.scan_points = points;
+  TrackedObstacle obstacle;
+  obstacle.id = 4;
+  obstacle.position = Eigen::Vector2d(4.1, 1.0);
+  const std::vector<TrackedObstacle> obstacles = {obstacle};
+  inputs.obstacles = obstacles;
+
+  vehicle::AebDecision aeb;
+  EXPECT_EQ(describe_aeb(aeb, inputs), "");  // not braking
+  aeb.braking = true;
+  aeb.ttc.ttc = 0.4249;
+  aeb.ttc.kind = vehicle::ThreatKind::kRobot;
+  aeb.ttc.index = 1;
+  EXPECT_EQ(describe_aeb(aeb, inputs), "AEB: robot 7, TTC 0.42 s");
+  aeb.ttc.kind = vehicle::ThreatKind::kScanPoint;
+  EXPECT_EQ(describe_aeb(aeb, inputs), "AEB: scan point at (8.41, 3.72), TTC 0.42 s");
+  aeb.ttc.kind = vehicle::ThreatKind::kObstacle;
+  aeb.ttc.index = 0;
+  EXPECT_EQ(describe_aeb(aeb, inputs), "AEB: obstacle 4 at (4.10, 1.00), TTC 0.42 s");
+  aeb.ttc.index = 5;  // not in the inputs: the kind alone
+  EXPECT_EQ(describe_aeb(aeb, inputs), "AEB: obstacle, TTC 0.42 s");
+  aeb.ttc = vehicle::TimeToCollision{};
+  EXPECT_EQ(describe_aeb(aeb, inputs), "AEB: holding, no threat within the horizon");
 }
 
 TEST(Controller, WithoutATrajectoryItStops) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <span>
+#include <string>
 #include <utility>
 
 #include "react/agent/drive_supervisor.hpp"
@@ -40,6 +41,14 @@ struct ControlOutput {
   vehicle::AebDecision aeb;          // after the AEB
   SupervisedCommand command;         // what goes to the drives, and the mode
 };
+
+// What the AEB brakes for, for the agent's status and log (not per cycle: it allocates): the
+// object that limits the TTC now, e.g. "AEB: robot 3, TTC 0.42 s", "AEB: scan point at (8.41,
+// 3.72), TTC 0.35 s", "AEB: obstacle 2 at (4.10, 1.00), TTC 0.60 s", or "AEB: holding, no threat
+// within the horizon" while it waits out its hold time; "" when the AEB is not braking.
+// `inputs` must be the ones `aeb` was decided on (the threat's index points into their scan
+// points, obstacles or robots).
+std::string describe_aeb(const vehicle::AebDecision& aeb, const ControlInputs& inputs);
 
 class Controller {
  public:
