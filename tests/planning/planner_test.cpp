@@ -408,5 +408,46 @@ TEST(RobotPlanner, ObstacleOnThePathNeverGivesAnUnsafeTrajectory) {
   }
 }
 
+// A robot at rest whose goal lies 4 m behind it, to be reached driving forward: the first
+// candidate breaks the acceleration limit (2.30 against 2.00 at +0.12 s). Restarted every cycle
+// from the same guesses, the same candidate came back refused for 20 of 20 cycles and the robot
+// stood on its kept plan; continued from the refused candidate, the solve passes the check
+// within a few cycles and the robot drives off.
+TEST(RobotPlanner, ARefusedCandidateIsContinuedUntilOnePasses) {
+  RobotPlanner planner(test_options());
+  const Eigen::Vector2d start(0.0, 0.0), zero(0.0, 0.0);
+  Eigen::Vector2d p = start, v = zero, a = zero;
+  planner.set_previous(braking_trajectory(p, v, a, 0, 2.0));
+  int first_optimized = 0;
+  bool continued = false;
+  for (int cycle = 1; cycle <= 20; ++cycle) {
+    PlannerInput input;
+    input.now = cycle * kCycle;
+    input.position = p;
+    input.velocity = v;
+    input.acceleration = a;
+    input.goal_position = 4.0 * Eigen::Vector2d(std::cos(3.0), std::sin(3.0));
+    input.goal_velocity = Eigen::Vector2d(0.3, 0.0);
+    const Result<PlannerOutput> out = planner.plan(input);
+    ASSERT_TRUE(out.ok()) << out.error().message;
+    ASSERT_TRUE(out->solver_ok) << out->solver_error;
+    continued = continued || out->initial_guess == InitialGuess::kRefusedCandidate;
+    if (cycle == 1) {
+      EXPECT_NE(out->plan.outcome, PlanOutcome::kOptimized);  // the situation this is about
+    }
+    if (out->plan.outcome == PlanOutcome::kOptimized && first_optimized == 0) {
+      first_optimized = cycle;
+    }
+    const PlannedTrajectory& t = *planner.previous();  // followed exactly
+    p = t.position_at(input.now + kCycle);
+    v = t.velocity_at(input.now + kCycle);
+    a = t.acceleration_at(input.now + kCycle);
+  }
+  EXPECT_TRUE(continued);
+  EXPECT_GT(first_optimized, 0);
+  EXPECT_LE(first_optimized, 8);
+  EXPECT_GT((p - start).norm(), 0.02);  // it got going
+}
+
 }  // namespace
 }  // namespace react::planning

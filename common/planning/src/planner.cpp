@@ -130,6 +130,17 @@ constexpr double kGuideObstacleMargin = 0.2;
 // on each ring (a 1 m/s obstacle over a 4 s horizon at 0.1 m cells takes 40; 0.6 m radius 38).
 constexpr int kMaxGuideSweepSteps = 64;
 constexpr int kMaxGuideRingPoints = 64;
+// A refused candidate whose first piece has less than this left [s] is not continued (its
+// points would start where the robot already is).
+constexpr double kMinContinuedPieceS = 0.02;
+// Refused candidates are continued once this many cycles in a row have refused the same one
+// (kSameRefusal, kSameRefusalTimeS): a robot that the fresh starts leave standing. Continued
+// after any three refusals in a row, the harness got slower (in process Monte Carlo, 10 perturbed
+// starts: obstacle_rich up to 38.8 s against 33.7 s, transition 24.6 to 28.2 s against 23.2 to
+// 26.4 s, 2026-12-18); from the first refusal, convergence took 25.7 s instead of 19.3 s.
+constexpr int kContinueAfterRefusals = 3;
+constexpr double kSameRefusal = 1e-3;       // of the violated limit
+constexpr double kSameRefusalTimeS = 0.03;  // [s], where ahead it is first violated
 
 // Linear interpolation of a polyline whose vertex k is at time k * step.
 Eigen::Vector2d interpolate(const std::vector<Eigen::Vector2d>& path, double step, double t) {
@@ -330,6 +341,7 @@ void RobotPlanner::initial_guess(const PlannerInput& input, PlannerOutput& outpu
       best_cost = warm_cost;
     }
     try_guide_path(input, output, best_cost);
+    try_refused_candidate(input, output);
     return;
   }
   // The seed (or just the current position), then straight on to the goal at the horizon.
@@ -352,6 +364,40 @@ void RobotPlanner::initial_guess(const PlannerInput& input, PlannerOutput& outpu
   guess_along_path(step);
   if (output.initial_guess == InitialGuess::kStraightLine) {
     try_guide_path(input, output, guess_cost());
+  }
+  try_refused_candidate(input, output);
+}
+
+void RobotPlanner::try_refused_candidate(const PlannerInput& input, PlannerOutput& output) {
+  const int m = options_.pieces;
+  if (refusals_in_a_row_ < kContinueAfterRefusals || !refused_ ||
+      static_cast<int>(refused_->pieces.size()) != m || refused_->start_time > input.now) {
+    return;
+  }
+  // Its own points and durations, the first piece shortened by the time since it started, so
+  // that MINCO from the robot's state through them gives back nearly the same trajectory (the
+  // refused candidate resampled evenly in time is a different, far costlier one).
+  const double elapsed = to_seconds(input.now - refused_->start_time);
+  const double first = refused_->pieces.front().duration - elapsed;
+  if (!(first >= kMinContinuedPieceS)) return;
+  const double best_cost = guess_cost();
+  best_points_ = problem_.initial_points;
+  best_durations_ = problem_.initial_durations;
+  double t = 0.0;
+  for (int k = 0; k < m; ++k) {
+    const QuinticPiece& piece = refused_->pieces[static_cast<std::size_t>(k)];
+    problem_.initial_durations(k) = k == 0 ? first : piece.duration;
+    t += piece.duration;
+    if (k + 1 < m) {
+      problem_.initial_points.col(k) =
+          refused_->position_at(refused_->start_time + from_seconds(t));
+    }
+  }
+  if (guess_cost() < best_cost) {
+    output.initial_guess = InitialGuess::kRefusedCandidate;
+  } else {
+    problem_.initial_points = best_points_;
+    problem_.initial_durations = best_durations_;
   }
 }
 
@@ -557,6 +603,27 @@ Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
     output.plan.trajectory.stamp = input.now;
   }
   previous_ = output.plan.trajectory;
+  // A refusal is counted while it repeats: the same violation, its value and time ahead within
+  // kSameRefusal of the last cycle's. That is a robot standing on its kept plan with nothing
+  // changing round it (the solver returns the same candidate); a refusal that changes from
+  // cycle to cycle is left to the fresh starts, which cure it as the robot and the others move.
+  const SafetyReport& why = output.plan.candidate_report;
+  const bool refused = output.solver_ok && output.plan.outcome != PlanOutcome::kOptimized &&
+                       !output.candidate.pieces.empty() && why.violation != Violation::kNonFinite;
+  const bool same =
+      refused && refused_ && why.violation == last_refusal_.violation &&
+      std::abs(why.value - last_refusal_.value) <= kSameRefusal * why.limit &&
+      std::abs(to_seconds((why.time - input.now) - (last_refusal_.time - refused_->start_time))) <=
+          kSameRefusalTimeS;
+  // Once continuing, a refusal keeps the chain going: the candidate changes as the solve goes on.
+  const bool continuing = output.initial_guess == InitialGuess::kRefusedCandidate;
+  refusals_in_a_row_ = refused ? (same || continuing ? refusals_in_a_row_ + 1 : 1) : 0;
+  if (refused) {
+    refused_ = output.candidate;
+    last_refusal_ = why;
+  } else {
+    refused_.reset();
+  }
   return output;
 }
 

@@ -153,7 +153,9 @@ struct PlannerTermValues {
   double total() const { return inter + obs + dyn + form + ctrl + time; }
 };
 
-enum class InitialGuess { kWarmStart, kSeedPath, kStraightLine, kGuidePath };
+// Where a cycle's optimisation starts. kRefusedCandidate: the last cycle's candidate, which the
+// safety check refused (RobotPlanner::initial_guess).
+enum class InitialGuess { kWarmStart, kSeedPath, kStraightLine, kGuidePath, kRefusedCandidate };
 
 struct PlannerOutput {
   SafePlan plan;  // what the robot executes (start_time = now for kOptimized)
@@ -200,7 +202,11 @@ class RobotPlanner {
   // The trajectory chosen in the last cycle (warm start and kKeptPrevious source).
   const std::optional<PlannedTrajectory>& previous() const { return previous_; }
   void set_previous(std::optional<PlannedTrajectory> previous) { previous_ = std::move(previous); }
-  void reset() { previous_.reset(); }
+  void reset() {
+    previous_.reset();
+    refused_.reset();
+    refusals_in_a_row_ = 0;
+  }
 
   const RobotPlannerOptions& options() const { return options_; }
 
@@ -217,6 +223,10 @@ class RobotPlanner {
   // evenly resampled as the M - 1 initial points) if there is one and it is cheaper than
   // best_cost (the current guess's cost).
   void try_guide_path(const PlannerInput& input, PlannerOutput& output, double best_cost);
+  // Replaces the initial guess by the last cycle's refused candidate (its own points and
+  // durations from now on) if it is cheaper, once kContinueAfterRefusals cycles in a row have
+  // refused the same candidate (planner.cpp).
+  void try_refused_candidate(const PlannerInput& input, PlannerOutput& output);
   // Adds to guide_points_ what `obstacle` (tracked, t_obs after its stamp) sweeps over the
   // horizon under its constant-velocity prediction; a non-finite obstacle adds nothing.
   void add_swept_disc(const TrackedObstacle& obstacle, double t_obs);
@@ -252,6 +262,16 @@ class RobotPlanner {
   std::vector<Eigen::Vector2d> guide_points_;
   std::vector<Eigen::Vector2d> guide_path_;
   std::optional<PlannedTrajectory> previous_;
+  // The last cycle's candidate if the safety check refused it, else none. A
+  // robot that stands on a kept plan gets the same inputs every cycle: restarted from the same
+  // guesses, the solver returns the same candidate, refused for the same limit, for ever (a robot
+  // at rest with its goal behind it: an acceleration of 2.30 against 2.00 at +0.12 s, 20 of 20
+  // cycles; the obstacle_rich jams as processes). Started from the refused candidate, each cycle's
+  // solve goes on where the last one stopped.
+  std::optional<PlannedTrajectory> refused_;
+  SafetyReport last_refusal_;       // why refused_ was refused
+  int refusals_in_a_row_ = 0;       // cycles in a row that refused the same candidate (planner.cpp)
+  Eigen::VectorXd best_durations_;  // the durations of best_points_'s guess
   std::uint64_t seq_ = 0;
 };
 
