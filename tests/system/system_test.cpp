@@ -197,13 +197,20 @@ constexpr const char* kTransitionCrossing =
 // once they got free and the goal came at 54.7 s against the harness's 31.3 s (f_e mean 0.66
 // against 0.14); no collision. On 2026-12-12 it reached the goal in time in 3 of 3. The
 // harness passes. At c34eeb8: 6 of 6 reached the goal, 5 at 31.26 s as the harness, one at
-// 40.6 s (5 with run_simulation.sh, 1 in this test).
+// 40.6 s (5 with run_simulation.sh, 1 in this test). At 778504b (the AEB's threat in the log):
+// 8 of 10 with run_simulation.sh; in the 2 others each stuck robot stood on its kept plan and
+// got the same refusal every cycle for a minute (robot 1: speed 1.053 against 1.000 at +0.72 s;
+// robots 2 and 3 at 0.30 and 0.32 m from another robot, every candidate coming closer at
+// +0.02 s). f8879da continues a candidate refused the same way three cycles in a row; its effect
+// on these runs is not measured yet.
 constexpr const char* kObstacleRichJam =
     "obstacle_rich: robots jam in the obstacle field and miss the goal or reach it late in some "
     "multi-process runs, without a collision (2026-12-18: 3 of 7 runs before c34eeb8, 2 of 22 "
     "since: once 1 m short of the goal, once from 30 s on at x 7.8 to 8.7 m in front of the gap "
-    "between the post at (8.4, 3.6) and the box at (9.1, 4.7)); the in-process harness passes, "
-    "also from perturbed starts";
+    "between the post at (8.4, 3.6) and the box at (9.1, 4.7); 2 of 10 at 778504b: the stuck "
+    "robots stood on kept plans, their candidates refused cycle after cycle for the speed or "
+    "acceleration limit by 1 to 7 %, or because they already stood within d_thr_wmr of another "
+    "robot); the in-process harness passes, also from perturbed starts";
 
 // Measured as processes against the harness (tools/launch/run_simulation.sh, 2026-12-12):
 //  - convergence: f_e mean 0.06 against 0.003, goal within 2 s;
