@@ -201,8 +201,10 @@ constexpr const char* kTransitionCrossing =
 // 8 of 10 with run_simulation.sh; in the 2 others each stuck robot stood on its kept plan and
 // got the same refusal every cycle for a minute (robot 1: speed 1.053 against 1.000 at +0.72 s;
 // robots 2 and 3 at 0.30 and 0.32 m from another robot, every candidate coming closer at
-// +0.02 s). f8879da continues a candidate refused the same way three cycles in a row; its effect
-// on these runs is not measured yet.
+// +0.02 s). f8879da continues a candidate refused the same way three cycles in a row: 19 of 20
+// runs with run_simulation.sh reached the goal (31.25 to 44.6 s); in the other, robot 3 stood for
+// 40 s at an obstacle point 0.300 m away, every candidate refused for coming a fraction of a
+// millimetre closer at +0.02 s, between the start and P_obs's first sample.
 constexpr const char* kObstacleRichJam =
     "obstacle_rich: robots jam in the obstacle field and miss the goal or reach it late in some "
     "multi-process runs, without a collision (2026-12-18: 3 of 7 runs before c34eeb8, 2 of 22 "
@@ -210,7 +212,8 @@ constexpr const char* kObstacleRichJam =
     "between the post at (8.4, 3.6) and the box at (9.1, 4.7); 2 of 10 at 778504b: the stuck "
     "robots stood on kept plans, their candidates refused cycle after cycle for the speed or "
     "acceleration limit by 1 to 7 %, or because they already stood within d_thr_wmr of another "
-    "robot); the in-process harness passes, also from perturbed starts";
+    "robot; 1 of 20 since f8879da: a robot at an obstacle point 0.300 m away, every candidate "
+    "coming closer at +0.02 s); the in-process harness passes, also from perturbed starts";
 
 // Measured as processes against the harness (tools/launch/run_simulation.sh, 2026-12-12):
 //  - convergence: f_e mean 0.06 against 0.003, goal within 2 s;

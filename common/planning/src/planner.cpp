@@ -135,7 +135,7 @@ constexpr int kMaxGuideRingPoints = 64;
 constexpr double kMinContinuedPieceS = 0.02;
 // Refused candidates are continued once this many cycles in a row have refused the same one
 // (kSameRefusal, kSameRefusalTimeS): a robot that the fresh starts leave standing. Continued
-// after any three refusals in a row, the harness got slower (in process Monte Carlo, 10 perturbed
+// after any three refusals in a row, the harness got slower (in-process Monte Carlo, 10 perturbed
 // starts: obstacle_rich up to 38.8 s against 33.7 s, transition 24.6 to 28.2 s against 23.2 to
 // 26.4 s, 2026-12-18); from the first refusal, convergence took 25.7 s instead of 19.3 s.
 constexpr int kContinueAfterRefusals = 3;

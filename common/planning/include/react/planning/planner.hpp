@@ -262,12 +262,12 @@ class RobotPlanner {
   std::vector<Eigen::Vector2d> guide_points_;
   std::vector<Eigen::Vector2d> guide_path_;
   std::optional<PlannedTrajectory> previous_;
-  // The last cycle's candidate if the safety check refused it, else none. A
-  // robot that stands on a kept plan gets the same inputs every cycle: restarted from the same
-  // guesses, the solver returns the same candidate, refused for the same limit, for ever (a robot
-  // at rest with its goal behind it: an acceleration of 2.30 against 2.00 at +0.12 s, 20 of 20
-  // cycles; the obstacle_rich jams as processes). Started from the refused candidate, each cycle's
-  // solve goes on where the last one stopped.
+  // The last cycle's candidate if the safety check refused it, else none. A robot that stands
+  // on a kept plan gets the same inputs every cycle: restarted from the same guesses, the solver
+  // returns the same candidate, refused the same way, for ever (a robot at rest with its goal
+  // behind it: an acceleration of 2.30 against 2.00 at +0.12 s, 20 of 20 cycles; the
+  // obstacle_rich jams as processes). Started from the refused candidate, each cycle's solve goes
+  // on where the last one stopped.
   std::optional<PlannedTrajectory> refused_;
   SafetyReport last_refusal_;       // why refused_ was refused
   int refusals_in_a_row_ = 0;       // cycles in a row that refused the same candidate (planner.cpp)
