@@ -38,8 +38,9 @@ constexpr TimeNs kNotStarted = std::numeric_limits<TimeNs>::max() / 4;
 // them frames while the physics step reads their motors.
 class LockedDrives final : public canopen::CanNode {
  public:
-  LockedDrives(std::mutex& mutex, canopen::CanNode& a, canopen::CanNode& b)
-      : mutex_(mutex), a_(a), b_(b) {}
+  LockedDrives(std::mutex& mutex, can::CanBus& bus, canopen::VirtualCia402Drive& a,
+               canopen::VirtualCia402Drive& b)
+      : mutex_(mutex), bus_(bus), a_(a), b_(b) {}
   void on_frame(const can::CanFrame& frame, TimeNs now) override {
     std::lock_guard lock(mutex_);
     a_.on_frame(frame, now);
@@ -52,14 +53,24 @@ class LockedDrives final : public canopen::CanNode {
   }
   void update(TimeNs now) override {
     std::lock_guard lock(mutex_);
-    a_.update(now);
-    b_.update(now);
+    update_locked(now);
+  }
+  // update() with the robot's lock held. What both drives send (heartbeats, TPDO1s) leaves as
+  // one send_batch: one datagram per physics step on the UDP bus instead of up to four. A
+  // failed send is lost, as a frame on a real bus would be; the bus counts it (send_errors).
+  void update_locked(TimeNs now) {
+    out_.clear();
+    a_.update(now, out_);
+    b_.update(now, out_);
+    if (!out_.empty()) static_cast<void>(bus_.send_batch(out_.frames()));
   }
 
  private:
   std::mutex& mutex_;
-  canopen::CanNode& a_;
-  canopen::CanNode& b_;
+  can::CanBus& bus_;
+  canopen::VirtualCia402Drive& a_;
+  canopen::VirtualCia402Drive& b_;
+  can::FrameBatch out_;
 };
 
 canopen::VirtualDriveOptions drive_options(const canopen::Cia402DriverOptions& driver,
@@ -92,7 +103,7 @@ struct SimRobot {
                  drive_options(driver, canopen::DriveKind::kTraction, vehicle.speed_time_constant)),
         steering(*bus, drive_options(driver, canopen::DriveKind::kSteering,
                                      vehicle.steering_time_constant)),
-        drives(mutex, traction, steering) {
+        drives(mutex, *bus, traction, steering) {
     state.pose = start.pose;
   }
 
@@ -310,9 +321,7 @@ void SimBridge::Impl::move_bodies(TimeNs now, double dt) {
     double steering = 0.0;
     {
       std::lock_guard lock(r.mutex);
-      const TimeNs t = canopen::steady_now();
-      r.traction.update(t);
-      r.steering.update(t);
+      r.drives.update_locked(canopen::steady_now());
       speed = canopen::traction_metres(r.driver.traction, r.traction.velocity());
       steering = canopen::steering_radians(r.driver.steering, r.steering.position());
     }

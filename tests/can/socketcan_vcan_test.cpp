@@ -153,6 +153,26 @@ TEST_F(Vcan, TwoSocketsExchangeFramesInOrder) {
   EXPECT_EQ(b->stats().frames_received, frames.size());
 }
 
+// SocketCAN has no batch of its own: send_batch() writes the frames one by one, in order, and
+// refuses a batch with an invalid frame before writing any.
+TEST_F(Vcan, ABatchIsSentFrameByFrameInOrder) {
+  auto a = open(first());
+  auto b = open(first());
+  const auto frames = assorted_frames();
+  ASSERT_TRUE(a->send_batch(frames).ok());
+  for (const CanFrame& expected : frames) {
+    auto got = next_frame(*b);
+    ASSERT_TRUE(got.has_value()) << "waiting for " << to_string(expected);
+    EXPECT_EQ(*got, expected);
+  }
+  std::vector<CanFrame> invalid = {marker(1), marker(2)};
+  invalid[1].id = 0x800;  // beyond 11 bits
+  EXPECT_FALSE(a->send_batch(invalid).ok());
+  ASSERT_TRUE(a->send(marker(3)).ok());
+  EXPECT_EQ(next_frame(*b), marker(3));
+  EXPECT_EQ(a->stats().frames_sent, frames.size() + 1);
+}
+
 TEST_F(Vcan, InterfacesAreSeparateBuses) {
   auto on_first = open(first());
   auto on_second_a = open(second());

@@ -239,8 +239,8 @@ TEST(UdpBus, MalformedDatagramsAreCountedAndSkipped) {
   Datagram good;
   good.bus_hash = bus_hash(name);
   good.sender = 1;
-  good.frame = make_frame(0x123, {1, 2}).value();
-  const auto good_bytes = encode_datagram(good);
+  good.frames = {make_frame(0x123, {1, 2}).value()};
+  const auto good_bytes = encode_datagram(good).view();
   std::vector<std::vector<std::uint8_t>> garbage = {
       {},
       {0x00},
@@ -256,6 +256,7 @@ TEST(UdpBus, MalformedDatagramsAreCountedAndSkipped) {
   corrupt(4, 99);     // version
   corrupt(6, 12);     // DLC
   corrupt(26, 0x08);  // standard identifier 0x801
+  corrupt(4, 2);      // version 2 (a batch) of a version 1 size
 
   const int raw = raw_udp_socket();
   ASSERT_GE(raw, 0);
@@ -278,6 +279,104 @@ TEST(UdpBus, MalformedDatagramsAreCountedAndSkipped) {
   got = next_frame(*b);
   ASSERT_TRUE(got.has_value());
   EXPECT_EQ(*got, marker(1));
+}
+
+// A socket on the bus's address and port that sees every datagram, as the bus objects do.
+class DatagramCounter {
+ public:
+  explicit DatagramCounter(std::uint16_t port) : fd_(::socket(AF_INET, SOCK_DGRAM, 0)) {
+    int yes = 1;
+    ::setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_port = htons(port);
+    ::inet_pton(AF_INET, "127.255.255.255", &address.sin_addr);
+    bound_ = ::bind(fd_, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0;
+    timeval timeout{};
+    timeout.tv_sec = std::chrono::duration_cast<std::chrono::seconds>(kGenerous).count();
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+  }
+  ~DatagramCounter() { ::close(fd_); }
+  bool bound() const { return bound_; }
+  // The next datagram's bytes (empty if none came within kGenerous).
+  std::vector<std::uint8_t> next() {
+    std::vector<std::uint8_t> bytes(kMaxDatagramSize + 1);
+    const ssize_t size = ::recv(fd_, bytes.data(), bytes.size(), 0);
+    bytes.resize(size > 0 ? static_cast<std::size_t>(size) : 0);
+    return bytes;
+  }
+
+ private:
+  int fd_;
+  bool bound_ = false;
+};
+
+TEST(UdpBus, ABatchIsOneDatagramAndArrivesFrameByFrameInOrder) {
+  const std::string name = unique_bus_name("batch");
+  auto a = open_or_die(udp_options(name));
+  auto b = open_or_die(udp_options(name));
+  DatagramCounter wire(default_udp_port(name));
+  ASSERT_TRUE(wire.bound());
+
+  const auto frames = assorted_frames();  // 13 frames
+  ASSERT_TRUE(a->send_batch(frames).ok());
+  for (const CanFrame& expected : frames) {
+    auto got = next_frame(*b);
+    ASSERT_TRUE(got.has_value()) << "missing " << to_string(expected);
+    EXPECT_EQ(*got, expected);
+  }
+  const auto datagram = wire.next();
+  EXPECT_EQ(datagram.size(), kBatchHeaderSize + frames.size() * kBatchRecordSize);
+  EXPECT_EQ(a->stats().frames_sent, frames.size());
+  EXPECT_EQ(b->stats().frames_received, frames.size());
+
+  // More than one datagram holds: 16 + 4, still in order; one frame alone is version 1.
+  std::vector<CanFrame> many;
+  for (std::uint8_t i = 0; i < 20; ++i) many.push_back(make_frame(0x180 + i, {i}).value());
+  ASSERT_TRUE(a->send_batch(many).ok());
+  ASSERT_TRUE(a->send_batch(std::span<const CanFrame>(&many[0], 1)).ok());
+  for (const CanFrame& expected : many) EXPECT_EQ(next_frame(*b), expected);
+  EXPECT_EQ(next_frame(*b), many[0]);
+  EXPECT_EQ(wire.next().size(), kMaxDatagramSize);
+  EXPECT_EQ(wire.next().size(), kBatchHeaderSize + 4 * kBatchRecordSize);
+  EXPECT_EQ(wire.next().size(), kDatagramSize);
+  // An empty batch sends nothing.
+  EXPECT_TRUE(a->send_batch({}).ok());
+  EXPECT_EQ(a->stats().frames_sent, frames.size() + many.size() + 1);
+}
+
+TEST(UdpBus, FiltersApplyToEachFrameOfABatch) {
+  const std::string name = unique_bus_name("batch-filter");
+  auto a = open_or_die(udp_options(name));
+  auto b = open_or_die(udp_options(name));
+  const CanFilter only_0x181 = CanFilter::exact(0x181);
+  ASSERT_TRUE(b->set_filters(std::span<const CanFilter>(&only_0x181, 1)).ok());
+  const std::vector<CanFrame> frames = {make_frame(0x180, {0}).value(),
+                                        make_frame(0x181, {1}).value(),
+                                        make_frame(0x182, {2}).value()};
+  ASSERT_TRUE(a->send_batch(frames).ok());
+  EXPECT_EQ(next_frame(*b), frames[1]);
+  EXPECT_TRUE(b->receive(0ms).timed_out());
+  EXPECT_EQ(b->stats().filtered, 2U);
+  EXPECT_EQ(b->stats().frames_received, 1U);
+}
+
+TEST(UdpBus, ABatchWithAnInvalidFrameSendsNothing) {
+  const std::string name = unique_bus_name("batch-invalid");
+  auto a = open_or_die(udp_options(name));
+  auto b = open_or_die(udp_options(name));
+  std::vector<CanFrame> frames = {make_frame(0x180, {0}).value(), make_frame(0x181, {1}).value()};
+  frames[1].dlc = 9;
+  const auto sent = a->send_batch(frames);
+  ASSERT_FALSE(sent.ok());
+  EXPECT_EQ(sent.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_NE(sent.error().message.find("frame 1 of the batch"), std::string::npos)
+      << sent.error().message;
+  EXPECT_EQ(a->stats().send_errors, 2U);
+  EXPECT_EQ(a->stats().frames_sent, 0U);
+  // The first thing b receives is what comes next, not the batch's valid frame.
+  ASSERT_TRUE(a->send(marker()).ok());
+  EXPECT_EQ(next_frame(*b), marker());
 }
 
 TEST(UdpBus, FullReceiveQueueReportsDroppedFrames) {

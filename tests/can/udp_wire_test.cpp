@@ -15,13 +15,14 @@ Datagram sample() {
   Datagram datagram;
   datagram.bus_hash = bus_hash("robot1");
   datagram.sender = 0x0123456789ABCDEFULL;
-  datagram.frame = make_frame(0x601, {0x40, 0x41, 0x60, 0x00}).value();
+  datagram.frames = {make_frame(0x601, {0x40, 0x41, 0x60, 0x00}).value()};
   return datagram;
 }
 
 std::vector<std::uint8_t> encoded(const Datagram& datagram) {
-  const auto bytes = encode_datagram(datagram);
-  return {bytes.begin(), bytes.end()};
+  const EncodedDatagram bytes = encode_datagram(datagram);
+  const auto view = bytes.view();
+  return {view.begin(), view.end()};
 }
 
 TEST(UdpWire, RoundTripsEveryKindOfFrame) {
@@ -35,7 +36,7 @@ TEST(UdpWire, RoundTripsEveryKindOfFrame) {
   };
   for (const CanFrame& frame : frames) {
     Datagram datagram = sample();
-    datagram.frame = frame;
+    datagram.frames = {frame};
     const auto bytes = encoded(datagram);
     ASSERT_EQ(bytes.size(), kDatagramSize);
     auto decoded = decode_datagram(bytes);
@@ -68,7 +69,8 @@ TEST(UdpWire, RejectsMalformedDatagrams) {
       {"empty", {}},
       {"short", std::vector<std::uint8_t>(good.begin(), good.end() - 1)},
       {"magic", with(0, 'X')},
-      {"version", with(4, 2)},
+      {"version 3", with(4, 3)},
+      {"version 2 of this size", with(4, 2)},
       {"flags", with(5, 0x04)},
       {"reserved", with(7, 1)},
       {"dlc 9", with(6, 9)},
@@ -78,7 +80,7 @@ TEST(UdpWire, RejectsMalformedDatagrams) {
       {"padding past the dlc", with(35, 0x55)},
   };
   auto remote = sample();
-  remote.frame = make_remote_frame(0x601, 4).value();
+  remote.frames = {make_remote_frame(0x601, 4).value()};
   auto remote_with_data = encoded(remote);
   remote_with_data[28] = 1;
   bad.emplace_back("remote frame with data", remote_with_data);
@@ -104,7 +106,8 @@ TEST(UdpWire, SurvivesEveryByteValueInEveryPosition) {
       bytes[index] = static_cast<std::uint8_t>(value);
       auto decoded = decode_datagram(bytes);
       if (decoded.ok()) {
-        EXPECT_TRUE(validate(decoded->frame).ok());
+        ASSERT_EQ(decoded->frames.size(), 1U);
+        EXPECT_TRUE(validate(decoded->frames[0]).ok());
       }
     }
   }
@@ -112,7 +115,7 @@ TEST(UdpWire, SurvivesEveryByteValueInEveryPosition) {
 
 Datagram error_sample() {
   Datagram datagram = sample();
-  datagram.frame = CanFrame{};
+  datagram.frames.clear();
   ErrorFrame error;
   error.classes = 0x004 | 0x200;  // CAN_ERR_CRTL | CAN_ERR_CNT
   error.data[1] = 0x20;           // CAN_ERR_CRTL_TX_PASSIVE
@@ -206,8 +209,115 @@ TEST(UdpWire, ErrorDatagramsSurviveEveryByteValueInEveryPosition) {
       if (decoded->error) {
         EXPECT_TRUE(validate_error_frame(*decoded->error).ok());
       } else {
-        EXPECT_TRUE(validate(decoded->frame).ok());
+        EXPECT_TRUE(validate_batch(decoded->frames.frames()).ok());
       }
+    }
+  }
+}
+
+Datagram batch_sample() {
+  Datagram datagram = sample();
+  datagram.frames = {
+      make_frame(0x77F, {0x05}).value(),                                // heartbeat
+      make_frame(0x201, {0x0F, 0x00, 0x10, 0x27, 0x00, 0x00}).value(),  // RPDO1 node 1
+      make_frame(0x202, {0x0F, 0x00, 0xF0, 0xD8, 0xFF, 0xFF}).value(),  // RPDO1 node 2
+      make_remote_frame(0x12345, 8, IdFormat::kExtended).value(),
+      make_frame(0x1FFFFFFF, {1, 2, 3, 4, 5, 6, 7, 8}, IdFormat::kExtended).value(),
+  };
+  return datagram;
+}
+
+TEST(UdpWire, ABatchOfFramesIsOneVersion2Datagram) {
+  const Datagram datagram = batch_sample();
+  const auto bytes = encoded(datagram);
+  ASSERT_EQ(bytes.size(), kBatchHeaderSize + 5 * kBatchRecordSize);
+  EXPECT_EQ(bytes[0], 'R');
+  EXPECT_EQ(bytes[4], kBatchDatagramVersion);
+  EXPECT_EQ(bytes[5], 5);      // frame count
+  EXPECT_EQ(bytes[16], 0x01);  // sender at the offset of version 1 (the echo filter's)
+  EXPECT_EQ(bytes[24], 0x00);  // record 0: flags
+  EXPECT_EQ(bytes[25], 1);     //   DLC
+  EXPECT_EQ(bytes[30], 0x07);  //   identifier 0x0000077F
+  EXPECT_EQ(bytes[31], 0x7F);
+  EXPECT_EQ(bytes[32], 0x05);           //   data
+  EXPECT_EQ(bytes[24 + 3 * 16], 0x03);  // record 3: extended | remote
+  auto decoded = decode_datagram(bytes);
+  ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+  EXPECT_EQ(decoded.value(), datagram);
+
+  // Every count from 2 to the capacity; one frame stays version 1.
+  for (std::size_t count = 1; count <= FrameBatch::kCapacity; ++count) {
+    Datagram sized = sample();
+    sized.frames.clear();
+    for (std::size_t i = 0; i < count; ++i) {
+      sized.frames.push_back(
+          make_frame(static_cast<std::uint32_t>(0x180 + i), {static_cast<std::uint8_t>(i)})
+              .value());
+    }
+    const auto sized_bytes = encoded(sized);
+    EXPECT_EQ(sized_bytes.size(),
+              count == 1 ? kDatagramSize : kBatchHeaderSize + count * kBatchRecordSize);
+    auto round = decode_datagram(sized_bytes);
+    ASSERT_TRUE(round.ok()) << count << ": " << round.error().message;
+    EXPECT_EQ(round.value(), sized);
+  }
+}
+
+TEST(UdpWire, RejectsMalformedBatches) {
+  const auto good = encoded(batch_sample());
+  ASSERT_TRUE(decode_datagram(good).ok());
+  auto with = [&](std::size_t index, std::uint8_t value) {
+    auto bytes = good;
+    bytes[index] = value;
+    return bytes;
+  };
+  auto longer = good;
+  longer.push_back(0);
+  const std::size_t record2 = kBatchHeaderSize + 2 * kBatchRecordSize;
+  const std::vector<std::pair<std::string, std::vector<std::uint8_t>>> bad = {
+      {"count 0", with(5, 0)},
+      {"count 1", with(5, 1)},
+      {"count 4 for 5 records", with(5, 4)},
+      {"count 6 for 5 records", with(5, 6)},
+      {"count 17", with(5, 17)},
+      {"reserved 6", with(6, 1)},
+      {"reserved 7", with(7, 1)},
+      {"short", std::vector<std::uint8_t>(good.begin(), good.end() - 1)},
+      {"long", longer},
+      {"only a header", std::vector<std::uint8_t>(good.begin(), good.begin() + 24)},
+      {"record flags: error", with(record2, 0x04)},
+      {"record flags: unknown", with(record2, 0x80)},
+      {"record reserved", with(record2 + 2, 1)},
+      {"record dlc 9", with(record2 + 1, 9)},
+      {"record standard id 0x800", with(record2 + 6, 0x08)},
+      {"record padding past the dlc", with(record2 + 15, 0x55)},
+  };
+  for (const auto& [what, bytes] : bad) {
+    auto decoded = decode_datagram(bytes);
+    EXPECT_FALSE(decoded.ok()) << "accepted: " << what;
+    if (!decoded.ok()) {
+      EXPECT_EQ(decoded.error().code, ErrorCode::kInvalidArgument) << what;
+    }
+  }
+  // The error names the record.
+  auto named = decode_datagram(with(record2 + 1, 9));
+  ASSERT_FALSE(named.ok());
+  EXPECT_NE(named.error().message.find("frame 2 of the batch"), std::string::npos)
+      << named.error().message;
+}
+
+// Every single-byte corruption of a batch decodes to valid frames or is rejected.
+TEST(UdpWire, BatchesSurviveEveryByteValueInEveryPosition) {
+  const auto good = encoded(batch_sample());
+  for (std::size_t index = 0; index < good.size(); ++index) {
+    for (int value = 0; value < 256; ++value) {
+      auto bytes = good;
+      bytes[index] = static_cast<std::uint8_t>(value);
+      auto decoded = decode_datagram(bytes);
+      if (!decoded.ok()) continue;
+      EXPECT_FALSE(decoded->error.has_value());
+      EXPECT_EQ(decoded->frames.size(), 5U);
+      EXPECT_TRUE(validate_batch(decoded->frames.frames()).ok());
     }
   }
 }

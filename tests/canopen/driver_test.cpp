@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "loopback_bus.hpp"
@@ -347,6 +348,44 @@ TEST(Driver, ACommandGoesOutWithTheNextUpdate) {
   r.probe.clear();
   r.rig.sim.run_for(100 * kMs);
   EXPECT_EQ(r.probe.count(0x201), 10U);
+}
+
+// What one update() sends leaves as one batch: the heartbeat rides with the RPDOs of the cycle
+// before it falls due (one UDP datagram instead of three), early but never late, and the
+// heartbeats stay a period apart.
+TEST(Driver, TheHeartbeatAndTheRpdosOfACycleAreOneBatch) {
+  ProbedRig r;
+  ASSERT_TRUE(r.rig.bring_up());
+  r.rig.control(0.2, 0.0);
+  r.rig.sim.run_for(100 * kMs);
+  r.master_bus().batches.clear();
+  r.probe.clear();
+  r.rig.sim.run_for(400 * kMs);
+
+  const Cia402DriverOptions& o = r.rig.options.driver;
+  const std::uint32_t heartbeat_id = 0x700 + o.master_node;
+  std::size_t heartbeats_in_batches = 0;
+  for (const auto& batch : r.master_bus().batches) {
+    std::vector<std::uint32_t> ids;
+    for (const can::CanFrame& f : batch) ids.push_back(f.id);
+    // Both RPDOs in every batch, the heartbeat with them or not at all.
+    EXPECT_EQ(std::count(ids.begin(), ids.end(), 0x201), 1) << batch.size();
+    EXPECT_EQ(std::count(ids.begin(), ids.end(), 0x202), 1) << batch.size();
+    heartbeats_in_batches +=
+        static_cast<std::size_t>(std::count(ids.begin(), ids.end(), heartbeat_id));
+  }
+  const auto heartbeats = r.probe.with_id(heartbeat_id);
+  EXPECT_EQ(heartbeats_in_batches, heartbeats.size());  // none went out on its own
+  EXPECT_GE(heartbeats.size(), 19U);                    // 400 ms / 20 ms
+  EXPECT_LE(heartbeats.size(), 21U);
+  for (std::size_t i = 1; i < heartbeats.size(); ++i) {
+    const TimeNs gap = heartbeats[i].at - heartbeats[i - 1].at;
+    EXPECT_LE(gap, o.heartbeat_period) << "heartbeat " << i;
+    EXPECT_GE(gap, o.heartbeat_period - o.pdo_period) << "heartbeat " << i;
+  }
+  // The drives saw every cycle: 40 RPDOs each.
+  EXPECT_GE(r.probe.count(0x201), 39U);
+  EXPECT_LE(r.probe.count(0x201), 41U);
 }
 
 TEST(Driver, QuickStopHoldsUntilEnable) {

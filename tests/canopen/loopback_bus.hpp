@@ -23,6 +23,11 @@ class LoopbackBus final : public can::CanBus {
   ~LoopbackBus() override;
 
   can::Result<bool> send(const can::CanFrame& frame) override;
+  // As the default (frame by one), and records the batch.
+  can::Result<bool> send_batch(std::span<const can::CanFrame> frames) override {
+    batches.emplace_back(frames.begin(), frames.end());
+    return CanBus::send_batch(frames);
+  }
   can::Received receive(std::chrono::nanoseconds timeout) override;
   can::Result<bool> set_filters(std::span<const can::CanFilter> filters) override;
   can::BusState state() const override { return state_; }
@@ -34,6 +39,9 @@ class LoopbackBus final : public can::CanBus {
   void inject_event(const can::BusEvent& event);
   // While set, send() fails with this error (and delivers nothing).
   void fail_sends(std::optional<can::Error> error) { send_error_ = std::move(error); }
+
+  // Every send_batch() so far, with its frames.
+  std::vector<std::vector<can::CanFrame>> batches;
 
  private:
   friend class LoopbackHub;

@@ -215,6 +215,36 @@ TEST_F(VirtualDrive, HeartbeatProducer) {
   EXPECT_EQ(probe_->last(0x701), frame(0x701, {0x05}));
 }
 
+// What one update() has due (heartbeat, TPDO1) is one batch on the bus, or goes into the
+// caller's batch (a robot's two drives share one) and not on the bus.
+TEST_F(VirtualDrive, UpdateSendsWhatIsDueAsOneBatchOrIntoTheCallersBatch) {
+  make(DriveKind::kTraction);
+  ASSERT_EQ(write(od::kProducerHeartbeatTime, SdoData::u16(20)), 0U);
+  ASSERT_EQ(write(od::kTpdo1EventTimer, SdoData::u16(10)), 0U);
+  enable();
+  sim_.run_for(100 * kMs);
+  drive_bus_->batches.clear();
+  probe_->clear();
+  sim_.run_for(200 * kMs);
+  std::size_t frames = 0;
+  for (const auto& batch : drive_bus_->batches) frames += batch.size();
+  EXPECT_EQ(frames, probe_->seen.size());  // everything it sent went in batches
+  EXPECT_EQ(probe_->count(0x701), 10U);
+  EXPECT_EQ(probe_->count(0x181), 20U);
+
+  // Both due a long time on: both into the caller's batch, heartbeat first, none on the bus.
+  drive_bus_->batches.clear();
+  probe_->clear();
+  can::FrameBatch out;
+  drive_->update(sim_.now() + 100 * kMs, out);
+  sim_.settle();
+  ASSERT_EQ(out.size(), 2U);
+  EXPECT_EQ(out[0].id, 0x701U);
+  EXPECT_EQ(out[1].id, 0x181U);
+  EXPECT_TRUE(drive_bus_->batches.empty());
+  EXPECT_TRUE(probe_->seen.empty());
+}
+
 TEST_F(VirtualDrive, HeartbeatConsumerWatchesTheMasterOnceItHasHeardIt) {
   make(DriveKind::kTraction);
   ASSERT_EQ(write(od::kConsumerHeartbeat1, SdoData::u32(0x007F0032)), 0U);  // 0x7F, 50 ms

@@ -17,6 +17,14 @@ std::string_view to_string(BusKind kind) {
   return "unknown";
 }
 
+Result<bool> CanBus::send_batch(std::span<const CanFrame> frames) {
+  if (auto valid = validate_batch(frames); !valid) return valid.error();
+  for (const CanFrame& frame : frames) {
+    if (auto sent = send(frame); !sent) return sent.error();
+  }
+  return true;
+}
+
 std::uint16_t default_udp_port(std::string_view bus_name) {
   return static_cast<std::uint16_t>(kUdpPortBase + bus_hash(bus_name) % kUdpPortCount);
 }

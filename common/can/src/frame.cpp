@@ -67,6 +67,17 @@ Result<bool> validate(const CanFrame& frame) {
   return true;
 }
 
+Result<bool> validate_batch(std::span<const CanFrame> frames) {
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (auto valid = validate(frames[i]); !valid) {
+      Error error = valid.error();
+      error.message = "frame " + std::to_string(i) + " of the batch: " + error.message;
+      return error;
+    }
+  }
+  return true;
+}
+
 Result<CanFrame> make_frame(std::uint32_t id, std::span<const std::uint8_t> data, IdFormat format) {
   if (data.size() > kMaxDlc) {
     return invalid("CAN frame " + hex(id) + ": " + std::to_string(data.size()) +
@@ -94,6 +105,22 @@ Result<CanFrame> make_remote_frame(std::uint32_t id, std::uint8_t dlc, IdFormat 
   frame.dlc = dlc;
   if (auto valid = validate(frame); !valid) return valid.error();
   return frame;
+}
+
+FrameBatch::FrameBatch(std::initializer_list<CanFrame> frames) {
+  for (const CanFrame& frame : frames) {
+    if (!push_back(frame)) break;
+  }
+}
+
+bool FrameBatch::push_back(const CanFrame& frame) {
+  if (full()) return false;
+  frames_[size_++] = frame;
+  return true;
+}
+
+bool operator==(const FrameBatch& a, const FrameBatch& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end());
 }
 
 std::string to_string(const CanFrame& frame) {

@@ -85,30 +85,40 @@ class UdpBus final : public CanBus {
         echo_filtered_(echo_filtered),
         filters_(options.filters) {}
 
-  Result<bool> send(const CanFrame& frame) override {
-    if (auto valid = validate(frame); !valid) {
+  Result<bool> send(const CanFrame& frame) override { return send_batch({&frame, 1}); }
+
+  // Up to FrameBatch::kCapacity frames per datagram (udp_wire.hpp: version 1 for one frame,
+  // version 2 for more), each datagram whole or not at all.
+  Result<bool> send_batch(std::span<const CanFrame> frames) override {
+    if (auto valid = validate_batch(frames); !valid) {
       std::lock_guard lock(mutex_);
-      ++stats_.send_errors;
+      stats_.send_errors += frames.size();
       return valid.error();
     }
     Datagram datagram;
     datagram.bus_hash = hash_;
     datagram.sender = sender_;
-    datagram.frame = frame;
-    const int error = send_datagram(datagram);
-    {
-      std::lock_guard lock(mutex_);
-      if (error == 0) {
-        ++stats_.frames_sent;
-      } else {
-        ++stats_.send_errors;
+    for (std::size_t first = 0; first < frames.size(); first += FrameBatch::kCapacity) {
+      const auto part = frames.subspan(
+          first, std::min<std::size_t>(FrameBatch::kCapacity, frames.size() - first));
+      datagram.frames.clear();
+      for (const CanFrame& frame : part) datagram.frames.push_back(frame);
+      const int error = send_datagram(datagram);
+      {
+        std::lock_guard lock(mutex_);
+        if (error == 0) {
+          stats_.frames_sent += part.size();
+        } else {
+          stats_.send_errors += frames.size() - first;
+        }
+      }
+      if (error != 0) return send_error(error);
+      if (logger_) {
+        const TimeNs stamp = system_now_ns();
+        for (const CanFrame& frame : part) logger_->log(stamp, name_, frame);  // queued
       }
     }
-    if (error == 0) {
-      if (logger_) logger_->log(system_now_ns(), name_, frame);  // queued, never waits
-      return true;
-    }
-    return send_error(error);
+    return true;
   }
 
   Result<bool> inject_error(const ErrorFrame& frame) override {
@@ -139,9 +149,10 @@ class UdpBus final : public CanBus {
           events_.pop_front();
           return out;
         }
-        if (pending_frame_) {
-          Received out = std::move(*pending_frame_);
-          pending_frame_.reset();
+        if (pending_next_ < pending_.size()) {
+          Received out;
+          out.stamp = pending_stamp_;
+          out.item = pending_[pending_next_++];
           return out;
         }
       }
@@ -190,15 +201,15 @@ class UdpBus final : public CanBus {
  private:
   // sendto() without blocking; 0 or the errno.
   int send_datagram(const Datagram& datagram) {
-    const auto bytes = encode_datagram(datagram);
+    const EncodedDatagram encoded = encode_datagram(datagram);
     // Counted before it can come back (loopback may drop the echo before sendto() returns), so
     // that read_one() never takes an echo for a lost frame.
     if (echo_filtered_) own_sent_.fetch_add(1);
     const ssize_t sent =
-        ::sendto(fd_.get(), bytes.data(), bytes.size(), MSG_DONTWAIT,
+        ::sendto(fd_.get(), encoded.bytes.data(), encoded.size, MSG_DONTWAIT,
                  reinterpret_cast<const sockaddr*>(&destination_), sizeof destination_);
     const int error =
-        sent == static_cast<ssize_t>(bytes.size()) ? 0 : (sent < 0 ? errno : EMSGSIZE);
+        sent == static_cast<ssize_t>(encoded.size) ? 0 : (sent < 0 ? errno : EMSGSIZE);
     if (error != 0 && echo_filtered_) own_sent_.fetch_sub(1);
     return error;
   }
@@ -212,8 +223,8 @@ class UdpBus final : public CanBus {
   }
 
   void read_one() {
-    // One byte more than a datagram, so an oversized one shows up as too long.
-    std::array<std::uint8_t, kDatagramSize + 1> buffer{};
+    // One byte more than the largest datagram, so an oversized one shows up as too long.
+    std::array<std::uint8_t, kMaxDatagramSize + 1> buffer;
     ControlInfo info;
     bool truncated = false;
     const ssize_t size = receive_one(fd_.get(), buffer.data(), buffer.size(), info, truncated);
@@ -243,8 +254,8 @@ class UdpBus final : public CanBus {
     }
     if (truncated) {
       ++stats_.malformed;
-      warn_limited_locked("datagram of " + std::to_string(size) + " bytes rejected, expected " +
-                          std::to_string(kDatagramSize));
+      warn_limited_locked("datagram of more than " + std::to_string(kMaxDatagramSize) +
+                          " bytes rejected");
       return;
     }
     auto decoded = decode_datagram(
@@ -276,17 +287,22 @@ class UdpBus final : public CanBus {
       }
       return;
     }
-    if (!matches_any(filters_, datagram.frame)) {
-      ++stats_.filtered;
-      return;
+    // receive() reads the next datagram only when it has returned every frame of the last one.
+    pending_.clear();
+    pending_next_ = 0;
+    pending_stamp_ = stamp;
+    for (const CanFrame& frame : datagram.frames) {
+      if (matches_any(filters_, frame)) {
+        pending_.push_back(frame);
+      } else {
+        ++stats_.filtered;
+      }
     }
-    ++stats_.frames_received;
-    Received out;
-    out.stamp = stamp;
-    out.item = datagram.frame;
-    pending_frame_ = std::move(out);
+    stats_.frames_received += pending_.size();
     lock.unlock();
-    if (logger_) logger_->log(stamp, name_, datagram.frame);
+    if (logger_) {
+      for (const CanFrame& frame : pending_) logger_->log(stamp, name_, frame);
+    }
   }
 
   void warn_limited(const std::string& message) {
@@ -313,7 +329,9 @@ class UdpBus final : public CanBus {
   std::vector<CanFilter> filters_;
   BusState state_ = BusState::kErrorActive;  // from the error frames received
   std::deque<BusEvent> events_;
-  std::optional<Received> pending_frame_;  // behind events_
+  FrameBatch pending_;  // the last datagram's frames that passed the filters, behind events_
+  std::size_t pending_next_ = 0;  // the next of them receive() returns
+  TimeNs pending_stamp_ = 0;      // their reception time
   BusStats stats_;
   std::uint32_t reported_drops_ = 0;  // lost frames reported so far (kFramesDropped)
   log::RateLimiter log_limit_{10 * kNanosecondsPerSecond};

@@ -59,41 +59,123 @@ Result<bool> validate_error_frame(const ErrorFrame& frame) {
   return true;
 }
 
-std::array<std::uint8_t, kDatagramSize> encode_datagram(const Datagram& datagram) {
-  std::array<std::uint8_t, kDatagramSize> out{};
-  std::copy(std::begin(kMagic), std::end(kMagic), out.begin());
-  out[4] = kDatagramVersion;
-  out[7] = 0;
+namespace {
+
+void put_header(std::uint8_t* out, std::uint8_t version, const Datagram& datagram) {
+  std::copy(std::begin(kMagic), std::end(kMagic), out);
+  out[4] = version;
   put_u64(&out[8], datagram.bus_hash);
   put_u64(&out[16], datagram.sender);
+}
+
+// Flags, DLC, identifier and data of `frame` into the fields at `flags`, `dlc`, `id` and `data`.
+void put_frame(const CanFrame& frame, std::uint8_t* flags, std::uint8_t* dlc, std::uint8_t* id,
+               std::uint8_t* data) {
+  *flags = static_cast<std::uint8_t>((frame.extended() ? kFlagExtended : 0) |
+                                     (frame.remote ? kFlagRemote : 0));
+  *dlc = frame.dlc;
+  put_u32(id, frame.id);
+  const auto payload = frame.payload();
+  std::copy(payload.begin(), payload.end(), data);
+}
+
+// The frame from the fields of a version 1 datagram or a version 2 record (flags already
+// checked to be extended/remote bits only); the error says what is wrong, `where` names it.
+Result<CanFrame> get_frame(std::uint8_t flags, std::uint8_t dlc, const std::uint8_t* id,
+                           const std::uint8_t* data, const std::string& where) {
+  CanFrame frame;
+  frame.format = (flags & kFlagExtended) != 0 ? IdFormat::kExtended : IdFormat::kStandard;
+  frame.remote = (flags & kFlagRemote) != 0;
+  frame.dlc = dlc;
+  frame.id = get_u32(id);
+  if (auto valid = validate(frame); !valid) return reject(where + valid.error().message);
+  std::copy(data, data + kMaxDlc, frame.data.begin());
+  // Bytes past the payload must be zero: a sender that puts garbage there is broken, and
+  // accepting it would make equal frames compare unequal byte for byte.
+  const std::size_t used = frame.payload().size();
+  if (std::any_of(frame.data.begin() + static_cast<std::ptrdiff_t>(used), frame.data.end(),
+                  [](std::uint8_t b) { return b != 0; })) {
+    return reject(where + "non-zero bytes past the DLC");
+  }
+  return frame;
+}
+
+Result<Datagram> decode_batch(std::span<const std::uint8_t> bytes) {
+  const std::size_t count = bytes.size() < 6 ? 0 : bytes[5];
+  if (count < 2 || count > FrameBatch::kCapacity) {
+    return reject("batch of " + std::to_string(count) + " frames, expected 2.." +
+                  std::to_string(FrameBatch::kCapacity));
+  }
+  const std::size_t expected = kBatchHeaderSize + count * kBatchRecordSize;
+  if (bytes.size() != expected) {
+    return reject("batch of " + std::to_string(count) + " frames in " +
+                  std::to_string(bytes.size()) + " bytes, expected " + std::to_string(expected));
+  }
+  if (bytes[6] != 0 || bytes[7] != 0) return reject("reserved bytes of the batch are not 0");
+  Datagram datagram;
+  datagram.bus_hash = get_u64(&bytes[8]);
+  datagram.sender = get_u64(&bytes[16]);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint8_t* record = &bytes[kBatchHeaderSize + i * kBatchRecordSize];
+    const std::string where = "frame " + std::to_string(i) + " of the batch: ";
+    if ((record[0] & ~(kFlagExtended | kFlagRemote)) != 0) {
+      return reject(where + "unknown flags " + std::to_string(record[0]));
+    }
+    if (record[2] != 0 || record[3] != 0) return reject(where + "reserved bytes are not 0");
+    auto frame = get_frame(record[0], record[1], &record[4], &record[8], where);
+    if (!frame) return frame.error();
+    datagram.frames.push_back(*frame);
+  }
+  return datagram;
+}
+
+}  // namespace
+
+EncodedDatagram encode_datagram(const Datagram& datagram) {
+  EncodedDatagram out;
+  std::uint8_t* bytes = out.bytes.data();
   if (datagram.error) {
-    out[5] = kFlagError;
-    out[6] = kErrorDlc;
-    put_u32(&out[24], datagram.error->classes);
-    std::copy(datagram.error->data.begin(), datagram.error->data.end(), out.begin() + 28);
+    out.size = kDatagramSize;
+    put_header(bytes, kDatagramVersion, datagram);
+    bytes[5] = kFlagError;
+    bytes[6] = kErrorDlc;
+    put_u32(&bytes[24], datagram.error->classes);
+    std::copy(datagram.error->data.begin(), datagram.error->data.end(), &bytes[28]);
     return out;
   }
-  const CanFrame& frame = datagram.frame;
-  out[5] = static_cast<std::uint8_t>((frame.extended() ? kFlagExtended : 0) |
-                                     (frame.remote ? kFlagRemote : 0));
-  out[6] = frame.dlc;
-  put_u32(&out[24], frame.id);
-  const auto payload = frame.payload();
-  std::copy(payload.begin(), payload.end(), out.begin() + 28);
+  if (datagram.frames.size() <= 1) {
+    out.size = kDatagramSize;
+    put_header(bytes, kDatagramVersion, datagram);
+    const CanFrame frame = datagram.frames.empty() ? CanFrame{} : datagram.frames[0];
+    put_frame(frame, &bytes[5], &bytes[6], &bytes[24], &bytes[28]);
+    return out;
+  }
+  out.size = kBatchHeaderSize + datagram.frames.size() * kBatchRecordSize;
+  put_header(bytes, kBatchDatagramVersion, datagram);
+  bytes[5] = static_cast<std::uint8_t>(datagram.frames.size());
+  for (std::size_t i = 0; i < datagram.frames.size(); ++i) {
+    std::uint8_t* record = &bytes[kBatchHeaderSize + i * kBatchRecordSize];
+    put_frame(datagram.frames[i], &record[0], &record[1], &record[4], &record[8]);
+  }
   return out;
 }
 
 Result<Datagram> decode_datagram(std::span<const std::uint8_t> bytes) {
-  if (bytes.size() != kDatagramSize) {
-    return reject(std::to_string(bytes.size()) + " bytes, expected " +
-                  std::to_string(kDatagramSize));
-  }
-  if (!std::equal(std::begin(kMagic), std::end(kMagic), bytes.begin())) {
+  if (bytes.size() < 5 || !std::equal(std::begin(kMagic), std::end(kMagic), bytes.begin())) {
+    if (bytes.size() < kBatchHeaderSize) {
+      return reject(std::to_string(bytes.size()) + " bytes, too short for a datagram");
+    }
     return reject("bad magic (not a REACT CAN datagram)");
   }
+  if (bytes[4] == kBatchDatagramVersion) return decode_batch(bytes);
   if (bytes[4] != kDatagramVersion) {
     return reject("version " + std::to_string(bytes[4]) + ", expected " +
-                  std::to_string(kDatagramVersion));
+                  std::to_string(kDatagramVersion) + " or " +
+                  std::to_string(kBatchDatagramVersion));
+  }
+  if (bytes.size() != kDatagramSize) {
+    return reject(std::to_string(bytes.size()) + " bytes, expected " +
+                  std::to_string(kDatagramSize) + " for version 1");
   }
   const std::uint8_t flags = bytes[5];
   if ((flags & ~(kFlagExtended | kFlagRemote | kFlagError)) != 0) {
@@ -116,20 +198,9 @@ Result<Datagram> decode_datagram(std::span<const std::uint8_t> bytes) {
     datagram.error = error;
     return datagram;
   }
-  CanFrame& frame = datagram.frame;
-  frame.format = (flags & kFlagExtended) != 0 ? IdFormat::kExtended : IdFormat::kStandard;
-  frame.remote = (flags & kFlagRemote) != 0;
-  frame.dlc = bytes[6];
-  frame.id = get_u32(&bytes[24]);
-  if (auto valid = validate(frame); !valid) return reject(valid.error().message);
-  std::copy(bytes.begin() + 28, bytes.end(), frame.data.begin());
-  // Bytes past the payload must be zero: a sender that puts garbage there is broken, and
-  // accepting it would make equal frames compare unequal byte for byte.
-  const std::size_t used = frame.payload().size();
-  if (std::any_of(frame.data.begin() + static_cast<std::ptrdiff_t>(used), frame.data.end(),
-                  [](std::uint8_t b) { return b != 0; })) {
-    return reject("non-zero bytes past the DLC");
-  }
+  auto frame = get_frame(flags, bytes[6], &bytes[24], &bytes[28], "");
+  if (!frame) return frame.error();
+  datagram.frames.push_back(*frame);
   return datagram;
 }
 

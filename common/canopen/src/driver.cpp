@@ -458,16 +458,32 @@ void Cia402Driver::on_event(const can::BusEvent& event, TimeNs /*now*/) {
   refresh_status();
 }
 
+bool Cia402Driver::heartbeat_due(TimeNs now) const {
+  if (status_.phase == DriverPhase::kIdle) return false;
+  if (now >= next_heartbeat_) return true;
+  // Due before the next RPDO cycle: it goes out with this cycle's RPDOs, which saves a
+  // transmission and a wake-up of its own.
+  const bool pdos_due = status_.phase == DriverPhase::kRunning && now >= next_pdo_;
+  return pdos_due && next_heartbeat_ < next_pdo_ + options_.pdo_period;
+}
+
 void Cia402Driver::update(TimeNs now) {
-  if (status_.phase != DriverPhase::kIdle && now >= next_heartbeat_) {
+  batching_ = true;
+  if (heartbeat_due(now)) {
     Heartbeat heartbeat;
     heartbeat.node = options_.master_node;
     heartbeat.state = NmtState::kOperational;
     send(encode(heartbeat));
-    next_heartbeat_ += options_.heartbeat_period;
-    if (next_heartbeat_ <= now) next_heartbeat_ = now + options_.heartbeat_period;
+    if (now < next_heartbeat_) {
+      next_heartbeat_ = now + options_.heartbeat_period;  // early: the next one a period on
+    } else {
+      next_heartbeat_ += options_.heartbeat_period;
+      if (next_heartbeat_ <= now) next_heartbeat_ = now + options_.heartbeat_period;
+    }
   }
   step_phase(now);
+  batching_ = false;
+  flush_outbox();
   refresh_status();
 }
 
@@ -495,12 +511,30 @@ void Cia402Driver::send(const Result<can::CanFrame>& frame) {
     status_.last_error = "cannot encode a frame: " + frame.error().message;
     return;
   }
-  auto sent = bus_.send(*frame);
+  if (batching_) {
+    if (!outbox_.push_back(*frame)) {
+      flush_outbox();
+      outbox_.push_back(*frame);
+    }
+    return;
+  }
+  account(bus_.send(*frame), 1);
+}
+
+void Cia402Driver::flush_outbox() {
+  if (outbox_.empty()) return;
+  const can::Result<bool> sent = bus_.send_batch(outbox_.frames());
+  const std::size_t frames = outbox_.size();
+  outbox_.clear();
+  account(sent, frames);
+}
+
+void Cia402Driver::account(const can::Result<bool>& sent, std::size_t frames) {
   if (sent) {
     send_failing_ = false;
     return;
   }
-  ++status_.send_errors;
+  status_.send_errors += frames;
   if (!send_failing_) {
     // Once per streak: a bus-off bus fails every send.
     send_failing_ = true;

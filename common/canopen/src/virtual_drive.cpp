@@ -218,6 +218,17 @@ void VirtualCia402Drive::on_event(const can::BusEvent& event, TimeNs now) {
 }
 
 void VirtualCia402Drive::update(TimeNs now) {
+  can::FrameBatch out;
+  update(now, out);
+  send_batch(out);
+}
+
+void VirtualCia402Drive::update(TimeNs now, can::FrameBatch& out) {
+  outbox_ = &out;
+  struct Restore {
+    can::FrameBatch*& outbox;
+    ~Restore() { outbox = nullptr; }
+  } restore{outbox_};
   advance(now);
   if (nmt_ == VirtualNmtState::kOff || nmt_ == VirtualNmtState::kInitialising) return;
 
@@ -557,7 +568,18 @@ void VirtualCia402Drive::send(const Result<can::CanFrame>& frame) {
     ++counters_.send_errors;
     return;
   }
-  if (!bus_.send(*frame)) ++counters_.send_errors;
+  if (outbox_ == nullptr) {
+    if (!bus_.send(*frame)) ++counters_.send_errors;
+    return;
+  }
+  if (outbox_->full()) send_batch(*outbox_);
+  outbox_->push_back(*frame);
+}
+
+void VirtualCia402Drive::send_batch(can::FrameBatch& frames) {
+  if (frames.empty()) return;
+  if (!bus_.send_batch(frames.frames())) counters_.send_errors += frames.size();
+  frames.clear();
 }
 
 void VirtualCia402Drive::send_emcy(std::uint16_t code, std::uint8_t error_register) {

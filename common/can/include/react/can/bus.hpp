@@ -21,7 +21,8 @@
 // - SocketCAN: a raw CAN socket on a kernel interface (can0, vcan0, ...). Filters run in the
 //   kernel, error frames are enabled and decoded into BusEvents, the interface going down or
 //   vanishing is reported and the bus reconnects when it is back.
-// - UDP: a user-space bus for hosts without kernel CAN. Each frame is one datagram sent to a
+// - UDP: a user-space bus for hosts without kernel CAN. Each frame (or batch, send_batch) is one
+//   datagram sent to a
 //   broadcast (default 127.255.255.255) or multicast address on loopback, on a port derived from
 //   the bus name, so every bus object of that name, in any process on the host (in one network
 //   namespace: not across docker containers without host networking), receives it. Error
@@ -101,11 +102,13 @@ struct Received {
 
 // Counters since the bus was opened.
 struct BusStats {
-  std::uint64_t frames_sent = 0;      // send() calls that succeeded
+  std::uint64_t frames_sent = 0;      // frames send() and send_batch() sent
   std::uint64_t frames_received = 0;  // frames receive() returned
-  std::uint64_t send_errors = 0;      // send() calls that failed (invalid frames included)
+  std::uint64_t send_errors = 0;      // frames send() and send_batch() did not send (invalid
+                                      //   frames included)
   std::uint64_t error_frames = 0;     // error frames received and decoded into events
-  std::uint64_t dropped = 0;          // frames lost to a full receive queue (SO_RXQ_OVFL)
+  std::uint64_t dropped = 0;          // frames lost to a full receive queue (SO_RXQ_OVFL; UDP:
+                                      //   datagrams, each one frame or a batch)
   std::uint64_t malformed = 0;        // rejected input: UDP datagrams failing validation,
                                       //   kernel frames with a DLC above 8
   std::uint64_t foreign = 0;          // UDP: datagrams of another bus that shares the port
@@ -128,6 +131,17 @@ class CanBus {
   // kInvalidArgument (validate() failed), kInterfaceDown (SocketCAN interface down or gone: the
   // bus reconnects, retry later), kBufferFull (transmit queue full: retry later), kIo.
   virtual Result<bool> send(const CanFrame& frame) = 0;
+
+  // Sends `frames` in order without blocking, as send() would one by one, in as few
+  // transmissions as the transport allows: the UDP bus puts up to FrameBatch::kCapacity frames
+  // in one datagram (udp_wire.hpp, version 2), so what a node sends at one instant costs one
+  // system call and one wake-up of each receiver instead of one per frame. The default (and
+  // SocketCAN, where every frame is its own write) sends them one by one. Every frame is
+  // validated first: an invalid one fails the batch with kInvalidArgument naming its index, and
+  // nothing is sent. Otherwise the first failure ends it with send()'s errors; the frames before
+  // it may have been sent (one by one) or not (UDP: a datagram goes out whole or not at all).
+  // An empty batch sends nothing and succeeds.
+  virtual Result<bool> send_batch(std::span<const CanFrame> frames);
 
   // Waits up to `timeout` (0: just look) for the next frame that passes the filters or the next
   // event, and returns it; Received::timed_out() if neither came. Events queue up in order with

@@ -45,6 +45,9 @@ struct CanFrame {
 // Checks the identifier range for its format and the DLC; the error names the offending value.
 Result<bool> validate(const CanFrame& frame);
 
+// validate() for each of `frames`; the error names the first invalid one's index.
+Result<bool> validate_batch(std::span<const CanFrame> frames);
+
 // A data frame carrying `data` (0..8 bytes).
 Result<CanFrame> make_frame(std::uint32_t id, std::span<const std::uint8_t> data,
                             IdFormat format = IdFormat::kStandard);
@@ -54,6 +57,37 @@ Result<CanFrame> make_frame(std::uint32_t id, std::initializer_list<std::uint8_t
 // A remote (RTR) frame requesting `dlc` bytes.
 Result<CanFrame> make_remote_frame(std::uint32_t id, std::uint8_t dlc,
                                    IdFormat format = IdFormat::kStandard);
+
+// Up to kCapacity frames in order, without allocation: what one participant puts on the bus at
+// one instant (a driver's heartbeat and RPDOs of one cycle), sent together by
+// CanBus::send_batch().
+class FrameBatch {
+ public:
+  static constexpr std::size_t kCapacity = 16;
+
+  FrameBatch() = default;
+  // The first kCapacity of `frames`.
+  FrameBatch(std::initializer_list<CanFrame> frames);
+
+  // Appends `frame`; false (and the batch unchanged) when it is full.
+  bool push_back(const CanFrame& frame);
+  void clear() { size_ = 0; }
+
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  bool full() const { return size_ == kCapacity; }
+  const CanFrame& operator[](std::size_t i) const { return frames_[i]; }
+  std::span<const CanFrame> frames() const { return {frames_.data(), size_}; }
+  const CanFrame* begin() const { return frames_.data(); }
+  const CanFrame* end() const { return frames_.data() + size_; }
+
+  // The same frames in the same order.
+  friend bool operator==(const FrameBatch& a, const FrameBatch& b);
+
+ private:
+  std::array<CanFrame, kCapacity> frames_{};
+  std::size_t size_ = 0;
+};
 
 // The frame in candump/cansend notation: "123#DEADBEEF", "1ABCDEF0#", "123#R", "123#R4".
 std::string to_string(const CanFrame& frame);

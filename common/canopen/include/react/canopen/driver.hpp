@@ -32,8 +32,12 @@
 //      command() (the cycle restarts there, so a command waits for no cycle), with the controlword
 //      that moves it toward operation enabled (cia402.hpp master_controlword) and the commanded
 //      wheel speed (m/s -> counts/s) or steering angle (rad -> counts, with the profile position
-//      set-point handshake); TPDO1s give the measured speed and steering angle.
-// All along: our heartbeat every heartbeat_period from start() on, and each drive's heartbeat
+//      set-point handshake); TPDO1s give the measured speed and steering angle. What one
+//      update() sends (the heartbeat and both RPDOs) goes to the bus as one send_batch(): one
+//      datagram on the UDP bus instead of three.
+// All along: our heartbeat every heartbeat_period from start() on (while running, one that
+// falls due before the next RPDO cycle goes out with this cycle's RPDOs: early, never late, and
+// spaced by at most the period), and each drive's heartbeat
 // watched with heartbeat_timeout once configured. A drive that reboots (boot-up message) has
 // lost its configuration: bring-up starts again. A running drive that reports pre-operational
 // or stopped (its communication error behaviour after losing our heartbeat) gets NMT start.
@@ -161,7 +165,7 @@ struct DriverStatus {
   DriveStatus steering;
   std::uint64_t bringups = 0;          // completed bring-ups
   std::uint64_t malformed_frames = 0;  // frames of our drives that failed to decode
-  std::uint64_t send_errors = 0;
+  std::uint64_t send_errors = 0;       // frames the bus did not send (or could not be encoded)
 };
 
 // The receive filters that pass exactly the frames the driver reads (heartbeat, SDO response,
@@ -212,7 +216,12 @@ class Cia402Driver final : public CanNode {
   const Cia402DriverOptions& options() const { return options_; }
 
  private:
+  // Sends `frame`, or while update() runs queues it in outbox_ for one send_batch().
   void send(const Result<can::CanFrame>& frame);
+  void flush_outbox();
+  // A send of `frames` frames: a failure counts them and raises kSendFailed once per streak.
+  void account(const can::Result<bool>& sent, std::size_t frames);
+  bool heartbeat_due(TimeNs now) const;
   void send_nmt(NmtCommand command);
   void begin_bringup(TimeNs now);
   void fail_bringup(const std::string& why, TimeNs now);
@@ -245,6 +254,8 @@ class Cia402Driver final : public CanNode {
   std::uint32_t previous_faults_ = 0;  // status_.faults at the last refresh  // active flags that
                                        // come from events (stall, bring-up)
   bool send_failing_ = false;
+  bool batching_ = false;  // inside update(): send() queues into outbox_
+  can::FrameBatch outbox_;
   std::string bringup_error_;  // words for kBringUpFailed
   std::string send_error_;     // words for kSendFailed
   std::uint64_t status_signature_ = 0;

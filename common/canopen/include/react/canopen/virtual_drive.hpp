@@ -103,7 +103,12 @@ class VirtualCia402Drive final : public CanNode {
 
   void on_frame(const can::CanFrame& frame, TimeNs now) override;
   void on_event(const can::BusEvent& event, TimeNs now) override;
+  // Sends what is due (heartbeat, TPDO1) in one send_batch().
   void update(TimeNs now) override;
+  // The same, but what it sends is appended to `out`, for the caller to send together with
+  // other nodes' frames (a robot's two drives: one send_batch, one UDP datagram, per physics
+  // step). A full `out` is sent on the bus and cleared first.
+  void update(TimeNs now, can::FrameBatch& out);
 
   // A fault (over-current, over-temperature, ...) with `error_code` (EMCY code, also in 0x603F):
   // fault reaction, EMCY, then Fault. A `persistent` fault cannot be reset until
@@ -140,12 +145,15 @@ class VirtualCia402Drive final : public CanNode {
     std::uint64_t heartbeats = 0;        // heartbeats sent (boot-up included)
     std::uint64_t heartbeat_events = 0;  // master heartbeat losses
     std::uint64_t malformed = 0;         // frames for this node it could not decode
-    std::uint64_t send_errors = 0;       // CanBus::send failures
+    std::uint64_t send_errors = 0;       // frames its bus did not send (not those of an
+                                         //   update(now, out) batch: the caller sends those)
   };
   const Counters& counters() const { return counters_; }
 
  private:
+  // Sends `frame` on the bus, or appends it to outbox_ during update(now, out).
   void send(const Result<can::CanFrame>& frame);
+  void send_batch(can::FrameBatch& frames);  // and clears it
   void send_emcy(std::uint16_t code, std::uint8_t error_register);
   void send_heartbeat(NmtState state);
   void flush_tpdo(TimeNs now);  // sends TPDO1 if due (operational only)
@@ -189,6 +197,7 @@ class VirtualCia402Drive final : public CanNode {
 
   VirtualNmtState nmt_ = VirtualNmtState::kOff;
   TimeNs last_update_ = 0;
+  can::FrameBatch* outbox_ = nullptr;  // during update(now, out): &out
   TimeNs boot_at_ = 0;
   TimeNs next_heartbeat_ = 0;
   TimeNs next_tpdo_ = 0;
