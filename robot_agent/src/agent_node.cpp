@@ -437,13 +437,17 @@ void AgentNode::Impl::control_loop() {
     const auto wait =
         std::clamp<Clock::duration>(std::min<Clock::duration>(next - Clock::now(), driver_wait),
                                     Clock::duration::zero(), period);
-    canopen::pump(*bus, driver, wait, canopen::steady_now);
-    if (Clock::now() < next) continue;
-    if (advance(next, period)) {
-      std::lock_guard lock(shared_mutex);
-      ++counters.control_overruns;
+    canopen::pump_frames(*bus, driver, wait, canopen::steady_now);
+    // The control step before the driver's update: an RPDO cycle due now carries its command
+    // (one batch), not the previous command just before the command's own cycle (two).
+    if (Clock::now() >= next) {
+      if (advance(next, period)) {
+        std::lock_guard lock(shared_mutex);
+        ++counters.control_overruns;
+      }
+      control_once(canopen::system_now(), canopen::steady_now());
     }
-    control_once(canopen::system_now(), canopen::steady_now());
+    driver.update(canopen::steady_now());
   }
   // Orderly stop: wheel speed 0 for a moment (the drives ramp down), then the drives down.
   const Clock::time_point until = Clock::now() + std::chrono::milliseconds(200);

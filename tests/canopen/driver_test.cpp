@@ -478,6 +478,33 @@ TEST(Pump, HandsOverEverythingQueuedThenUpdates) {
   EXPECT_EQ(pump(*b, node, std::chrono::milliseconds(0), [&] { return clock; }), 0U);
   EXPECT_EQ(node.updates, 2);
   EXPECT_GT(system_now(), 1'600'000'000LL * 1'000'000'000LL);
+  // pump_frames: the same hand-over, no update.
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(a->send(frame(0x181, {1})).ok());
+  EXPECT_EQ(pump_frames(*b, node, std::chrono::milliseconds(1), [&] { return clock; }), 3U);
+  EXPECT_EQ(node.frames, 8);
+  EXPECT_EQ(node.updates, 2);
+}
+
+// What the agent's loop order (pump_frames, command, update) relies on: an RPDO cycle that is
+// due when the command comes goes out once, carrying the new command.
+TEST(Driver, ACommandBeforeTheUpdateRidesTheDueCycle) {
+  ProbedRig r;
+  ASSERT_TRUE(r.rig.bring_up());
+  r.rig.control(0.2, 0.0);
+  r.rig.sim.run_for(100 * kMs);
+  r.rig.stop_control();
+  // Exactly when the next cycle is due: command, then update.
+  const TimeNs due = r.rig.driver->next_due(r.rig.sim.now());
+  r.rig.sim.run_for(due - r.rig.sim.now() - kMs);  // the harness updates the driver until then
+  r.master_bus().batches.clear();
+  r.rig.driver->command(0.5, 0.0, due);
+  r.rig.driver->update(due);
+  ASSERT_EQ(r.master_bus().batches.size(), 1U);
+  bool carries_new_command = false;
+  for (const can::CanFrame& f : r.master_bus().batches[0]) {
+    if (f.id == 0x201) carries_new_command = decode_rpdo1(f).value().target == 166667;
+  }
+  EXPECT_TRUE(carries_new_command);
 }
 
 }  // namespace

@@ -4,6 +4,13 @@ namespace react::canopen {
 
 std::size_t pump(can::CanBus& bus, CanNode& node, std::chrono::nanoseconds timeout,
                  const std::function<TimeNs()>& clock, std::size_t max_items) {
+  const std::size_t handled = pump_frames(bus, node, timeout, clock, max_items);
+  node.update(clock());
+  return handled;
+}
+
+std::size_t pump_frames(can::CanBus& bus, CanNode& node, std::chrono::nanoseconds timeout,
+                        const std::function<TimeNs()>& clock, std::size_t max_items) {
   std::size_t handled = 0;
   std::chrono::nanoseconds wait = timeout;
   while (handled < max_items) {
@@ -17,7 +24,6 @@ std::size_t pump(can::CanBus& bus, CanNode& node, std::chrono::nanoseconds timeo
     ++handled;
     wait = std::chrono::nanoseconds::zero();  // then only what is already queued
   }
-  node.update(clock());
   return handled;
 }
 

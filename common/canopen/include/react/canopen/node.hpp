@@ -36,6 +36,11 @@ class CanNode {
 // calls node.update(clock()). Returns the number of frames and events handed over.
 std::size_t pump(can::CanBus& bus, CanNode& node, std::chrono::nanoseconds timeout,
                  const std::function<TimeNs()>& clock, std::size_t max_items = 64);
+// pump() without the update(): for a loop that has something to do between the frames and the
+// update (the agent commands the driver there, so that an RPDO cycle falling due at the same
+// time carries the new command instead of going out with the old one just before it).
+std::size_t pump_frames(can::CanBus& bus, CanNode& node, std::chrono::nanoseconds timeout,
+                        const std::function<TimeNs()>& clock, std::size_t max_items = 64);
 
 // The system clock in ns (DESIGN.md: every stamp is system time), for pump().
 TimeNs system_now();
