@@ -429,17 +429,14 @@ void AgentNode::Impl::control_loop() {
   driver.start(canopen::steady_now());
   Clock::time_point next = Clock::now();
   while (running.load()) {
-    // Frames as they come, until the next control cycle or what the driver has due (its
-    // heartbeat and RPDOs), whichever is first: no wake-up for nothing.
-    const TimeNs steady = canopen::steady_now();
-    const std::chrono::nanoseconds driver_wait(
-        std::clamp<TimeNs>(driver.next_due(steady) - steady, 0, period_ns));
-    const auto wait =
-        std::clamp<Clock::duration>(std::min<Clock::duration>(next - Clock::now(), driver_wait),
-                                    Clock::duration::zero(), period);
-    canopen::pump_frames(*bus, driver, wait, canopen::steady_now);
-    // The control step before the driver's update: an RPDO cycle due now carries its command
-    // (one batch), not the previous command just before the command's own cycle (two).
+    // Cyclic, as a hardware interface is read and written around a controller: the frames and
+    // events that came since the last wake-up (read), the control step when it is due
+    // (update), then what the driver has due (write: heartbeat, RPDOs; a cycle due now carries
+    // the new command in one batch). It sleeps until the next control step or the driver's
+    // next cycle, whichever is first, and never wakes for a frame: the drives' TPDO1s and
+    // heartbeats wait at most one RPDO cycle (pdo_period) in the socket, and each datagram
+    // does not cost a wake-up of its own.
+    canopen::pump_frames(*bus, driver, std::chrono::nanoseconds::zero(), canopen::steady_now);
     if (Clock::now() >= next) {
       if (advance(next, period)) {
         std::lock_guard lock(shared_mutex);
@@ -447,7 +444,13 @@ void AgentNode::Impl::control_loop() {
       }
       control_once(canopen::system_now(), canopen::steady_now());
     }
-    driver.update(canopen::steady_now());
+    const TimeNs steady = canopen::steady_now();
+    driver.update(steady);
+    const std::chrono::nanoseconds driver_wait(
+        std::clamp<TimeNs>(driver.next_due(steady) - steady, 0, period_ns));
+    std::this_thread::sleep_for(
+        std::clamp<Clock::duration>(std::min<Clock::duration>(next - Clock::now(), driver_wait),
+                                    Clock::duration::zero(), period));
   }
   // Orderly stop: wheel speed 0 for a moment (the drives ramp down), then the drives down.
   const Clock::time_point until = Clock::now() + std::chrono::milliseconds(200);

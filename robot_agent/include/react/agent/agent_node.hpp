@@ -16,8 +16,9 @@
 //  - planner, `planner_rate_hz` (20 Hz): the latest formation, own state, the others'
 //    trajectories, the own scan and the tracked obstacles -> JSTP (with the solver's time cap),
 //    the safety check -> react/trajectory, and the chosen trajectory to the controller;
-//  - control, `control_rate_hz` (50 Hz), which also owns the CAN bus: the CiA 402 driver is
-//    pumped between control steps (one thread: the driver needs no lock); tracking + AEB +
+//  - control, `control_rate_hz` (50 Hz), which also owns the CAN bus: cyclic, waking for the
+//    control step and the CiA 402 driver's RPDO cycle only (the frames that came meanwhile are
+//    read then; one thread: the driver needs no lock); tracking + AEB +
 //    DriveSupervisor -> the drives; react/agent_status at `status_rate_hz` and on every change
 //    of mode or faults.
 // Inputs come from the subscribers' latest-sample caches, so neither loop waits on the network.
