@@ -25,6 +25,38 @@ std::vector<std::uint8_t> encoded(const Datagram& datagram) {
   return {view.begin(), view.end()};
 }
 
+using Bytes = std::vector<std::uint8_t>;
+using BadCases = std::vector<std::pair<std::string, Bytes>>;
+
+// `good` with byte `index` set to `value`.
+Bytes with_byte(const Bytes& good, std::size_t index, std::uint8_t value) {
+  Bytes bytes = good;
+  bytes[index] = value;
+  return bytes;
+}
+
+void expect_rejected(const BadCases& bad) {
+  for (const auto& [what, bytes] : bad) {
+    auto decoded = decode_datagram(bytes);
+    EXPECT_FALSE(decoded.ok()) << "accepted: " << what;
+    if (!decoded.ok()) {
+      EXPECT_EQ(decoded.error().code, ErrorCode::kInvalidArgument) << what;
+    }
+  }
+}
+
+// Decodes every datagram that differs from `good` in one byte (all 256 values in every
+// position) and hands those that decode to `check`: none may crash the decoder.
+template <class Check>
+void for_each_one_byte_change(const Bytes& good, Check check) {
+  for (std::size_t index = 0; index < good.size(); ++index) {
+    for (int value = 0; value < 256; ++value) {
+      auto decoded = decode_datagram(with_byte(good, index, static_cast<std::uint8_t>(value)));
+      if (decoded.ok()) check(decoded.value());
+    }
+  }
+}
+
 TEST(UdpWire, RoundTripsEveryKindOfFrame) {
   std::vector<CanFrame> frames = {
       make_frame(0x601, {0x40, 0x41, 0x60, 0x00}).value(),
@@ -60,12 +92,8 @@ TEST(UdpWire, LayoutIsNetworkByteOrder) {
 TEST(UdpWire, RejectsMalformedDatagrams) {
   const auto good = encoded(sample());
   ASSERT_TRUE(decode_datagram(good).ok());
-  auto with = [&](std::size_t index, std::uint8_t value) {
-    auto bytes = good;
-    bytes[index] = value;
-    return bytes;
-  };
-  std::vector<std::pair<std::string, std::vector<std::uint8_t>>> bad = {
+  auto with = [&](std::size_t index, std::uint8_t value) { return with_byte(good, index, value); };
+  BadCases bad = {
       {"empty", {}},
       {"short", std::vector<std::uint8_t>(good.begin(), good.end() - 1)},
       {"magic", with(0, 'X')},
@@ -88,29 +116,15 @@ TEST(UdpWire, RejectsMalformedDatagrams) {
   longer.push_back(0);
   bad.emplace_back("long", longer);
 
-  for (const auto& [what, bytes] : bad) {
-    auto decoded = decode_datagram(bytes);
-    EXPECT_FALSE(decoded.ok()) << "accepted: " << what;
-    if (!decoded.ok()) {
-      EXPECT_EQ(decoded.error().code, ErrorCode::kInvalidArgument) << what;
-    }
-  }
+  expect_rejected(bad);
 }
 
 // Every single-byte corruption either decodes to a valid frame or is rejected; none crashes.
 TEST(UdpWire, SurvivesEveryByteValueInEveryPosition) {
-  const auto good = encoded(sample());
-  for (std::size_t index = 0; index < good.size(); ++index) {
-    for (int value = 0; value < 256; ++value) {
-      auto bytes = good;
-      bytes[index] = static_cast<std::uint8_t>(value);
-      auto decoded = decode_datagram(bytes);
-      if (decoded.ok()) {
-        ASSERT_EQ(decoded->frames.size(), 1U);
-        EXPECT_TRUE(validate(decoded->frames[0]).ok());
-      }
-    }
-  }
+  for_each_one_byte_change(encoded(sample()), [](const Datagram& decoded) {
+    ASSERT_EQ(decoded.frames.size(), 1U);
+    EXPECT_TRUE(validate(decoded.frames[0]).ok());
+  });
 }
 
 Datagram error_sample() {
@@ -160,18 +174,14 @@ TEST(UdpWire, CarriesErrorFramesAsSocketCanDoes) {
 TEST(UdpWire, RejectsMalformedErrorFrames) {
   const auto good = encoded(error_sample());
   ASSERT_TRUE(decode_datagram(good).ok());
-  auto with = [&](std::size_t index, std::uint8_t value) {
-    auto bytes = good;
-    bytes[index] = value;
-    return bytes;
-  };
+  auto with = [&](std::size_t index, std::uint8_t value) { return with_byte(good, index, value); };
   auto with_classes = [&](std::uint32_t classes) {
     auto bytes = good;
     for (int i = 0; i < 4; ++i)
       bytes[24 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(classes >> (24 - 8 * i));
     return bytes;
   };
-  const std::vector<std::pair<std::string, std::vector<std::uint8_t>>> bad = {
+  const BadCases bad = {
       {"error + extended", with(5, 0x05)},
       {"error + remote", with(5, 0x06)},
       {"error + unknown flag", with(5, 0x0C)},
@@ -183,13 +193,7 @@ TEST(UdpWire, RejectsMalformedErrorFrames) {
       {"CAN_EFF_FLAG in the identifier", with_classes(0x80000004U)},
       {"reserved", with(7, 1)},
   };
-  for (const auto& [what, bytes] : bad) {
-    auto decoded = decode_datagram(bytes);
-    EXPECT_FALSE(decoded.ok()) << "accepted: " << what;
-    if (!decoded.ok()) {
-      EXPECT_EQ(decoded.error().code, ErrorCode::kInvalidArgument) << what;
-    }
-  }
+  expect_rejected(bad);
   ErrorFrame zero;
   EXPECT_FALSE(validate_error_frame(zero).ok());
   zero.classes = 0x40;
@@ -199,20 +203,13 @@ TEST(UdpWire, RejectsMalformedErrorFrames) {
 // The same for an error datagram: every single-byte corruption decodes to something valid or
 // is rejected.
 TEST(UdpWire, ErrorDatagramsSurviveEveryByteValueInEveryPosition) {
-  const auto good = encoded(error_sample());
-  for (std::size_t index = 0; index < good.size(); ++index) {
-    for (int value = 0; value < 256; ++value) {
-      auto bytes = good;
-      bytes[index] = static_cast<std::uint8_t>(value);
-      auto decoded = decode_datagram(bytes);
-      if (!decoded.ok()) continue;
-      if (decoded->error) {
-        EXPECT_TRUE(validate_error_frame(*decoded->error).ok());
-      } else {
-        EXPECT_TRUE(validate_batch(decoded->frames.frames()).ok());
-      }
+  for_each_one_byte_change(encoded(error_sample()), [](const Datagram& decoded) {
+    if (decoded.error) {
+      EXPECT_TRUE(validate_error_frame(*decoded.error).ok());
+    } else {
+      EXPECT_TRUE(validate_batch(decoded.frames.frames()).ok());
     }
-  }
+  });
 }
 
 Datagram batch_sample() {
@@ -266,15 +263,11 @@ TEST(UdpWire, ABatchOfFramesIsOneVersion2Datagram) {
 TEST(UdpWire, RejectsMalformedBatches) {
   const auto good = encoded(batch_sample());
   ASSERT_TRUE(decode_datagram(good).ok());
-  auto with = [&](std::size_t index, std::uint8_t value) {
-    auto bytes = good;
-    bytes[index] = value;
-    return bytes;
-  };
+  auto with = [&](std::size_t index, std::uint8_t value) { return with_byte(good, index, value); };
   auto longer = good;
   longer.push_back(0);
   const std::size_t record2 = kBatchHeaderSize + 2 * kBatchRecordSize;
-  const std::vector<std::pair<std::string, std::vector<std::uint8_t>>> bad = {
+  const BadCases bad = {
       {"count 0", with(5, 0)},
       {"count 1", with(5, 1)},
       {"count 4 for 5 records", with(5, 4)},
@@ -292,13 +285,7 @@ TEST(UdpWire, RejectsMalformedBatches) {
       {"record standard id 0x800", with(record2 + 6, 0x08)},
       {"record padding past the dlc", with(record2 + 15, 0x55)},
   };
-  for (const auto& [what, bytes] : bad) {
-    auto decoded = decode_datagram(bytes);
-    EXPECT_FALSE(decoded.ok()) << "accepted: " << what;
-    if (!decoded.ok()) {
-      EXPECT_EQ(decoded.error().code, ErrorCode::kInvalidArgument) << what;
-    }
-  }
+  expect_rejected(bad);
   // The error names the record.
   auto named = decode_datagram(with(record2 + 1, 9));
   ASSERT_FALSE(named.ok());
@@ -308,18 +295,11 @@ TEST(UdpWire, RejectsMalformedBatches) {
 
 // Every single-byte corruption of a batch decodes to valid frames or is rejected.
 TEST(UdpWire, BatchesSurviveEveryByteValueInEveryPosition) {
-  const auto good = encoded(batch_sample());
-  for (std::size_t index = 0; index < good.size(); ++index) {
-    for (int value = 0; value < 256; ++value) {
-      auto bytes = good;
-      bytes[index] = static_cast<std::uint8_t>(value);
-      auto decoded = decode_datagram(bytes);
-      if (!decoded.ok()) continue;
-      EXPECT_FALSE(decoded->error.has_value());
-      EXPECT_EQ(decoded->frames.size(), 5U);
-      EXPECT_TRUE(validate_batch(decoded->frames.frames()).ok());
-    }
-  }
+  for_each_one_byte_change(encoded(batch_sample()), [](const Datagram& decoded) {
+    EXPECT_FALSE(decoded.error.has_value());
+    EXPECT_EQ(decoded.frames.size(), 5U);
+    EXPECT_TRUE(validate_batch(decoded.frames.frames()).ok());
+  });
 }
 
 TEST(UdpWire, BusHashIsFnv1a64) {
