@@ -225,10 +225,11 @@ void VirtualCia402Drive::update(TimeNs now) {
 
 void VirtualCia402Drive::update(TimeNs now, can::FrameBatch& out) {
   outbox_ = &out;
-  struct Restore {
-    can::FrameBatch*& outbox;
-    ~Restore() { outbox = nullptr; }
-  } restore{outbox_};
+  run_timers(now);
+  outbox_ = nullptr;
+}
+
+void VirtualCia402Drive::run_timers(TimeNs now) {
   advance(now);
   if (nmt_ == VirtualNmtState::kOff || nmt_ == VirtualNmtState::kInitialising) return;
 

@@ -151,6 +151,9 @@ class VirtualCia402Drive final : public CanNode {
   const Counters& counters() const { return counters_; }
 
  private:
+  // update()'s work: the motor to `now`, the master's heartbeat watched, our heartbeat and
+  // TPDO1 when due.
+  void run_timers(TimeNs now);
   // Sends `frame` on the bus, or appends it to outbox_ during update(now, out).
   void send(const Result<can::CanFrame>& frame);
   void send_batch(can::FrameBatch& frames);  // and clears it
