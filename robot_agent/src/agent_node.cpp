@@ -429,10 +429,10 @@ void AgentNode::Impl::control_loop() {
   driver.start(canopen::steady_now());
   Clock::time_point next = Clock::now();
   while (running.load()) {
-    // Cyclic, as a hardware interface is read and written around a controller: the frames and
-    // events that came since the last wake-up (read), the control step when it is due
-    // (update), then what the driver has due (write: heartbeat, RPDOs; a cycle due now carries
-    // the new command in one batch). It sleeps until the next control step or the driver's
+    // Cyclic, as a hardware interface is read and written around a controller: read the frames
+    // and events that came since the last wake-up, run the control step when it is due, then
+    // let the driver write what it has due (heartbeat, RPDOs; a cycle due now carries the new
+    // command in one batch). It sleeps until the next control step or the driver's
     // next cycle, whichever is first, and never wakes for a frame: the drives' TPDO1s and
     // heartbeats wait at most one RPDO cycle (pdo_period) in the socket, and each datagram
     // does not cost a wake-up of its own.

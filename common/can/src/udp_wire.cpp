@@ -100,8 +100,9 @@ Result<CanFrame> get_frame(std::uint8_t flags, std::uint8_t dlc, const std::uint
   return frame;
 }
 
+// `bytes` holds at least the header (decode_datagram checked).
 Result<Datagram> decode_batch(std::span<const std::uint8_t> bytes) {
-  const std::size_t count = bytes.size() < 6 ? 0 : bytes[5];
+  const std::size_t count = bytes[5];
   if (count < 2 || count > FrameBatch::kCapacity) {
     return reject("batch of " + std::to_string(count) + " frames, expected 2.." +
                   std::to_string(FrameBatch::kCapacity));
@@ -161,10 +162,11 @@ EncodedDatagram encode_datagram(const Datagram& datagram) {
 }
 
 Result<Datagram> decode_datagram(std::span<const std::uint8_t> bytes) {
-  if (bytes.size() < 5 || !std::equal(std::begin(kMagic), std::end(kMagic), bytes.begin())) {
-    if (bytes.size() < kBatchHeaderSize) {
-      return reject(std::to_string(bytes.size()) + " bytes, too short for a datagram");
-    }
+  // Both versions start with the 24-byte header; version 1 is longer (36).
+  if (bytes.size() < kBatchHeaderSize) {
+    return reject(std::to_string(bytes.size()) + " bytes, too short for a datagram");
+  }
+  if (!std::equal(std::begin(kMagic), std::end(kMagic), bytes.begin())) {
     return reject("bad magic (not a REACT CAN datagram)");
   }
   if (bytes[4] == kBatchDatagramVersion) return decode_batch(bytes);
