@@ -64,9 +64,10 @@ int main(int argc, char** argv) {
     const react::agent::AgentCounters c = node.counters();
     spdlog::info(
         "{} planning cycles ({} late, {} safety fallbacks), {} control cycles ({} late), "
-        "{} AEB engagements, {} formations ({} refused), {} plans sent",
+        "{} AEB engagements, {} formations ({} refused), {} plans sent, {} stop plans",
         c.planning_cycles, c.planning_deadline_misses, c.safety_fallbacks, c.control_cycles,
-        c.control_overruns, c.aeb_engagements, c.formations, c.formations_refused, c.plans_sent);
+        c.control_overruns, c.aeb_engagements, c.formations, c.formations_refused, c.plans_sent,
+        c.stop_plans);
   } catch (const std::exception& e) {
     std::cerr << name << ": " << e.what() << "\n";
     return 1;

@@ -128,6 +128,10 @@ struct AgentNode::Impl {
 
   void planner_loop();
   void plan_once(TimeNs now);
+  // Stamps a new plan, sends it unless the publication keeps the last one; true if sent.
+  bool offer(PlannedTrajectory& trajectory, TimeNs now);
+  // The stop plan from `own` (FormationPlanner::stop), offered and chosen.
+  void publish_stop(const RobotState& own, TimeNs now);
   void take_formation();
   void control_loop();
   void control_once(TimeNs now, TimeNs steady_now);
@@ -160,6 +164,10 @@ struct AgentNode::Impl {
   std::uint32_t iterations = 0;
   bool planner_failed = false;
   std::string planner_detail;
+  // The control loop's last mode was starting or fault (or it has not run yet): the robot
+  // stands or is being stopped (drives not up, stopped or stopping, no fresh state) and does not
+  // drive its plans.
+  bool not_driving = true;
   AgentCounters counters;
   AgentStatus last_status;
 
@@ -216,12 +224,58 @@ void AgentNode::Impl::take_formation() {
   }
 }
 
+bool AgentNode::Impl::offer(PlannedTrajectory& trajectory, TimeNs now) {
+  // A new plan is stamped when it was made (the solve has ended). It goes on the wire unless it
+  // stays within the publication tolerance of the last one sent, which the others then keep; a
+  // kept previous plan (its seq) is never sent again.
+  if (trajectory.seq > stamped_seq) {
+    trajectory.stamp = canopen::system_now();
+    stamped_seq = trajectory.seq;
+  }
+  const bool send = publication.offer(trajectory, now);
+  if (const auto refused = send ? trajectory_pub.publish(trajectory) : std::nullopt) {
+    if (plan_failure_log.allow(now)) {
+      spdlog::error("trajectory {} refused by the publisher: {}", trajectory.seq, refused->detail);
+    }
+  }
+  return send;
+}
+
+void AgentNode::Impl::publish_stop(const RobotState& own, TimeNs now) {
+  Result<PlannedTrajectory> stop =
+      planner.stop(vehicle::from_robot_state(own), std::min(own.stamp, now), now);
+  if (!stop.ok()) {
+    if (plan_failure_log.allow(now)) spdlog::error("no stop plan: {}", stop.error().message);
+    return;
+  }
+  PlannedTrajectory trajectory = std::move(stop).value();
+  const bool send = offer(trajectory, now);
+  std::lock_guard lock(shared_mutex);
+  ++counters.stop_plans;
+  if (send) ++counters.plans_sent;
+  trajectory_seq = trajectory.seq;
+  chosen = std::make_shared<const PlannedTrajectory>(std::move(trajectory));
+}
+
 void AgentNode::Impl::plan_once(TimeNs now) {
   take_formation();
   if (!planner.formation()) return;  // idle until the manager speaks
   const RobotId self = options.robot_id;
   RobotState own;
-  if (!state_sub.latest(self, own) || now - own.stamp > from_seconds(options.state_timeout_s)) {
+  const bool have_state = state_sub.latest(self, own);
+  bool stands = false;
+  {
+    std::lock_guard lock(shared_mutex);
+    stands = not_driving;
+  }
+  // In modes starting and fault the robot does not drive its plans (its drives are not up, are
+  // stopped or stopping, or its state is stale): the others are told where it stops, from its
+  // last state, instead of an optimised plan that drives on.
+  if (stands) {
+    if (have_state) publish_stop(own, now);
+    return;
+  }
+  if (!have_state || now - own.stamp > from_seconds(options.state_timeout_s)) {
     return;  // the control loop brakes and reports the stale state
   }
   state_sub.latest_per_key(plan_states);
@@ -252,19 +306,7 @@ void AgentNode::Impl::plan_once(TimeNs now) {
     return;
   }
   PlannedTrajectory trajectory = std::move(out.value().plan.trajectory);
-  // A new plan is stamped when it was made (the solve has ended). It goes on the wire unless it
-  // stays within the publication tolerance of the last one sent, which the others then keep; a
-  // kept previous plan (its seq) is never sent again.
-  if (trajectory.seq > stamped_seq) {
-    trajectory.stamp = canopen::system_now();
-    stamped_seq = trajectory.seq;
-  }
-  const bool send = publication.offer(trajectory, now);
-  if (const auto refused = send ? trajectory_pub.publish(trajectory) : std::nullopt) {
-    if (plan_failure_log.allow(now)) {
-      spdlog::error("trajectory {} refused by the publisher: {}", trajectory.seq, refused->detail);
-    }
-  }
+  const bool send = offer(trajectory, now);
   const planning::SafePlan& safe = out->plan;
   if (safe.outcome != planning::PlanOutcome::kOptimized && fallback_log.allow(now)) {
     spdlog::debug("safety fallback ({})", planning::describe_fallback(*out, now));
@@ -382,6 +424,7 @@ void AgentNode::Impl::control_once(TimeNs now, TimeNs steady_now) {
     std::lock_guard lock(shared_mutex);
     ++counters.control_cycles;
     if (out.aeb.engaged) ++counters.aeb_engagements;
+    not_driving = status.mode == AgentMode::kStarting || status.mode == AgentMode::kFault;
   }
   const bool changed = status.mode != last_status.mode || status.faults != last_status.faults ||
                        status.aeb_active != last_status.aeb_active ||

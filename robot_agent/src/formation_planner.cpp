@@ -39,6 +39,16 @@ Result<bool> FormationPlanner::set_formation(const Formation& formation) {
   return true;
 }
 
+Result<PlannedTrajectory> FormationPlanner::stop(const vehicle::VehicleState& state, TimeNs at,
+                                                 TimeNs now) {
+  Eigen::Vector2d velocity, acceleration;
+  flat_derivatives(state, wheelbase_, velocity, acceleration);
+  Result<PlannedTrajectory> stop =
+      planner_->stop(state.pose.position, velocity, acceleration, at, now);
+  if (stop.ok() && formation_) stop.value().formation_id = formation_->id();
+  return stop;
+}
+
 Result<planning::PlannerOutput> FormationPlanner::plan(const PlanningInputs& in) {
   if (!formation_) return Error{"agent: no formation yet"};
   const formation::MovingFormation& f = *formation_;

@@ -5,3 +5,10 @@ react_test(react_agent_tests
   DEPS react_agent_core react_canopen_test_rig
   LABELS agent)
 target_include_directories(react_agent_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/canopen)
+
+# AgentNode itself: its threads, real Fast DDS in this process and the UDP CAN bus.
+react_test(react_agent_node_tests
+  SOURCES agent_node_test.cpp
+  DEPS react_agent_node react_test_support
+  LABELS "agent;dds"
+  RESOURCE_LOCK dds_domain)

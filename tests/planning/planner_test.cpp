@@ -377,6 +377,52 @@ TEST(RobotPlanner, AReplanGoesOnFromThePreviousPlansStateWhileTheRobotFollowsIt)
   EXPECT_THROW(RobotPlanner{bad}, std::invalid_argument);
 }
 
+TEST(RobotPlanner, AStopPlanBrakesFromTheMeasuredStateAndStandsPastTheCheckHorizon) {
+  RobotPlanner planner(test_options());
+  const Eigen::Vector2d v(kSpeed, 0.0), rest(0.0, 0.0);
+  ASSERT_TRUE(planner.plan(road_input(0, rest, v, rest, planner.options().horizon_s)).ok());
+  const std::uint64_t last_seq = planner.previous()->seq;
+  // The state was measured 30 ms before now, at (1, 0) driving along +x.
+  const TimeNs now = 4 * kCycle, at = now - 30'000'000;
+  const Eigen::Vector2d p(1.0, 0.0);
+  const Result<PlannedTrajectory> stop = planner.stop(p, v, rest, at, now);
+  ASSERT_TRUE(stop.ok()) << stop.error().message;
+  EXPECT_EQ(stop->seq, last_seq + 1);
+  EXPECT_EQ(stop->start_time, at);
+  EXPECT_TRUE(stop->position_at(at).isApprox(p, 1e-12));
+  EXPECT_TRUE(stop->velocity_at(at).isApprox(v, 1e-12));
+  // Braking along v, never faster and within the planner's deceleration, then standing at
+  // least until the check horizon after now.
+  const SafetyLimits& limits = planner.options().safety;
+  double speed = kSpeed;
+  for (TimeNs t = at; t < stop->end_time(); t += 5'000'000) {
+    EXPECT_NEAR(stop->position_at(t).y(), 0.0, 1e-12);
+    EXPECT_LE(stop->velocity_at(t).norm(), speed + 1e-9) << "at +" << to_seconds(t - at) << " s";
+    EXPECT_LE(stop->acceleration_at(t).norm(), 1.001 * limits.max_acceleration);
+    speed = stop->velocity_at(t).norm();
+  }
+  const TimeNs horizon = now + from_seconds(limits.check_horizon_s);
+  EXPECT_GE(stop->end_time(), horizon);
+  EXPECT_LT(stop->velocity_at(horizon).norm(), 1e-9);
+  const double stop_distance = stop->position_at(horizon).x() - p.x();
+  EXPECT_GT(stop_distance, 0.0);
+  EXPECT_LT(stop_distance, kSpeed * kSpeed / limits.max_acceleration);  // 2 x v^2 / (2 a)
+  // It is the previous plan now: the next plan is numbered after it.
+  EXPECT_EQ(planner.previous()->seq, stop->seq);
+  const Result<PlannerOutput> next =
+      planner.plan(road_input(now + kCycle, stop->position_at(now + kCycle), rest, rest, 1.0));
+  ASSERT_TRUE(next.ok());
+  EXPECT_EQ(next->plan.trajectory.seq, stop->seq + 1);
+
+  // Refused, and nothing changes: a non-finite state, a state measured after now.
+  const Eigen::Vector2d nan(std::nan(""), 0.0);
+  EXPECT_FALSE(planner.stop(nan, v, rest, at, now).ok());
+  EXPECT_FALSE(planner.stop(p, nan, rest, at, now).ok());
+  EXPECT_FALSE(planner.stop(p, v, nan, at, now).ok());
+  EXPECT_FALSE(planner.stop(p, v, rest, now + 1, now).ok());
+  EXPECT_EQ(planner.previous()->seq, next->plan.trajectory.seq);
+}
+
 TEST(RobotPlanner, ObstacleOnThePathNeverGivesAnUnsafeTrajectory) {
   for (const double ahead : {0.2, 0.45, 0.7}) {
     RobotPlanner planner(test_options());

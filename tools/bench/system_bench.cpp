@@ -547,7 +547,9 @@ json agent_counters(const Children& children) {
   static const std::regex line(
       R"((\d+) planning cycles \((\d+) late, (\d+) safety fallbacks\), (\d+) control cycles )"
       R"(\((\d+) late\), (\d+) AEB engagements)");
+  static const std::regex stops(R"((\d+) stop plans)");
   long long sums[6] = {};
+  long long stop_plans = 0;
   int reported = 0;
   for (const auto& c : children.all) {
     if (c->kind() != "agent") continue;
@@ -556,6 +558,7 @@ json agent_counters(const Children& children) {
       std::smatch m;
       if (!std::regex_search(l, m, line)) continue;
       for (int i = 0; i < 6; ++i) sums[i] += std::stoll(m[i + 1].str());
+      if (std::regex_search(l, m, stops)) stop_plans += std::stoll(m[1].str());
       ++reported;
       break;
     }
@@ -563,7 +566,7 @@ json agent_counters(const Children& children) {
   return {{"agents_reporting", reported},    {"planning_cycles", sums[0]},
           {"late_planning_cycles", sums[1]}, {"safety_fallbacks", sums[2]},
           {"control_cycles", sums[3]},       {"late_control_cycles", sums[4]},
-          {"aeb_engagements", sums[5]}};
+          {"aeb_engagements", sums[5]},      {"stop_plans", stop_plans}};
 }
 
 const json kDefinitions = {
@@ -1095,6 +1098,8 @@ void print_table(const json& report, std::ostream& out) {
          return fmt(at(r, "agent_counters", "safety_fallbacks"), 0) + " / " +
                 fmt(at(r, "agent_counters", "planning_cycles"), 0);
        }},
+      {"agents: stop plans (in fault)",
+       [&](const json& r) { return fmt(at(r, "agent_counters", "stop_plans"), 0); }},
       {"sim: collisions", [&](const json& r) { return fmt(at(r, "sim_bridge", "collisions"), 0); }},
       {"sim: f_e mean / max",
        [&](const json& r) {

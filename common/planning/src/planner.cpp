@@ -480,6 +480,28 @@ PlannerTermValues RobotPlanner::term_values(const JstpResult& result) {
   return values;
 }
 
+Result<PlannedTrajectory> RobotPlanner::stop(const Eigen::Vector2d& position,
+                                             const Eigen::Vector2d& velocity,
+                                             const Eigen::Vector2d& acceleration, TimeNs at,
+                                             TimeNs now) {
+  if (!position.allFinite() || !velocity.allFinite() || !acceleration.allFinite()) {
+    return Error{"RobotPlanner::stop: the state is not finite"};
+  }
+  if (at > now) return Error{"RobotPlanner::stop: the state's time is after now"};
+  const double hold_s = options_.safety.check_horizon_s + to_seconds(now - at);
+  PlannedTrajectory stop =
+      braking_trajectory(position, velocity, feasible_start_acceleration(acceleration), at,
+                         options_.safety.max_acceleration, hold_s);
+  stop.robot_id = options_.robot_id;
+  stop.formation_id = options_.formation_id;
+  stop.seq = ++seq_;
+  stop.stamp = now;
+  previous_ = stop;
+  refused_.reset();
+  refusals_in_a_row_ = 0;
+  return stop;
+}
+
 Eigen::Vector2d RobotPlanner::feasible_start_acceleration(const Eigen::Vector2d& a) const {
   const double norm = a.norm();
   return norm > options_.max_acceleration ? Eigen::Vector2d(a * (options_.max_acceleration / norm))

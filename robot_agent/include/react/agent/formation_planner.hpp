@@ -53,6 +53,12 @@ class FormationPlanner {
   // state). A failed solve is not an error (the output carries the safety fallback).
   Result<planning::PlannerOutput> plan(const PlanningInputs& inputs);
 
+  // The plan while the robot does not drive its plans (the agent in mode starting or fault):
+  // braking from `state`, measured at time `at`, to rest, then standing
+  // (planning::RobotPlanner::stop), in the current formation. Errors: a non-finite state, `at`
+  // after `now`.
+  Result<PlannedTrajectory> stop(const vehicle::VehicleState& state, TimeNs at, TimeNs now);
+
   RobotId robot_id() const { return planner_->options().robot_id; }
   const planning::RobotPlanner& planner() const { return *planner_; }
 
