@@ -206,7 +206,7 @@ int main(int argc, char** argv) {
         std::this_thread::sleep_for(50ms);
       }
       say("silent");
-      idle();  // alive but silent: deadlines are missed, liveliness holds until killed
+      idle();  // alive but silent: deadlines are missed, and liveliness (manual by topic) lost
       return 0;
     }
   } catch (const std::exception& error) {

@@ -91,8 +91,9 @@ INSTANTIATE_TEST_SUITE_P(Profiles, ExchangeEveryTopic,
                          ::testing::Values("", "shared_memory.xml", "udp_only.xml"),
                          [](const auto& param_info) {
                            return param_info.param.empty() ? std::string("FastDdsDefaults")
-                                  : param_info.param == "shared_memory.xml" ? std::string("SharedMemoryXml")
-                                                                      : std::string("UdpOnlyXml");
+                                  : param_info.param == "shared_memory.xml"
+                                      ? std::string("SharedMemoryXml")
+                                      : std::string("UdpOnlyXml");
                          });
 
 // Without a configured profiles file, the file named by FASTRTPS_DEFAULT_PROFILES_FILE provides
@@ -233,8 +234,9 @@ TEST(RobotState, ContentFiltersDeliverOnlyWhatTheReaderWants) {
   EXPECT_EQ(decimated_sub.statistics().rejected.total(), 0U);
 }
 
-// Trajectories stop (the writer stays alive): the subscriber is told which robots missed the
-// deadline. The writer's process dies: the subscriber is told liveliness changed for them.
+// Trajectories stop (the writer's process stays alive): the subscriber is told which robots
+// missed the deadline and, a lease later, that their writer is no longer alive (liveliness is
+// manual by topic: a writer is alive while it writes). The process dies: nothing comes back.
 TEST(Trajectory, DeadlineMissedAndLivelinessLostReachTheCaller) {
   ChildProcess peer({kPeer, "publish-trajectories"}, peer_env());
   ASSERT_TRUE(peer.wait_for_line("ready", kGenerous));
@@ -264,6 +266,11 @@ TEST(Trajectory, DeadlineMissedAndLivelinessLostReachTheCaller) {
   dds::Subscriber<dds::TrajectoryTopic> subscriber(participant, sub_options);
   // The peer publishes until both robots' trajectories have arrived, then falls silent.
   ASSERT_TRUE(eventually([&] { return subscriber.latest(1) && subscriber.latest(2); }));
+  // Its writes keep the writer alive.
+  EXPECT_TRUE(eventually([&] {
+    std::lock_guard lock(mutex);
+    return alive_writers == 1;
+  }));
   {
     std::lock_guard lock(mutex);
     deadline_missed.clear();  // a loaded machine may have delayed a sample already
@@ -274,18 +281,22 @@ TEST(Trajectory, DeadlineMissedAndLivelinessLostReachTheCaller) {
     std::lock_guard lock(mutex);
     return deadline_missed == std::set<RobotId>{1, 2};
   }));
-
-  peer.signal(SIGKILL);
+  const auto events = [&] {
+    std::lock_guard lock(mutex);
+    std::string all;
+    for (const std::string& line : log) all += line + "\n";
+    return all;
+  };
   EXPECT_TRUE(eventually([&] {
     std::lock_guard lock(mutex);
     return alive_writers == 0 && liveliness_lost == std::set<RobotId>{1, 2};
-  })) <<
-      [&] {
-        std::lock_guard lock(mutex);
-        std::string all;
-        for (const std::string& line : log) all += line + "\n";
-        return all;
-      }();
+  })) << events();
+  EXPECT_FALSE(peer.wait(std::chrono::milliseconds(0)).has_value()) << "the peer exited";
+
+  peer.signal(SIGKILL);
+  EXPECT_EQ(peer.wait(kGenerous), 128 + SIGKILL);
+  std::lock_guard lock(mutex);
+  EXPECT_EQ(alive_writers, 0) << events();
 }
 
 // A peer writes invalid trajectories with a plain Fast DDS writer: each is rejected and counted

@@ -25,10 +25,13 @@ void apply_common(const TopicQos& topic, Qos& qos) {
   qos.history().depth = topic.history_depth;
   if (topic.deadline) qos.deadline().period = to_duration(*topic.deadline);
   if (topic.liveliness_lease) {
-    qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    // Manual by topic: every write asserts the writer's liveliness, and nothing else does. The
+    // automatic kind asserts it with messages of the participant's liveliness protocol (WLP, a
+    // reliable builtin writer matched with every other participant) several times per lease:
+    // O(N^2) datagrams a second for N agents (react_bench system --robots 20: 150 % CPU in all
+    // at a quarter of the lease, 135-140 % at nine tenths, 2026-12-18).
+    qos.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
     qos.liveliness().lease_duration = to_duration(*topic.liveliness_lease);
-    // Assert a few times per lease so that one late announcement is not a loss.
-    qos.liveliness().announcement_period = to_duration(*topic.liveliness_lease / 4);
   }
   // One instance per robot on keyed topics (Fast DDS's default allows only 10).
   qos.resource_limits().max_instances = static_cast<std::int32_t>(kMaxRobots);

@@ -33,7 +33,9 @@ struct TopicQos {
   int history_depth = 1;  // KEEP_LAST depth, per instance (key)
   // Maximum period between samples of one instance; a reader is told when it is missed.
   std::optional<std::chrono::milliseconds> deadline;
-  // Automatic liveliness lease: a reader is told when a writer's process stops answering.
+  // Liveliness lease (manual by topic): a writer is alive while it writes a sample at least once
+  // per lease; a reader is told when it stops (its process dead, hung or silent), the writer
+  // when it has not written within the lease.
   std::optional<std::chrono::milliseconds> liveliness_lease;
   // Large samples (maps, formations with seed paths): history memory is allocated per sample
   // instead of preallocated at the type's maximum size, and writes are asynchronous.
