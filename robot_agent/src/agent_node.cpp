@@ -130,8 +130,8 @@ struct AgentNode::Impl {
   void plan_once(TimeNs now);
   // Stamps a new plan, sends it unless the publication keeps the last one; true if sent.
   bool offer(PlannedTrajectory& trajectory, TimeNs now);
-  // The stop plan from `own` (FormationPlanner::stop), offered and chosen.
-  void publish_stop(const RobotState& own, TimeNs now);
+  // The stop plan from `own` at `deceleration` (FormationPlanner::stop), offered and chosen.
+  void publish_stop(const RobotState& own, double deceleration, TimeNs now);
   void take_formation();
   void control_loop();
   void control_once(TimeNs now, TimeNs steady_now);
@@ -168,6 +168,8 @@ struct AgentNode::Impl {
   // stands or is being stopped (drives not up, stopped or stopping, no fresh state) and does not
   // drive its plans.
   bool not_driving = true;
+  // What the robot brakes with meanwhile [m/s^2] (braking_deceleration).
+  double stop_deceleration = options.driver.max_acceleration;
   AgentCounters counters;
   AgentStatus last_status;
 
@@ -241,9 +243,9 @@ bool AgentNode::Impl::offer(PlannedTrajectory& trajectory, TimeNs now) {
   return send;
 }
 
-void AgentNode::Impl::publish_stop(const RobotState& own, TimeNs now) {
+void AgentNode::Impl::publish_stop(const RobotState& own, double deceleration, TimeNs now) {
   Result<PlannedTrajectory> stop =
-      planner.stop(vehicle::from_robot_state(own), std::min(own.stamp, now), now);
+      planner.stop(vehicle::from_robot_state(own), std::min(own.stamp, now), now, deceleration);
   if (!stop.ok()) {
     if (plan_failure_log.allow(now)) spdlog::error("no stop plan: {}", stop.error().message);
     return;
@@ -264,15 +266,17 @@ void AgentNode::Impl::plan_once(TimeNs now) {
   RobotState own;
   const bool have_state = state_sub.latest(self, own);
   bool stands = false;
+  double deceleration = 0.0;
   {
     std::lock_guard lock(shared_mutex);
     stands = not_driving;
+    deceleration = stop_deceleration;
   }
   // In modes starting and fault the robot does not drive its plans (its drives are not up, are
   // stopped or stopping, or its state is stale): the others are told where it stops, from its
   // last state, instead of an optimised plan that drives on.
   if (stands) {
-    if (have_state) publish_stop(own, now);
+    if (have_state) publish_stop(own, deceleration, now);
     return;
   }
   if (!have_state || now - own.stamp > from_seconds(options.state_timeout_s)) {
@@ -425,6 +429,7 @@ void AgentNode::Impl::control_once(TimeNs now, TimeNs steady_now) {
     ++counters.control_cycles;
     if (out.aeb.engaged) ++counters.aeb_engagements;
     not_driving = status.mode == AgentMode::kStarting || status.mode == AgentMode::kFault;
+    stop_deceleration = braking_deceleration(driver.status(), options.driver);
   }
   const bool changed = status.mode != last_status.mode || status.faults != last_status.faults ||
                        status.aeb_active != last_status.aeb_active ||

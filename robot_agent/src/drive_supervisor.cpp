@@ -5,6 +5,15 @@
 
 namespace react::agent {
 
+double braking_deceleration(const canopen::DriverStatus& driver,
+                            const canopen::Cia402DriverOptions& options) {
+  const canopen::DriveState traction = driver.traction.state;
+  return traction == canopen::DriveState::kQuickStopActive ||
+                 traction == canopen::DriveState::kFaultReactionActive
+             ? options.quick_stop_deceleration
+             : options.max_acceleration;
+}
+
 std::uint32_t agent_faults(std::uint32_t driver_faults) {
   namespace f = canopen::driver_fault;
   std::uint32_t faults = 0;

@@ -40,11 +40,11 @@ Result<bool> FormationPlanner::set_formation(const Formation& formation) {
 }
 
 Result<PlannedTrajectory> FormationPlanner::stop(const vehicle::VehicleState& state, TimeNs at,
-                                                 TimeNs now) {
+                                                 TimeNs now, double deceleration) {
   Eigen::Vector2d velocity, acceleration;
   flat_derivatives(state, wheelbase_, velocity, acceleration);
   Result<PlannedTrajectory> stop =
-      planner_->stop(state.pose.position, velocity, acceleration, at, now);
+      planner_->stop(state.pose.position, velocity, acceleration, at, now, deceleration);
   if (stop.ok() && formation_) stop.value().formation_id = formation_->id();
   return stop;
 }

@@ -125,6 +125,23 @@ TEST_F(DriveSupervisorOnTheBus, ADriveFaultBrakesAndIsReported) {
   EXPECT_NEAR(rig.traction_speed(), 0.0, 1e-3);
 }
 
+TEST_F(DriveSupervisorOnTheBus, AFaultedTractionDriveBrakesOnItsQuickStopRamp) {
+  const canopen::Cia402DriverOptions& options = rig.driver->options();
+  EXPECT_EQ(braking_deceleration(rig.driver->status(), options), options.max_acceleration);
+  rig.traction->inject_fault(canopen::kEmcyOverCurrent, rig.sim.now());
+  // Its fault reaction from 0.4 m/s on the quick stop ramp, then fault.
+  bool reacting = false;
+  for (int step = 0; step < 50 && !reacting; ++step) {
+    drive(rig, supervisor, follow(0.4, 0.1), 2 * kMs);
+    reacting = rig.driver->status().traction.state == canopen::DriveState::kFaultReactionActive;
+  }
+  ASSERT_TRUE(reacting) << "the driver never saw the fault reaction";
+  EXPECT_EQ(braking_deceleration(rig.driver->status(), options), options.quick_stop_deceleration);
+  drive(rig, supervisor, follow(0.4, 0.1), kSecond);
+  EXPECT_EQ(rig.driver->status().traction.state, canopen::DriveState::kFault);
+  EXPECT_EQ(braking_deceleration(rig.driver->status(), options), options.max_acceleration);
+}
+
 TEST_F(DriveSupervisorOnTheBus, ALostHeartbeatBrakesAndIsReported) {
   rig.steering->power_off(rig.sim.now());  // the steering drive goes silent
   const SupervisedCommand out = drive(rig, supervisor, follow(0.4, 0.1), kSecond);

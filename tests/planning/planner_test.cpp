@@ -385,15 +385,15 @@ TEST(RobotPlanner, AStopPlanBrakesFromTheMeasuredStateAndStandsPastTheCheckHoriz
   // The state was measured 30 ms before now, at (1, 0) driving along +x.
   const TimeNs now = 4 * kCycle, at = now - 30'000'000;
   const Eigen::Vector2d p(1.0, 0.0);
-  const Result<PlannedTrajectory> stop = planner.stop(p, v, rest, at, now);
+  const SafetyLimits& limits = planner.options().safety;
+  const Result<PlannedTrajectory> stop = planner.stop(p, v, rest, at, now, limits.max_acceleration);
   ASSERT_TRUE(stop.ok()) << stop.error().message;
   EXPECT_EQ(stop->seq, last_seq + 1);
   EXPECT_EQ(stop->start_time, at);
   EXPECT_TRUE(stop->position_at(at).isApprox(p, 1e-12));
   EXPECT_TRUE(stop->velocity_at(at).isApprox(v, 1e-12));
-  // Braking along v, never faster and within the planner's deceleration, then standing at
-  // least until the check horizon after now.
-  const SafetyLimits& limits = planner.options().safety;
+  // Braking along v, never faster and within the deceleration, then standing at least until the
+  // check horizon after now.
   double speed = kSpeed;
   for (TimeNs t = at; t < stop->end_time(); t += 5'000'000) {
     EXPECT_NEAR(stop->position_at(t).y(), 0.0, 1e-12);
@@ -407,6 +407,15 @@ TEST(RobotPlanner, AStopPlanBrakesFromTheMeasuredStateAndStandsPastTheCheckHoriz
   const double stop_distance = stop->position_at(horizon).x() - p.x();
   EXPECT_GT(stop_distance, 0.0);
   EXPECT_LT(stop_distance, kSpeed * kSpeed / limits.max_acceleration);  // 2 x v^2 / (2 a)
+  // A quick stop at three times the deceleration stops in a third of the distance.
+  RobotPlanner quick_planner(test_options());
+  const Result<PlannedTrajectory> quick =
+      quick_planner.stop(p, v, rest, at, now, 3.0 * limits.max_acceleration);
+  ASSERT_TRUE(quick.ok()) << quick.error().message;
+  for (TimeNs t = at; t < quick->end_time(); t += 5'000'000) {
+    EXPECT_LE(quick->acceleration_at(t).norm(), 1.001 * 3.0 * limits.max_acceleration);
+  }
+  EXPECT_NEAR(quick->position_at(horizon).x() - p.x(), stop_distance / 3.0, 1e-9);
   // It is the previous plan now: the next plan is numbered after it.
   EXPECT_EQ(planner.previous()->seq, stop->seq);
   const Result<PlannerOutput> next =
@@ -416,10 +425,13 @@ TEST(RobotPlanner, AStopPlanBrakesFromTheMeasuredStateAndStandsPastTheCheckHoriz
 
   // Refused, and nothing changes: a non-finite state, a state measured after now.
   const Eigen::Vector2d nan(std::nan(""), 0.0);
-  EXPECT_FALSE(planner.stop(nan, v, rest, at, now).ok());
-  EXPECT_FALSE(planner.stop(p, nan, rest, at, now).ok());
-  EXPECT_FALSE(planner.stop(p, v, nan, at, now).ok());
-  EXPECT_FALSE(planner.stop(p, v, rest, now + 1, now).ok());
+  const double a = limits.max_acceleration;
+  EXPECT_FALSE(planner.stop(nan, v, rest, at, now, a).ok());
+  EXPECT_FALSE(planner.stop(p, nan, rest, at, now, a).ok());
+  EXPECT_FALSE(planner.stop(p, v, nan, at, now, a).ok());
+  EXPECT_FALSE(planner.stop(p, v, rest, now + 1, now, a).ok());
+  EXPECT_FALSE(planner.stop(p, v, rest, at, now, 0.0).ok());
+  EXPECT_FALSE(planner.stop(p, v, rest, at, now, std::nan("")).ok());
   EXPECT_EQ(planner.previous()->seq, next->plan.trajectory.seq);
 }
 

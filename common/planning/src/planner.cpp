@@ -483,15 +483,17 @@ PlannerTermValues RobotPlanner::term_values(const JstpResult& result) {
 Result<PlannedTrajectory> RobotPlanner::stop(const Eigen::Vector2d& position,
                                              const Eigen::Vector2d& velocity,
                                              const Eigen::Vector2d& acceleration, TimeNs at,
-                                             TimeNs now) {
+                                             TimeNs now, double deceleration) {
   if (!position.allFinite() || !velocity.allFinite() || !acceleration.allFinite()) {
     return Error{"RobotPlanner::stop: the state is not finite"};
   }
   if (at > now) return Error{"RobotPlanner::stop: the state's time is after now"};
+  if (!std::isfinite(deceleration) || deceleration <= 0.0) {
+    return Error{"RobotPlanner::stop: the deceleration must be finite and > 0"};
+  }
   const double hold_s = options_.safety.check_horizon_s + to_seconds(now - at);
-  PlannedTrajectory stop =
-      braking_trajectory(position, velocity, feasible_start_acceleration(acceleration), at,
-                         options_.safety.max_acceleration, hold_s);
+  PlannedTrajectory stop = braking_trajectory(
+      position, velocity, feasible_start_acceleration(acceleration), at, deceleration, hold_s);
   stop.robot_id = options_.robot_id;
   stop.formation_id = options_.formation_id;
   stop.seq = ++seq_;

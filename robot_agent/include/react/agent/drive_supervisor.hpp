@@ -30,6 +30,13 @@ namespace react::agent {
 // Bus errors (error passive, error frames) alone are not faults: CAN retransmits.
 std::uint32_t agent_faults(std::uint32_t driver_faults);
 
+// What the robot brakes with while it does not follow its plans [m/s^2]: the quick stop
+// deceleration (0x6085) while the traction drive is in quick stop or fault reaction (CiA 402: both
+// ramp down on it with the quick stop and fault reaction options the drives use), else the
+// profile deceleration (max_acceleration) that a wheel speed of 0 ramps down with.
+double braking_deceleration(const canopen::DriverStatus& driver,
+                            const canopen::Cia402DriverOptions& options);
+
 struct SupervisedCommand {
   double speed = 0.0;     // [m/s] for Cia402Driver::command
   double steering = 0.0;  // [rad]

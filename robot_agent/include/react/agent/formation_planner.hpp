@@ -54,10 +54,11 @@ class FormationPlanner {
   Result<planning::PlannerOutput> plan(const PlanningInputs& inputs);
 
   // The plan while the robot does not drive its plans (the agent in mode starting or fault):
-  // braking from `state`, measured at time `at`, to rest, then standing
+  // braking from `state`, measured at time `at`, to rest at `deceleration`, then standing
   // (planning::RobotPlanner::stop), in the current formation. Errors: a non-finite state, `at`
-  // after `now`.
-  Result<PlannedTrajectory> stop(const vehicle::VehicleState& state, TimeNs at, TimeNs now);
+  // after `now`, a deceleration not finite and > 0.
+  Result<PlannedTrajectory> stop(const vehicle::VehicleState& state, TimeNs at, TimeNs now,
+                                 double deceleration);
 
   RobotId robot_id() const { return planner_->options().robot_id; }
   const planning::RobotPlanner& planner() const { return *planner_; }

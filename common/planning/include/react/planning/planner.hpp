@@ -201,14 +201,16 @@ class RobotPlanner {
 
   // The plan while the robot does not drive its plans (its agent in mode starting or fault: the
   // drives not up, stopped or stopping, or no fresh state), for the others to plan round: braking
-  // from the measured (p, v, a) at time `at` to rest within the safety limits' max_acceleration,
-  // then standing until the check horizon after `now` (braking_trajectory), numbered as the next
-  // plan. A plan optimised from the robot's state would tell the others that it drives on. It
-  // becomes the previous plan, so that the first plan after the fault starts from it (standing),
-  // not from a plan the robot did not drive. Errors (nothing changes): a non-finite state, `at`
-  // after `now`.
+  // from the measured (p, v, a) at time `at` to rest at `deceleration` [m/s^2] (what the robot
+  // brakes with: its drives' profile deceleration, or their quick stop), then standing until the
+  // check horizon after `now` (braking_trajectory), numbered as the next plan. A plan optimised
+  // from the robot's state would tell the others that it drives on. It becomes the previous plan,
+  // so that the first plan after the fault starts from it (standing), not from a plan the robot
+  // did not drive. Errors (nothing changes): a non-finite state, `at` after `now`, a deceleration
+  // not finite and > 0.
   Result<PlannedTrajectory> stop(const Eigen::Vector2d& position, const Eigen::Vector2d& velocity,
-                                 const Eigen::Vector2d& acceleration, TimeNs at, TimeNs now);
+                                 const Eigen::Vector2d& acceleration, TimeNs at, TimeNs now,
+                                 double deceleration);
 
   // The trajectory chosen in the last cycle (warm start and kKeptPrevious source).
   const std::optional<PlannedTrajectory>& previous() const { return previous_; }
