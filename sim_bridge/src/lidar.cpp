@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "react/sim/map.hpp"
 
@@ -39,6 +41,67 @@ double next_boundary(std::int64_t cell, double q0, double u) {
   if (u < 0.0) return (static_cast<double>(cell) - q0) / u;
   return kInf;
 }
+
+// One oriented box as the rays from one origin see it: what a ray test needs that does not
+// depend on the ray (the origin in the box frame, the box's rotation) is computed once, so a
+// scan of R rays against B boxes costs no trigonometry per ray. cast() gives cast_box's result
+// to the last bit (the same operations on the same values). may_hit() is a conservative test
+// against the box's bounding circle: false only for a ray that misses the box.
+class BoxTarget {
+ public:
+  BoxTarget(const vehicle::OrientedBox& box, const Eigen::Vector2d& origin)
+      : cos_(std::cos(-box.heading)),
+        sin_(std::sin(-box.heading)),
+        offset_(origin - box.center),
+        o_(rotate(offset_)),
+        half_{box.half_length, box.half_width},
+        // Grown by a micrometre so that rounding cannot make a ray that grazes a corner miss.
+        radius_(std::hypot(box.half_length, box.half_width) + 1e-6),
+        inside_(std::abs(o_.x()) <= half_[0] && std::abs(o_.y()) <= half_[1]) {}
+
+  // The distance from the origin to the box's bounding circle (<= 0 inside it): no ray meets
+  // the box closer than this.
+  double min_distance() const { return offset_.norm() - radius_; }
+
+  bool may_hit(const Eigen::Vector2d& direction) const {
+    const double c = offset_.squaredNorm() - radius_ * radius_;
+    if (c <= 0.0) return true;  // the origin is inside the circle
+    const double b = offset_.dot(direction);
+    return b < 0.0 && b * b >= c;  // towards the circle, and the line meets it
+  }
+
+  std::optional<double> cast(const Eigen::Vector2d& direction) const {
+    if (inside_) return 0.0;
+    const Eigen::Vector2d d = rotate(direction);
+    double near = -kInf;
+    double far = kInf;
+    for (int axis = 0; axis < 2; ++axis) {
+      if (d[axis] == 0.0) {
+        if (std::abs(o_[axis]) > half_[axis]) return std::nullopt;
+        continue;
+      }
+      const double t1 = (-half_[axis] - o_[axis]) / d[axis];
+      const double t2 = (half_[axis] - o_[axis]) / d[axis];
+      near = std::max(near, std::min(t1, t2));
+      far = std::min(far, std::max(t1, t2));
+    }
+    if (near > far || near < 0.0) return std::nullopt;
+    return near;
+  }
+
+ private:
+  // v rotated by -heading (as rotate(v, -heading), with its cosine and sine computed once).
+  Eigen::Vector2d rotate(const Eigen::Vector2d& v) const {
+    return {cos_ * v.x() - sin_ * v.y(), sin_ * v.x() + cos_ * v.y()};
+  }
+
+  double cos_, sin_;
+  Eigen::Vector2d offset_;  // origin - centre, world frame
+  Eigen::Vector2d o_;       // the origin in the box frame
+  double half_[2];
+  double radius_;
+  bool inside_;
+};
 
 }  // namespace
 
@@ -170,24 +233,7 @@ std::optional<double> cast_disc(const Disc& disc, const Eigen::Vector2d& origin,
 
 std::optional<double> cast_box(const vehicle::OrientedBox& box, const Eigen::Vector2d& origin,
                                const Eigen::Vector2d& direction) {
-  const Eigen::Vector2d o = rotate(origin - box.center, -box.heading);
-  const Eigen::Vector2d d = rotate(direction, -box.heading);
-  const double half[2] = {box.half_length, box.half_width};
-  if (std::abs(o.x()) <= half[0] && std::abs(o.y()) <= half[1]) return 0.0;
-  double near = -kInf;
-  double far = kInf;
-  for (int axis = 0; axis < 2; ++axis) {
-    if (d[axis] == 0.0) {
-      if (std::abs(o[axis]) > half[axis]) return std::nullopt;
-      continue;
-    }
-    const double t1 = (-half[axis] - o[axis]) / d[axis];
-    const double t2 = (half[axis] - o[axis]) / d[axis];
-    near = std::max(near, std::min(t1, t2));
-    far = std::min(far, std::max(t1, t2));
-  }
-  if (near > far || near < 0.0) return std::nullopt;
-  return near;
+  return BoxTarget(box, origin).cast(direction);
 }
 
 Result<Lidar2D> Lidar2D::create(const LidarOptions& options) {
@@ -216,6 +262,15 @@ LaserScan Lidar2D::scan(RobotId robot_id, const Pose2& robot_pose, TimeNs stamp,
 
   std::normal_distribution<double> noise(0.0, options_.noise_stddev);
   const Eigen::Vector2d& origin = out.sensor_pose.position;
+  // The other robots within reach; a hit beyond range_max is no return, so a box wholly beyond
+  // it changes no range.
+  std::vector<BoxTarget> boxes;
+  boxes.reserve(scene.robots.size());
+  for (const auto& robot : scene.robots) {
+    if (robot.id == robot_id) continue;
+    BoxTarget box(robot.box, origin);
+    if (box.min_distance() <= options_.range_max) boxes.push_back(box);
+  }
   for (int i = 0; i < options_.rays; ++i) {
     const double angle = out.sensor_pose.heading + options_.angle_min + i * angle_increment();
     const Eigen::Vector2d direction(std::cos(angle), std::sin(angle));
@@ -228,8 +283,8 @@ LaserScan Lidar2D::scan(RobotId robot_id, const Pose2& robot_pose, TimeNs stamp,
                      options_.occupied_threshold, scene.grid_free_space));
     }
     for (const auto& disc : scene.discs) take(cast_disc(disc, origin, direction));
-    for (const auto& robot : scene.robots) {
-      if (robot.id != robot_id) take(cast_box(robot.box, origin, direction));
+    for (const BoxTarget& box : boxes) {
+      if (box.may_hit(direction)) take(box.cast(direction));
     }
     double range = kInf;
     if (best >= options_.range_min && best <= options_.range_max) range = best;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
 
 #include "react/sim/map.hpp"
 #include "react/sim/scripted_obstacles.hpp"
@@ -185,6 +186,61 @@ TEST(LidarTest, RobotBodiesAsBoxesAndMountOffset) {
   ASSERT_EQ(points.size(), 1U);
   EXPECT_NEAR(points[0].x(), 0.0, 1e-6);
   EXPECT_NEAR(points[0].y(), 2.0 - 0.095, 1e-6);
+}
+
+// The scan skips the robots beyond range_max and, per ray, those whose bounding circle the ray
+// misses: its ranges are those of every box tested on every ray, to the last bit. Robots in
+// and around the sensor, across range_max, beyond it, and one the sensor sits inside.
+TEST(LidarTest, SkippingBoxesOutOfReachChangesNoRange) {
+  LidarOptions options = centred(720);
+  options.range_max = 3.0;
+  auto lidar = Lidar2D::create(options).value();
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> coordinate(-4.5, 4.5);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  ScanScene scene;
+  for (RobotId id = 2; id < 60; ++id) {
+    RobotBody body;
+    body.id = id;
+    body.box.center = Eigen::Vector2d(coordinate(random), coordinate(random));
+    body.box.heading = angle(random);
+    body.box.half_length = 0.11;
+    body.box.half_width = 0.095;
+    scene.robots.push_back(body);
+  }
+  const Pose2 pose{Eigen::Vector2d(0.01, -0.02), 0.3};
+  RobotBody around;  // the sensor is inside this one: every ray returns 0
+  around.id = 99;
+  around.box.center = pose.position + Eigen::Vector2d(0.05, 0.0);
+  around.box.half_length = 0.11;
+  around.box.half_width = 0.095;
+
+  for (const bool with_around : {false, true}) {
+    ScanScene tested = scene;
+    if (with_around) tested.robots.push_back(around);
+    const LaserScan scan = lidar.scan(1, pose, 0, tested);
+    ASSERT_EQ(scan.ranges.size(), 720U);
+    int returns = 0;
+    for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+      const double ray =
+          pose.heading + options.angle_min + static_cast<double>(i) * lidar.angle_increment();
+      const Eigen::Vector2d direction(std::cos(ray), std::sin(ray));
+      double best = std::numeric_limits<double>::infinity();
+      for (const RobotBody& body : tested.robots) {
+        const auto hit = cast_box(body.box, pose.position, direction);
+        if (hit && *hit < best) best = *hit;
+      }
+      const float expected = best <= options.range_max ? static_cast<float>(best) : kInf;
+      EXPECT_EQ(scan.ranges[i], expected) << "ray " << i << (with_around ? " inside a box" : "");
+      if (std::isfinite(scan.ranges[i])) ++returns;
+    }
+    if (with_around) {
+      EXPECT_EQ(returns, 720);
+    } else {
+      EXPECT_GT(returns, 20);  // the scene does put robots in range
+      EXPECT_LT(returns, 700);
+    }
+  }
 }
 
 TEST(LidarTest, MovingObstacleAtTwoTimes) {
