@@ -1,9 +1,15 @@
 #include "react/dds/participant.hpp"
 
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <set>
 #include <thread>
 
@@ -29,13 +35,48 @@ ParticipantOptions with_profiles(const std::string& file) {
   return options;
 }
 
+// The IPv4 UDP sockets of this process whose receive buffer (SO_RCVBUF) is >= `bytes`.
+int udp_sockets_receiving_at_least(int bytes) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) {
+    std::error_code error;
+    const std::string target = std::filesystem::read_symlink(entry.path(), error).string();
+    if (error || target.rfind("socket:", 0) != 0) continue;
+    const int fd = std::stoi(entry.path().filename().string());
+    int type = 0, buffer = 0;
+    socklen_t length = sizeof type;
+    if (::getsockopt(fd, SOL_SOCKET, SO_TYPE, &type, &length) != 0 || type != SOCK_DGRAM) continue;
+    sockaddr_storage address{};
+    socklen_t address_length = sizeof address;
+    if (::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &address_length) != 0 ||
+        address.ss_family != AF_INET) {
+      continue;
+    }
+    length = sizeof buffer;
+    if (::getsockopt(fd, SOL_SOCKET, SO_RCVBUF, &buffer, &length) == 0 && buffer >= bytes) ++count;
+  }
+  return count;
+}
+
 // One profiles file per process (Fast DDS's registry is process-wide): one test each.
 class ShippedProfile : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShippedProfile, ConfiguresTheParticipant) {
+  // The profiles ask for 4 MiB receive buffers; Linux caps them at net.core.rmem_max and
+  // reports twice the size granted.
+  long long rmem_max = 0;
+  std::ifstream("/proc/sys/net/core/rmem_max") >> rmem_max;
+  const int granted = 2 * static_cast<int>(std::min(rmem_max, 4LL << 20));
+  const int before = udp_sockets_receiving_at_least(granted);
+
   Participant participant(with_profiles(kProfilesDir + GetParam()));
   EXPECT_EQ(participant.profile_used(), "react_participant");
   EXPECT_EQ(participant.domain_id(), test::test_domain_id());
+  // Its listening sockets (discovery multicast and unicast, user unicast at least).
+  if (rmem_max > 212992) {
+    EXPECT_GE(udp_sockets_receiving_at_least(granted) - before, 3)
+        << "net.core.rmem_max " << rmem_max;
+  }
   // The same file again is fine; another file is refused rather than silently ignored.
   Participant second(with_profiles(kProfilesDir + GetParam()));
   EXPECT_EQ(second.profile_used(), "react_participant");

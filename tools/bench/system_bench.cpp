@@ -311,11 +311,33 @@ ProcSample read_proc(const std::string& pid) {
   return s;
 }
 
-// The whole machine (/proc/stat "cpu"): jiffies busy and in total, all CPUs.
+// The whole machine: jiffies busy and in total, all CPUs (/proc/stat "cpu"), and the UDP
+// datagrams the kernel dropped because a socket's receive buffer was full (/proc/net/snmp
+// "Udp: RcvbufErrors"; -1 if unreadable).
 struct MachineSample {
   double busy = 0.0;
   double total = 0.0;
+  long long udp_receive_buffer_errors = -1;
 };
+
+// The value of column `name` in /proc/net/snmp's `protocol` rows (a header row of names, then
+// a row of values), or -1.
+long long read_snmp(const std::string& protocol, const std::string& name) {
+  std::ifstream in("/proc/net/snmp");
+  std::string header, values;
+  const std::string prefix = protocol + ":";
+  while (std::getline(in, header)) {
+    if (header.rfind(prefix, 0) != 0 || !std::getline(in, values)) continue;
+    std::istringstream names(header.substr(prefix.size())), numbers(values.substr(prefix.size()));
+    std::string column;
+    long long value = 0;
+    while (names >> column && numbers >> value) {
+      if (column == name) return value;
+    }
+    return -1;
+  }
+  return -1;
+}
 
 MachineSample read_machine() {
   std::ifstream in("/proc/stat");
@@ -326,6 +348,7 @@ MachineSample read_machine() {
   MachineSample m;
   for (double x : v) m.total += x;
   m.busy = m.total - v[3] - v[4];
+  m.udp_receive_buffer_errors = read_snmp("Udp", "RcvbufErrors");
   return m;
 }
 
@@ -579,6 +602,12 @@ const json kDefinitions = {
      "(the system under test, without the bench); machine_busy: every process on the machine "
      "(/proc/stat), bench and other load included"},
     {"cpu_left_percent", "100 % x cores - total; cpu_left_share: that / (100 % x cores)"},
+    {"udp_receive_buffer_errors",
+     "UDP datagrams the kernel dropped because the receiving socket's buffer was full "
+     "(/proc/net/snmp Udp RcvbufErrors, the whole machine; null if unreadable), in the window "
+     "and over the run (from the launch to the last exit: discovery at start-up and shutdown "
+     "included): samples and CAN frames lost before any reader saw them (the Fast DDS profile's "
+     "receiveBufferSize; the UDP CAN bus asks for 1 MiB)"},
     {"rss_mib",
      "VmRSS at the window's end (/proc/PID/status); peak_rss_mib: VmHWM, the process's peak"},
     {"planning_cycles",
@@ -691,6 +720,7 @@ json run_one(int n, int index, const Context& ctx, app::ShutdownSignal& shutdown
   const std::string config_arg = files.react.string();
   const auto exe = [&](const char* name) { return (ctx.bin_dir / name).string(); };
   Children children;
+  const long long udp_errors_at_launch = read_snmp("Udp", "RcvbufErrors");
   const auto launch_start = SteadyClock::now();
   for (const RobotId id : ids) {
     const fs::path log = files.logs / ("agent_" + std::to_string(id) + ".log");
@@ -832,6 +862,7 @@ json run_one(int n, int index, const Context& ctx, app::ShutdownSignal& shutdown
   const auto stop_start = SteadyClock::now();
   children.stop();
   const double stop_s = seconds_since(stop_start);
+  const long long udp_errors_at_stop = read_snmp("Udp", "RcvbufErrors");
   release_dds();
 
   json processes = {{"stop_s", stop_s}, {"sigkilled", json::array()}, {"exits", json::object()}};
@@ -902,6 +933,13 @@ json run_one(int n, int index, const Context& ctx, app::ShutdownSignal& shutdown
                            {"total", total},
                            {"bench", cpu_percent(self_start, self_end)},
                            {"machine_busy", machine_busy}};
+  const auto difference = [](long long from, long long to) {
+    return from < 0 || to < 0 ? json(nullptr) : json(to - from);
+  };
+  result["udp_receive_buffer_errors"] = {
+      {"window",
+       difference(machine_start.udp_receive_buffer_errors, machine_end.udp_receive_buffer_errors)},
+      {"run", difference(udp_errors_at_launch, udp_errors_at_stop)}};
   result["cpu_left_percent"] = capacity - total;
   result["cpu_left_share"] = (capacity - total) / capacity;
   result["rss_mib"] = {{"sim_bridge", rss_sim},
@@ -1040,6 +1078,14 @@ void print_table(const json& report, std::ostream& out) {
        [&](const json& r) {
          return fmt(at(r, "cpu_percent", "bench")) + " / " +
                 fmt(at(r, "cpu_percent", "machine_busy"));
+       }},
+      {"UDP datagrams dropped, window / run",
+       [&](const json& r) {
+         const auto count = [&](const char* part) {
+           const json& v = at(r, "udp_receive_buffer_errors", part);
+           return v.is_number() ? fmt(v, 0) : std::string("-");
+         };
+         return count("window") + " / " + count("run");
        }},
       {"RSS MiB sim_bridge / manager",
        [&](const json& r) {
