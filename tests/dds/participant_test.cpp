@@ -63,9 +63,11 @@ class ShippedProfile : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShippedProfile, ConfiguresTheParticipant) {
   // The profiles ask for 4 MiB receive buffers; Linux caps them at net.core.rmem_max and
-  // reports twice the size granted.
-  long long rmem_max = 0;
+  // reports twice the size granted. Where rmem_max is not above the default size
+  // (rmem_default), every socket gets that and the check below cannot tell.
+  long long rmem_max = 0, rmem_default = 0;
   std::ifstream("/proc/sys/net/core/rmem_max") >> rmem_max;
+  std::ifstream("/proc/sys/net/core/rmem_default") >> rmem_default;
   const int granted = 2 * static_cast<int>(std::min(rmem_max, 4LL << 20));
   const int before = udp_sockets_receiving_at_least(granted);
 
@@ -73,7 +75,7 @@ TEST_P(ShippedProfile, ConfiguresTheParticipant) {
   EXPECT_EQ(participant.profile_used(), "react_participant");
   EXPECT_EQ(participant.domain_id(), test::test_domain_id());
   // Its listening sockets (discovery multicast and unicast, user unicast at least).
-  if (rmem_max > 212992) {
+  if (rmem_max > rmem_default) {
     EXPECT_GE(udp_sockets_receiving_at_least(granted) - before, 3)
         << "net.core.rmem_max " << rmem_max;
   }
@@ -115,6 +117,16 @@ TEST(Participant, BuiltFromTheShippedSystemConfig) {
   Publisher<RobotStateTopic> publisher(participant, {roster, {}});
   EXPECT_FALSE(publisher.publish(test::make_robot_state(7, 1)).has_value());
   EXPECT_EQ(publisher.publish(test::make_robot_state(8, 1))->reason, RejectReason::kUnknownRobot);
+}
+
+TEST(Participant, WarnsWhenTheKernelCapsTheReceiveBuffers) {
+  EXPECT_EQ(receive_buffer_warning(4194304, 212992),
+            "the DDS profile asks for 4194304-byte socket receive buffers, but "
+            "net.core.rmem_max is 212992: the kernel grants that, and bursts may be dropped "
+            "(sysctl -w net.core.rmem_max=4194304)");
+  EXPECT_FALSE(receive_buffer_warning(4194304, 4194304).has_value());
+  EXPECT_FALSE(receive_buffer_warning(0, 212992).has_value());    // the kernel's default asked
+  EXPECT_FALSE(receive_buffer_warning(4194304, -1).has_value());  // limit unknown
 }
 
 TEST(Participant, FallsBackToFastDdsDefaults) {

@@ -1,10 +1,13 @@
+#include <fastdds/rtps/transport/SocketTransportDescriptor.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 
 #include "participant_impl.hpp"
@@ -37,7 +40,38 @@ void load_profiles_file_once(eprosima::fastdds::dds::DomainParticipantFactory& f
   loaded = canonical;
 }
 
+// The largest socket receive buffer `qos` asks for: the built-in transports'
+// (listen_socket_buffer_size) or a user transport's (receiveBufferSize); 0 = the kernel's default.
+std::uint64_t requested_receive_buffer(const fdds::DomainParticipantQos& qos) {
+  std::uint64_t requested = qos.transport().listen_socket_buffer_size;
+  for (const auto& descriptor : qos.transport().user_transports) {
+    if (const auto* socket =
+            dynamic_cast<const eprosima::fastdds::rtps::SocketTransportDescriptor*>(
+                descriptor.get())) {
+      requested = std::max<std::uint64_t>(requested, socket->receiveBufferSize);
+    }
+  }
+  return requested;
+}
+
+long long read_rmem_max() {
+  long long value = -1;
+  std::ifstream in("/proc/sys/net/core/rmem_max");
+  if (!(in >> value)) return -1;
+  return value;
+}
+
 }  // namespace
+
+std::optional<std::string> receive_buffer_warning(std::uint64_t requested, long long rmem_max) {
+  if (requested == 0 || rmem_max < 0 || static_cast<std::uint64_t>(rmem_max) >= requested) {
+    return std::nullopt;
+  }
+  return "the DDS profile asks for " + std::to_string(requested) +
+         "-byte socket receive buffers, but net.core.rmem_max is " + std::to_string(rmem_max) +
+         ": the kernel grants that, and bursts may be dropped (sysctl -w net.core.rmem_max=" +
+         std::to_string(requested) + ")";
+}
 
 int resolve_domain_id(std::optional<int> configured, const char* environment) {
   if (configured) {
@@ -146,6 +180,9 @@ Participant::Participant(const ParticipantOptions& options) : impl_(std::make_un
   impl_->name = options.name;
   qos.name(options.name);
 
+  if (const auto warning = receive_buffer_warning(requested_receive_buffer(qos), read_rmem_max())) {
+    spdlog::warn("dds: participant '{}': {}", options.name, *warning);
+  }
   impl_->participant = factory->create_participant(impl_->domain_id, qos);
   if (impl_->participant == nullptr) {
     throw DdsError("cannot create DDS participant '" + options.name + "' on domain " +

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -39,6 +40,12 @@ struct ParticipantOptions {
 // Resolves the domain id: `configured`, else `environment` (the value of REACT_DOMAIN_ID, may
 // be null), else 0. Throws DdsError if the chosen value is not an integer in 0..232.
 int resolve_domain_id(std::optional<int> configured, const char* environment);
+
+// What to log when the profile asks for socket receive buffers of `requested` bytes and the
+// kernel grants at most `rmem_max` (net.core.rmem_max), which Linux enforces without an error.
+// Empty when nothing was asked for (0), the limit is unknown (< 0) or it suffices. Every
+// Participant logs it (warning) at creation.
+std::optional<std::string> receive_buffer_warning(std::uint64_t requested, long long rmem_max);
 
 class Participant {
  public:
