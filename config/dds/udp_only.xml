@@ -9,8 +9,8 @@
   the bursts of discovery overflow at start-up and shutdown with many participants: the kernel
   then drops whatever comes next (react_bench system --robots 30, 2026-12-21: 39 240 datagrams
   dropped over the run with the default, 0 with 4 MiB; "udp_receive_buffer_errors" in its
-  output). Linux caps it at net.core.rmem_max without an error: raise that to 4194304 on a
-  robot host (sysctl), or the buffer stays small.
+  output). Linux caps it at net.core.rmem_max without an error (every REACT process then warns
+  at start-up): raise that to 4194304 on a robot host (sysctl), or the buffer stays small.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
