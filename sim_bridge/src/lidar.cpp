@@ -57,6 +57,7 @@ class BoxTarget {
         half_{box.half_length, box.half_width},
         // Grown by a micrometre so that rounding cannot make a ray that grazes a corner miss.
         radius_(std::hypot(box.half_length, box.half_width) + 1e-6),
+        beyond_sq_(offset_.squaredNorm() - radius_ * radius_),
         inside_(std::abs(o_.x()) <= half_[0] && std::abs(o_.y()) <= half_[1]) {}
 
   // The distance from the origin to the box's bounding circle (<= 0 inside it): no ray meets
@@ -64,10 +65,9 @@ class BoxTarget {
   double min_distance() const { return offset_.norm() - radius_; }
 
   bool may_hit(const Eigen::Vector2d& direction) const {
-    const double c = offset_.squaredNorm() - radius_ * radius_;
-    if (c <= 0.0) return true;  // the origin is inside the circle
+    if (beyond_sq_ <= 0.0) return true;  // the origin is inside the circle
     const double b = offset_.dot(direction);
-    return b < 0.0 && b * b >= c;  // towards the circle, and the line meets it
+    return b < 0.0 && b * b >= beyond_sq_;  // towards the circle, and the line meets it
   }
 
   std::optional<double> cast(const Eigen::Vector2d& direction) const {
@@ -100,6 +100,7 @@ class BoxTarget {
   Eigen::Vector2d o_;       // the origin in the box frame
   double half_[2];
   double radius_;
+  double beyond_sq_;  // |offset|^2 - radius^2: > 0 when the origin is outside the circle
   bool inside_;
 };
 
