@@ -127,6 +127,28 @@ TEST(Experiment, DynamicObstacleFromPerturbedStartsOvertakesAndReachesTheGoal) {
   }
 }
 
+// Sec. V-C 2 from starts up to 0.2 m and 0.17 rad off the scenario's (`react_experiment run
+// config/scenarios/obstacle_rich.yaml --start-sigma 0.15 --heading-sigma 0.1 --seed 108`, the
+// one of 40 such seeds that jammed, 2026-12-22). Two robots stood for the rest of the run,
+// without a collision:
+//  - robot 3, at rest 2.2 mm inside the clearance of an obstacle: every candidate came 22 nm
+//    closer to its nearest point in the first 0.02 s and was refused (the safety check now lets
+//    a trajectory come closer than it starts by up to approach_tolerance, and measures the
+//    static points as a whole, so that a robot may drive along an obstacle it stands beside);
+//  - robots 3 and 4, 3.5 to 5.5 m behind their slots: from a guess of the horizon's 4 s the
+//    candidates ended at 1.05-1.06 m/s (acceleration 2.1 m/s^2), refused for the limits cycle
+//    after cycle (the guess now takes as long as the goal's distance needs at the guess speed).
+TEST(Experiment, ObstacleRichFromPerturbedStartsReachesTheGoal) {
+  const config::ScenarioConfig scenario =
+      config::load_scenario(kConfig / "scenarios" / "obstacle_rich.yaml");
+  // The starts themselves: rounded to the millimetre the run changes and did not jam before.
+  const Result<config::ScenarioConfig> perturbed = perturb_starts(scenario, {108, 0.15, 0.1});
+  ASSERT_TRUE(perturbed.ok()) << perturbed.error().message;
+  const Result<ExperimentResult> result = run_experiment(*perturbed, options());
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  expect_clean_run(*result);
+}
+
 TEST(Experiment, StartPerturbationIsDeterministicAndChecked) {
   const config::ScenarioConfig scenario =
       config::load_scenario(kConfig / "scenarios" / "convergence.yaml");

@@ -70,6 +70,44 @@ TEST(SafetyCheck, AlreadyTooCloseIsFineWhileGettingNoCloser) {
   EXPECT_TRUE(check_trajectory(line({0, 0}, {1.0, 0.0}, 2.0), 0, environment, limits).ok());
 }
 
+TEST(SafetyCheck, InsideTheClearanceTheRobotMayDriveAlongAWall) {
+  // A wall sampled every 0.05 m along y = -0.10 (threshold 0.15 m): the robot starts inside the
+  // clearance. Driving along it, each point ahead comes closer than it was, but none closer
+  // than the nearest one already is: it passes (point by point it never could). Turning into
+  // the wall fails.
+  std::vector<Eigen::Vector2d> wall;
+  for (int k = -20; k <= 60; ++k) wall.emplace_back(0.05 * k, -0.10);
+  SafetyEnvironment environment;
+  environment.static_points = &wall;
+  SafetyLimits limits;
+  limits.min_obstacle_clearance = 0.15;
+  EXPECT_TRUE(check_trajectory(line({0, 0}, {1.5, 0.0}, 3.0), 0, environment, limits).ok());
+  const SafetyReport into =
+      check_trajectory(line({0, 0}, {1.5, -0.05}, 3.0), 0, environment, limits);
+  EXPECT_EQ(into.violation, Violation::kObstacleClearance);
+  EXPECT_LT(into.value, 0.10 - limits.approach_tolerance);
+}
+
+TEST(SafetyCheck, ComingCloserByLessThanTheApproachToleranceIsNoApproach) {
+  // 0.2978 m from a point (threshold 0.30 m), a plan that first moves 0.25 mm towards it and
+  // then away: within the default approach_tolerance of 1 mm it passes; with none it is
+  // refused, and a robot standing there would have every plan refused.
+  const std::vector<Eigen::Vector2d> points = {{0.0, -0.2978}};
+  SafetyEnvironment environment;
+  environment.static_points = &points;
+  SafetyLimits limits;
+  limits.min_obstacle_clearance = 0.30;
+  QuinticPiece dip;  // y(t) = -0.002 t + 0.004 t^2: down 0.25 mm by t = 0.25 s, then up
+  dip.duration = 2.0;
+  dip.coefficients.col(1) = Eigen::Vector2d(0.0, -0.002);
+  dip.coefficients.col(2) = Eigen::Vector2d(0.0, 0.004);
+  PlannedTrajectory t;
+  t.pieces = {dip};
+  EXPECT_TRUE(check_trajectory(t, 0, environment, limits).ok());
+  limits.approach_tolerance = 0.0;
+  EXPECT_EQ(check_trajectory(t, 0, environment, limits).violation, Violation::kObstacleClearance);
+}
+
 TEST(SafetyCheck, RejectsAMovingObstacleOnTheWay) {
   // The obstacle crosses the robot's line at x = 1 when the robot gets there (t = 2 s).
   const std::vector<TrackedObstacle> obstacles = {{1, {1.0, -1.0}, {0.0, 0.5}, 0.1}};

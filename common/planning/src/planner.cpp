@@ -111,6 +111,9 @@ const RobotPlannerOptions& validated(const RobotPlannerOptions& o) {
   if (!(std::isfinite(o.continuity_tolerance) && o.continuity_tolerance >= 0.0)) {
     throw std::invalid_argument("RobotPlanner: continuity_tolerance must be finite and >= 0");
   }
+  if (!(std::isfinite(o.safety.approach_tolerance) && o.safety.approach_tolerance >= 0.0)) {
+    throw std::invalid_argument("RobotPlanner: safety.approach_tolerance must be finite and >= 0");
+  }
   if (!(std::isfinite(o.safety.severity_time_s) && o.safety.severity_time_s > 0.0)) {
     throw std::invalid_argument("RobotPlanner: safety.severity_time_s must be finite and > 0");
   }
@@ -292,16 +295,16 @@ Eigen::Vector2d RobotPlanner::adjusted_goal(const PlannerInput& input) const {
 }
 
 void RobotPlanner::guess_along_path(double step) {
-  // guess_path_ (vertex k at k * step), then straight on to the goal at the horizon.
+  // guess_path_ (vertex k at k * step), then straight on to the goal at the guess's end.
   const int m = options_.pieces;
-  const double dt = options_.horizon_s / m;
+  const double dt = guess_duration_ / m;
   const double seed_end = static_cast<double>(guess_path_.size() - 1) * step;
   for (int k = 1; k < m; ++k) {
     const double t = k * dt;
     if (t <= seed_end) {
       problem_.initial_points.col(k - 1) = interpolate(guess_path_, step, t);
     } else {
-      const double f = (t - seed_end) / (options_.horizon_s - seed_end);
+      const double f = (t - seed_end) / (guess_duration_ - seed_end);
       problem_.initial_points.col(k - 1) =
           (1.0 - f) * guess_path_.back() + f * problem_.tail.col(0);
     }
@@ -319,7 +322,14 @@ double RobotPlanner::guess_cost() const {
 
 void RobotPlanner::initial_guess(const PlannerInput& input, PlannerOutput& output) {
   const int m = options_.pieces;
-  const double dt = options_.horizon_s / m;
+  // The horizon, or longer for a goal farther than the guess speed covers in it: a guess that
+  // has to drive faster than max_speed starts the solve far beyond P_dyn's threshold, and 20
+  // iterations left robots 5 m behind their slots with candidates at 1.05-1.06 m/s, refused
+  // for the speed limit cycle after cycle (obstacle_rich from a perturbed start, 2026-12-22).
+  const double guess_speed = (1.0 - options_.dynamics_margin) * options_.max_speed;
+  guess_duration_ =
+      std::max(options_.horizon_s, (problem_.tail.col(0) - input.position).norm() / guess_speed);
+  const double dt = guess_duration_ / m;
   problem_.initial_durations.setConstant(dt);
   if (input.seed_path == nullptr && previous_covers(input.now)) {
     // Warm start: the previous trajectory shifted to now (its last point held beyond its end).
@@ -332,7 +342,7 @@ void RobotPlanner::initial_guess(const PlannerInput& input, PlannerOutput& outpu
     const double warm_cost = guess_cost();
     warm_points_ = problem_.initial_points;
     guess_path_.assign(1, input.position);
-    guess_along_path(options_.horizon_s);
+    guess_along_path(guess_duration_);
     double best_cost = guess_cost();
     if (best_cost < warm_cost) {
       output.initial_guess = InitialGuess::kStraightLine;
@@ -344,21 +354,21 @@ void RobotPlanner::initial_guess(const PlannerInput& input, PlannerOutput& outpu
     try_refused_candidate(input, output);
     return;
   }
-  // The seed (or just the current position), then straight on to the goal at the horizon.
+  // The seed (or just the current position), then straight on to the goal at the guess's end.
   guess_path_.clear();
-  double step = options_.horizon_s;
+  double step = guess_duration_;
   if (input.seed_path != nullptr && !input.seed_path->empty() && input.seed_step_s > 0.0 &&
       std::isfinite(input.seed_step_s)) {
     step = input.seed_step_s;
     for (const Eigen::Vector2d& p : *input.seed_path) {
-      if (static_cast<double>(guess_path_.size()) * step >= options_.horizon_s) break;
+      if (static_cast<double>(guess_path_.size()) * step >= guess_duration_) break;
       if (p.allFinite()) guess_path_.push_back(p);
     }
     output.initial_guess = InitialGuess::kSeedPath;
   }
   if (guess_path_.empty()) {
     guess_path_.push_back(input.position);
-    step = options_.horizon_s;
+    step = guess_duration_;
     output.initial_guess = InitialGuess::kStraightLine;
   }
   guess_along_path(step);

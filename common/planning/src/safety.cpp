@@ -50,13 +50,30 @@ CheckSpan check_span(const PlannedTrajectory& trajectory, TimeNs from, const Saf
   return span;
 }
 
-// Calls visit(violation, d, limit, d_begin) for each clearance of position p at time t: to
-// every other robot, static point and tracked obstacle, with d_begin the same clearance from
-// p_begin at `begin`; stops at the first call that returns true and returns true then.
+// The clearance to the static points as a whole from p: the nearest one's distance (+infinity
+// for none). The points sample obstacle surfaces, so "no closer than at the start" is measured
+// against this, not point by point: a robot standing inside the clearance beside an obstacle
+// may drive along it, past points ahead that come closer than they were but no closer than the
+// nearest one already is (point by point, every way forward came closer to some point, and the
+// robot stood there for ever: obstacle_rich, 2026-12-22).
+double static_clearance(const Eigen::Vector2d& p, const SafetyEnvironment& environment) {
+  double d = std::numeric_limits<double>::infinity();
+  if (environment.static_points == nullptr) return d;
+  for (const Eigen::Vector2d& point : *environment.static_points) {
+    d = std::min(d, (point - p).norm());
+  }
+  return d;
+}
+
+// Calls visit(violation, d, limit, d_begin) for each clearance of position p at time t under
+// its limit: to every other robot, static point and tracked obstacle, with d_begin the same
+// clearance at `begin` from p_begin (for a static point: static_begin, the static points'
+// clearance there); stops at the first call that returns true and returns true then.
 template <class Visit>
 bool visit_clearances(TimeNs t, const Eigen::Vector2d& p, TimeNs begin,
-                      const Eigen::Vector2d& p_begin, const SafetyEnvironment& environment,
-                      const SafetyLimits& limits, Visit visit) {
+                      const Eigen::Vector2d& p_begin, double static_begin,
+                      const SafetyEnvironment& environment, const SafetyLimits& limits,
+                      Visit visit) {
   if (environment.others != nullptr) {
     for (const PlannedTrajectory& other : *environment.others) {
       if (other.pieces.empty()) continue;
@@ -72,8 +89,7 @@ bool visit_clearances(TimeNs t, const Eigen::Vector2d& p, TimeNs begin,
     for (const Eigen::Vector2d& point : *environment.static_points) {
       const double d = (point - p).norm();
       if (d < limits.min_obstacle_clearance &&
-          visit(Violation::kObstacleClearance, d, limits.min_obstacle_clearance,
-                (point - p_begin).norm())) {
+          visit(Violation::kObstacleClearance, d, limits.min_obstacle_clearance, static_begin)) {
         return true;
       }
     }
@@ -115,9 +131,12 @@ SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
     report = SafetyReport{v, t, value, limit};
   };
   // Already closer than a threshold at the start (after a stop beside another robot, or
-  // tracking error): not a violation as long as the trajectory gets no closer than it is, or no
-  // plan could ever pass and the robots would stay stuck where they are.
+  // tracking error): not a violation as long as the trajectory gets no closer than it is (to
+  // each other robot, each tracked obstacle, the static points as a whole) by more than
+  // approach_tolerance, or no plan could ever pass and the robots would stay stuck where they
+  // are.
   const Eigen::Vector2d p_begin = trajectory.position_at(span.begin);
+  const double static_begin = static_clearance(p_begin, environment);
   for (TimeNs t = span.begin; t <= span.end; t = next_sample(t, span)) {
     const Eigen::Vector2d p = trajectory.position_at(t);
     const Eigen::Vector2d v = trajectory.velocity_at(t);
@@ -143,11 +162,11 @@ SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
       }
     }
     const auto too_close = [&](Violation violation, double d, double limit, double d_begin) {
-      if (d >= d_begin) return false;
+      if (d >= d_begin - limits.approach_tolerance) return false;
       fail(violation, t, d, limit);
       return true;
     };
-    if (visit_clearances(t, p, span.begin, p_begin, environment, limits, too_close)) {
+    if (visit_clearances(t, p, span.begin, p_begin, static_begin, environment, limits, too_close)) {
       return report;
     }
   }
@@ -159,12 +178,13 @@ double clearance_severity(const PlannedTrajectory& trajectory, TimeNs from,
   if (trajectory.pieces.empty()) return std::numeric_limits<double>::infinity();
   const CheckSpan span = check_span(trajectory, from, limits);
   const Eigen::Vector2d p_begin = trajectory.position_at(span.begin);
+  const double static_begin = static_clearance(p_begin, environment);
   double severity = 0.0;
   for (TimeNs t = span.begin; t <= span.end; t = next_sample(t, span)) {
     const Eigen::Vector2d p = trajectory.position_at(t);
     if (!p.allFinite()) return std::numeric_limits<double>::infinity();
     const double urgency = 1.0 / (to_seconds(t - span.begin) + limits.severity_time_s);
-    visit_clearances(t, p, span.begin, p_begin, environment, limits,
+    visit_clearances(t, p, span.begin, p_begin, static_begin, environment, limits,
                      [&](Violation, double d, double limit, double d_begin) {
                        severity = std::max(severity, (std::min(limit, d_begin) - d) * urgency);
                        return false;

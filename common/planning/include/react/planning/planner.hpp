@@ -47,8 +47,10 @@ struct RobotPlannerOptions {
   RobotId robot_id = 0;            // written into the planned trajectories
   std::uint32_t formation_id = 0;  // likewise
   int pieces = 8;                  // M, in [2, PlannedTrajectory::kMaxPieces]
-  double horizon_s = 4.0;          // planning horizon [s]; initial durations horizon / M
-  int samples_per_piece = 8;       // K_i, >= 1
+  // Planning horizon [s]: initial durations horizon / M, or longer where the goal is farther
+  // than (1 - dynamics_margin) max_speed covers in it (the guess then keeps that speed).
+  double horizon_s = 4.0;
+  int samples_per_piece = 8;  // K_i, >= 1
   PlannerWeights weights;
   double d_thr_wmr = 0.35;        // collision.d_thr_wmr [m]
   double d_thr_obs = 0.30;        // collision.d_thr_obs [m]
@@ -230,6 +232,8 @@ class RobotPlanner {
     return previous_ && !previous_->pieces.empty() && previous_->start_time <= now &&
            now < previous_->end_time();
   }
+  // The initial guess along guess_path_ (vertex k at k * step), then straight on to the goal
+  // at guess_duration_.
   void guess_along_path(double step);
   double guess_cost() const;  // the objective at problem_'s initial guess
   // Replaces the initial guess by the guide path's (from the robot to the goal, problem_.tail,
@@ -266,6 +270,7 @@ class RobotPlanner {
   JstpProblem problem_;
   trajectory::MincoS3 minco_;
   std::vector<Eigen::Vector2d> guess_path_;  // seed / straight-line polyline
+  double guess_duration_ = 0.0;              // the initial guess's total duration [s]
   Eigen::Matrix2Xd warm_points_;             // the warm start while the straight line is tried
   Eigen::Matrix2Xd best_points_;             // the cheapest guess so far
   // The guide path search (none when guide_cell is 0), its input (the static points without

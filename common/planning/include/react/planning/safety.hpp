@@ -23,7 +23,14 @@ struct SafetyLimits {
   double tolerance = 0.05;           // relative slack on the three limits (the penalties are soft)
   double min_robot_distance = 0.25;  // [m] between robot reference points
   double min_obstacle_clearance = 0.15;  // [m] from an obstacle point or an obstacle's disc
-  double check_step_s = 0.02;            // [s] sampling step, > 0
+  // How much closer than where it starts a trajectory may come to an object already (nearly)
+  // within min_robot_distance / min_obstacle_clearance [m], >= 0 (check_trajectory). Default
+  // 0.001: a robot at rest 2.2 mm inside the clearance of an obstacle had every candidate
+  // refused for coming 22 nm closer to it in the first 0.02 s, and stood there for the rest of
+  // the run (obstacle_rich from a perturbed start, 2026-12-22). A plan may thus take a robot
+  // at most this much deeper per planning cycle, against P_obs and P_inter, which push it out.
+  double approach_tolerance = 0.001;
+  double check_step_s = 0.02;  // [s] sampling step, > 0
   // How far ahead of `from` a trajectory is checked [s]; 0 = to its end. The plan is replaced
   // every planning cycle and its later part is checked again, against fresher predictions,
   // before it is reached: a limit the optimiser left soft in the trajectory's tail 6 s ahead,
@@ -67,7 +74,11 @@ struct SafetyReport {
 };
 
 // Samples `trajectory` from max(from, its start) to its end every check_step_s and reports the
-// first violation. An empty trajectory is kNonFinite at `from`.
+// first violation. An empty trajectory is kNonFinite at `from`. A clearance under its limit is
+// a violation only if it is also more than approach_tolerance under what it was where the span
+// begins: for another robot or a tracked obstacle its own clearance there, for a static point
+// the nearest static point's distance there (the points sample obstacle surfaces: a robot inside
+// the clearance may drive along a surface, past points that come closer than they were).
 SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
                               const SafetyEnvironment& environment, const SafetyLimits& limits);
 
@@ -75,7 +86,8 @@ SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
 // [m/s]: the largest (min(limit, d_begin) - d) / (t - begin + severity_time_s) over its samples
 // t and over the other robots, static points and tracked obstacles, where d is a clearance under
 // its limit and d_begin the same clearance at the span's start `begin` (a trajectory that starts
-// too close is measured from where it starts). How deep, over how soon: a stop in the way of an
+// too close is measured from where it starts; for a static point, the nearest one's distance
+// there, as in check_trajectory). How deep, over how soon: a stop in the way of an
 // obstacle that will hit the robot is far more severe than squeezing past it, and running into
 // a wall now more than creeping up to it. 0 when every clearance is kept, +infinity for an empty
 // or non-finite trajectory. The speed, acceleration and curvature limits are not part of it.
