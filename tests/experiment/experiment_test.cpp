@@ -133,8 +133,8 @@ TEST(Experiment, DynamicObstacleFromPerturbedStartsOvertakesAndReachesTheGoal) {
 // without a collision:
 //  - robot 3, at rest 2.2 mm inside the clearance of an obstacle: every candidate came 22 nm
 //    closer to its nearest point in the first 0.02 s and was refused (the safety check now lets
-//    a trajectory come closer than it starts by up to approach_tolerance, and measures the
-//    static points as a whole, so that a robot may drive along an obstacle it stands beside);
+//    a trajectory come closer to the static points than it starts by up to 1 mm, measuring
+//    them as a whole, so that a robot may drive along an obstacle it stands beside);
 //  - robots 3 and 4, 3.5 to 5.5 m behind their slots: from a guess of the horizon's 4 s the
 //    candidates ended at 1.05-1.06 m/s (acceleration 2.1 m/s^2), refused for the limits cycle
 //    after cycle (the guess now takes as long as the goal's distance needs at the guess speed).

@@ -85,12 +85,12 @@ TEST(SafetyCheck, InsideTheClearanceTheRobotMayDriveAlongAWall) {
   const SafetyReport into =
       check_trajectory(line({0, 0}, {1.5, -0.05}, 3.0), 0, environment, limits);
   EXPECT_EQ(into.violation, Violation::kObstacleClearance);
-  EXPECT_LT(into.value, 0.10 - limits.approach_tolerance);
+  EXPECT_LT(into.value, 0.10 - limits.static_approach_tolerance);
 }
 
-TEST(SafetyCheck, ComingCloserByLessThanTheApproachToleranceIsNoApproach) {
+TEST(SafetyCheck, ComingCloserToStaticPointsByLessThanTheToleranceIsNoApproach) {
   // 0.2978 m from a point (threshold 0.30 m), a plan that first moves 0.25 mm towards it and
-  // then away: within the default approach_tolerance of 1 mm it passes; with none it is
+  // then away: within the default static_approach_tolerance of 1 mm it passes; with none it is
   // refused, and a robot standing there would have every plan refused.
   const std::vector<Eigen::Vector2d> points = {{0.0, -0.2978}};
   SafetyEnvironment environment;
@@ -104,7 +104,7 @@ TEST(SafetyCheck, ComingCloserByLessThanTheApproachToleranceIsNoApproach) {
   PlannedTrajectory t;
   t.pieces = {dip};
   EXPECT_TRUE(check_trajectory(t, 0, environment, limits).ok());
-  limits.approach_tolerance = 0.0;
+  limits.static_approach_tolerance = 0.0;
   EXPECT_EQ(check_trajectory(t, 0, environment, limits).violation, Violation::kObstacleClearance);
 }
 

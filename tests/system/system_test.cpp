@@ -204,7 +204,14 @@ constexpr const char* kTransitionCrossing =
 // +0.02 s). f8879da continues a candidate refused the same way three cycles in a row: 19 of 20
 // runs with run_simulation.sh reached the goal (31.25 to 44.6 s); in the other, robot 3 stood for
 // 40 s at an obstacle point 0.300 m away, every candidate refused for coming a fraction of a
-// millimetre closer at +0.02 s, between the start and P_obs's first sample.
+// millimetre closer at +0.02 s, between the start and P_obs's first sample. On 2026-12-21 1 of 12
+// jammed: three robots in front of the gap between (8.4, 3.6) and (9.1, 4.7), 70 % of their
+// plans refused. The in-process harness from starts perturbed by 0.15 m found the two causes
+// (seed 108 of 40, Experiment.ObstacleRichFromPerturbedStartsReachesTheGoal): a robot 2.2 mm
+// inside an obstacle's clearance whose every candidate came 22 nm closer, and robots behind
+// their slots whose candidates from a 4 s guess ended 5 % over the speed limit. With both
+// fixed (2026-12-22), 24 of 24 runs with run_simulation.sh reached the goal without a
+// collision, 23 in 31.25 to 33.8 s, one at 51.2 s (robots catching up from a detour).
 constexpr const char* kObstacleRichJam =
     "obstacle_rich: robots jam in the obstacle field and miss the goal or reach it late in some "
     "multi-process runs, without a collision (2026-12-18: 3 of 7 runs before c34eeb8, 2 of 22 "
@@ -213,7 +220,8 @@ constexpr const char* kObstacleRichJam =
     "robots stood on kept plans, their candidates refused cycle after cycle for the speed or "
     "acceleration limit by 1 to 7 %, or because they already stood within d_thr_wmr of another "
     "robot; 1 of 20 since f8879da: a robot at an obstacle point 0.300 m away, every candidate "
-    "coming closer at +0.02 s); the in-process harness passes, also from perturbed starts";
+    "coming closer at +0.02 s; 1 of 12 on 2026-12-21; none of 24 since 2026-12-22, one late at "
+    "51.2 s); the in-process harness passes, also from perturbed starts";
 
 // Measured as processes against the harness (tools/launch/run_simulation.sh, 2026-12-12):
 //  - convergence: f_e mean 0.06 against 0.003, goal within 2 s;

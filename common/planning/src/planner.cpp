@@ -111,8 +111,10 @@ const RobotPlannerOptions& validated(const RobotPlannerOptions& o) {
   if (!(std::isfinite(o.continuity_tolerance) && o.continuity_tolerance >= 0.0)) {
     throw std::invalid_argument("RobotPlanner: continuity_tolerance must be finite and >= 0");
   }
-  if (!(std::isfinite(o.safety.approach_tolerance) && o.safety.approach_tolerance >= 0.0)) {
-    throw std::invalid_argument("RobotPlanner: safety.approach_tolerance must be finite and >= 0");
+  if (!(std::isfinite(o.safety.static_approach_tolerance) &&
+        o.safety.static_approach_tolerance >= 0.0)) {
+    throw std::invalid_argument(
+        "RobotPlanner: safety.static_approach_tolerance must be finite and >= 0");
   }
   if (!(std::isfinite(o.safety.severity_time_s) && o.safety.severity_time_s > 0.0)) {
     throw std::invalid_argument("RobotPlanner: safety.severity_time_s must be finite and > 0");

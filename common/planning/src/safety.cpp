@@ -132,11 +132,12 @@ SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
   };
   // Already closer than a threshold at the start (after a stop beside another robot, or
   // tracking error): not a violation as long as the trajectory gets no closer than it is (to
-  // each other robot, each tracked obstacle, the static points as a whole) by more than
-  // approach_tolerance, or no plan could ever pass and the robots would stay stuck where they
-  // are.
+  // each other robot, each tracked obstacle, and, by more than static_approach_tolerance, to
+  // the static points as a whole), or no plan could ever pass and the robots would stay stuck
+  // where they are.
   const Eigen::Vector2d p_begin = trajectory.position_at(span.begin);
-  const double static_begin = static_clearance(p_begin, environment);
+  const double static_begin =
+      static_clearance(p_begin, environment) - limits.static_approach_tolerance;
   for (TimeNs t = span.begin; t <= span.end; t = next_sample(t, span)) {
     const Eigen::Vector2d p = trajectory.position_at(t);
     const Eigen::Vector2d v = trajectory.velocity_at(t);
@@ -162,7 +163,7 @@ SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
       }
     }
     const auto too_close = [&](Violation violation, double d, double limit, double d_begin) {
-      if (d >= d_begin - limits.approach_tolerance) return false;
+      if (d >= d_begin) return false;
       fail(violation, t, d, limit);
       return true;
     };

@@ -23,13 +23,16 @@ struct SafetyLimits {
   double tolerance = 0.05;           // relative slack on the three limits (the penalties are soft)
   double min_robot_distance = 0.25;  // [m] between robot reference points
   double min_obstacle_clearance = 0.15;  // [m] from an obstacle point or an obstacle's disc
-  // How much closer than where it starts a trajectory may come to an object already (nearly)
-  // within min_robot_distance / min_obstacle_clearance [m], >= 0 (check_trajectory). Default
-  // 0.001: a robot at rest 2.2 mm inside the clearance of an obstacle had every candidate
-  // refused for coming 22 nm closer to it in the first 0.02 s, and stood there for the rest of
-  // the run (obstacle_rich from a perturbed start, 2026-12-22). A plan may thus take a robot
-  // at most this much deeper per planning cycle, against P_obs and P_inter, which push it out.
-  double approach_tolerance = 0.001;
+  // How much closer than where it starts a trajectory may come to the static points when it
+  // starts (nearly) within min_obstacle_clearance of them [m], >= 0 (check_trajectory).
+  // Default 0.001: a robot at rest 2.2 mm inside the clearance of an obstacle had every
+  // candidate refused for coming 22 nm closer to it in the first 0.02 s, and stood there for
+  // the rest of the run (obstacle_rich from a perturbed start, 2026-12-22). A plan may thus
+  // take a robot at most this much deeper per planning cycle, against P_obs, which pushes it
+  // out. Other robots and tracked obstacles get no such tolerance: they can come at the robot
+  // themselves (with 1 mm for them too, two robots in obstacle_rich ended 0.27 m apart, one
+  // held by its AEB for 33 s).
+  double static_approach_tolerance = 0.001;
   double check_step_s = 0.02;  // [s] sampling step, > 0
   // How far ahead of `from` a trajectory is checked [s]; 0 = to its end. The plan is replaced
   // every planning cycle and its later part is checked again, against fresher predictions,
@@ -75,10 +78,10 @@ struct SafetyReport {
 
 // Samples `trajectory` from max(from, its start) to its end every check_step_s and reports the
 // first violation. An empty trajectory is kNonFinite at `from`. A clearance under its limit is
-// a violation only if it is also more than approach_tolerance under what it was where the span
-// begins: for another robot or a tracked obstacle its own clearance there, for a static point
-// the nearest static point's distance there (the points sample obstacle surfaces: a robot inside
-// the clearance may drive along a surface, past points that come closer than they were).
+// a violation only if it is also under what it was where the span begins: for another robot or
+// a tracked obstacle its own clearance there, for a static point the nearest static point's
+// distance there less static_approach_tolerance (the points sample obstacle surfaces: a robot
+// inside the clearance may drive along a surface, past points that come closer than they were).
 SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
                               const SafetyEnvironment& environment, const SafetyLimits& limits);
 
