@@ -35,7 +35,7 @@ formation:
 
 solver:                        # Ceres line-search L-BFGS
   max_iterations: 20           # >= 1, warm-started every cycle; every solve uses them all, so
-                               #   the plan time is proportional: 15 take a quarter less for a
+                               #   the plan time is about proportional: 15 take 18-25 % less for a
                                #   slightly slower formation (DEVELOPERS.md, 2026-12-22)
   time_cap_ms: 20              # [ms], > 0 and < 1000 / rate_hz
   function_tolerance: 1.0e-10  # >= 0
