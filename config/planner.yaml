@@ -8,7 +8,8 @@ continuity_tolerance_mps: 0.3  # a plan starts from the previous plan's velocity
                                #   measured state, which at rest never gets a robot going)
 
 horizon:
-  duration_s: 4.0              # initial total duration T_Sigma [s], > 0
+  duration_s: 4.0              # initial total duration T_Sigma [s], > 0 (longer for a goal
+                               #   farther than 0.85 max_speed covers in it)
   pieces: 8                    # M quintic pieces, 2..64
   samples_per_piece: 8         # K samples per piece for the penalty terms, >= 1
 

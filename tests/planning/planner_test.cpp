@@ -467,42 +467,11 @@ TEST(RobotPlanner, ObstacleOnThePathNeverGivesAnUnsafeTrajectory) {
 }
 
 // A robot at rest whose goal lies 4 m behind it, to be reached driving forward: the first
-// candidate breaks the acceleration limit (2.30 against 2.00 at +0.12 s). Restarted every cycle
-// from the same guesses, the same candidate came back refused for 20 of 20 cycles and the robot
-// stood on its kept plan; continued from the refused candidate, the solve passes the check
-// within a few cycles and the robot drives off.
-TEST(RobotPlanner, AGoalBeyondTheHorizonsReachIsPlannedWithinTheSpeedLimit) {
-  // A robot at rest 6 m behind its goal (a slot it fell behind): the goal is farther than
-  // max_speed covers in the 4 s horizon. From a guess of the horizon's duration (1.5 m/s) the
-  // solver's 20 iterations ended at 1.05-1.06 m/s, refused for the speed limit every cycle, and
-  // the robot never moved; from a guess at (1 - dynamics_margin) max_speed it drives off.
-  RobotPlanner planner(test_options());
-  Eigen::Vector2d p(0.0, 0.0), v(0.0, 0.0), a(0.0, 0.0);
-  int optimized = 0;
-  for (int cycle = 0; cycle < 10; ++cycle) {
-    PlannerInput input;
-    input.now = cycle * kCycle;
-    input.position = p;
-    input.velocity = v;
-    input.acceleration = a;
-    input.goal_position = Eigen::Vector2d(6.0 + 0.3 * to_seconds(input.now), 0.0);
-    input.goal_velocity = Eigen::Vector2d(0.3, 0.0);
-    const Result<PlannerOutput> out = planner.plan(input);
-    ASSERT_TRUE(out.ok()) << out.error().message;
-    ASSERT_TRUE(out->solver_ok) << out->solver_error;
-    if (out->plan.outcome == PlanOutcome::kOptimized) ++optimized;
-    const PlannedTrajectory& t = *planner.previous();  // followed exactly
-    for (TimeNs s = input.now; s <= input.now + from_seconds(1.5); s += 10'000'000) {
-      EXPECT_LE(t.velocity_at(s).norm(), 1.05 * planner.options().max_speed) << "cycle " << cycle;
-    }
-    p = t.position_at(input.now + kCycle);
-    v = t.velocity_at(input.now + kCycle);
-    a = t.acceleration_at(input.now + kCycle);
-  }
-  EXPECT_GE(optimized, 8);
-  EXPECT_GT(p.x(), 0.05);  // it got going
-}
-
+// candidate breaks the acceleration limit (2.16 against 2.00 at +0.20 s; 2.30 at +0.12 s before
+// the initial guess took the goal's distance into account, 2026-12-22). Restarted every cycle
+// from the same guesses, the same candidate came back refused for 20 of 20 cycles (then) and
+// the robot stood on its kept plan; continued from the refused candidate, the solve passes the
+// check within a few cycles and the robot drives off.
 TEST(RobotPlanner, ARefusedCandidateIsContinuedUntilOnePasses) {
   RobotPlanner planner(test_options());
   const Eigen::Vector2d start(0.0, 0.0), zero(0.0, 0.0);

@@ -14,7 +14,9 @@ namespace react::config {
 // The planned trajectory: M quintic pieces, each sampled K times by the penalty terms
 // (planner.yaml horizon).
 struct PlanningHorizon {
-  double duration_s = 4.0;    // duration_s: initial total duration T_Sigma [s], > 0; default 4.0
+  // duration_s: initial total duration T_Sigma [s], > 0; default 4.0 (the planner takes longer
+  // for a goal farther than (1 - dynamics_margin) max_speed covers in it).
+  double duration_s = 4.0;
   int pieces = 8;             // pieces M, 2..64; default 8
   int samples_per_piece = 8;  // samples_per_piece K, >= 1; default 8
 

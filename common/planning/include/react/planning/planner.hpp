@@ -99,10 +99,10 @@ struct RobotPlannerOptions {
   // collision-free path"): with static obstacle points or tracked obstacles, a grid search (A*,
   // 8-connected) from the robot to the goal around the points and the stretch each tracked
   // obstacle sweeps over the horizon, grown by d_thr_obs, gives a third initial guess
-  // (the path resampled evenly over the horizon) next to the warm start and the straight line;
-  // the cheapest of them is used (GuidePathSearch, with clearance d_thr_obs). guide_cell: the
-  // search grid's cell [m], > 0 (0: no guide); guide_margin: how far the search box extends
-  // beyond the robot and the goal [m], >= 0.
+  // (the path resampled evenly over the initial guess's duration) next to the warm start and the
+  // straight line; the cheapest of them is used (GuidePathSearch, with clearance d_thr_obs).
+  // guide_cell: the search grid's cell [m], > 0 (0: no guide); guide_margin: how far the search box
+  // extends beyond the robot and the goal [m], >= 0.
   double guide_cell = 0.1;
   double guide_margin = 1.0;
   // Solver caps (max_iterations, time_cap_s, tolerances, first_step, lbfgs_memory).
@@ -138,7 +138,8 @@ struct PlannerInput {
   std::span<const PlannedTrajectory* const> formation_trajectories;
 
   // Optional seed path for the initial guess (used instead of the warm start when given):
-  // seed_path[k] at now + k * seed_step_s, then straight on to the goal at the horizon.
+  // seed_path[k] at now + k * seed_step_s, then straight on to the goal at the end of the
+  // initial guess (the horizon, or longer for a far goal: horizon_s).
   const std::vector<Eigen::Vector2d>* seed_path = nullptr;
   double seed_step_s = 0.0;
 };

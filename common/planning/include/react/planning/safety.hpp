@@ -90,10 +90,11 @@ SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
 // t and over the other robots, static points and tracked obstacles, where d is a clearance under
 // its limit and d_begin the same clearance at the span's start `begin` (a trajectory that starts
 // too close is measured from where it starts; for a static point, the nearest one's distance
-// there, as in check_trajectory). How deep, over how soon: a stop in the way of an
-// obstacle that will hit the robot is far more severe than squeezing past it, and running into
-// a wall now more than creeping up to it. 0 when every clearance is kept, +infinity for an empty
-// or non-finite trajectory. The speed, acceleration and curvature limits are not part of it.
+// there, as in check_trajectory but without static_approach_tolerance). How deep, over how soon: a
+// stop in the way of an obstacle that will hit the robot is far more severe than squeezing past it,
+// and running into a wall now more than creeping up to it. 0 when every clearance is kept,
+// +infinity for an empty or non-finite trajectory. The speed, acceleration and curvature limits are
+// not part of it.
 double clearance_severity(const PlannedTrajectory& trajectory, TimeNs from,
                           const SafetyEnvironment& environment, const SafetyLimits& limits);
 
