@@ -296,17 +296,17 @@ Eigen::Vector2d RobotPlanner::adjusted_goal(const PlannerInput& input) const {
   return goal;
 }
 
-void RobotPlanner::guess_along_path(double step) {
-  // guess_path_ (vertex k at k * step), then straight on to the goal at the guess's end.
+void RobotPlanner::guess_along_path(double step, double duration) {
+  // guess_path_ (vertex k at k * step), then straight on to the goal at `duration`.
   const int m = options_.pieces;
-  const double dt = guess_duration_ / m;
+  const double dt = duration / m;
   const double seed_end = static_cast<double>(guess_path_.size() - 1) * step;
   for (int k = 1; k < m; ++k) {
     const double t = k * dt;
     if (t <= seed_end) {
       problem_.initial_points.col(k - 1) = interpolate(guess_path_, step, t);
     } else {
-      const double f = (t - seed_end) / (guess_duration_ - seed_end);
+      const double f = (t - seed_end) / (duration - seed_end);
       problem_.initial_points.col(k - 1) =
           (1.0 - f) * guess_path_.back() + f * problem_.tail.col(0);
     }
@@ -329,9 +329,9 @@ void RobotPlanner::initial_guess(const PlannerInput& input, PlannerOutput& outpu
   // iterations left robots 5 m behind their slots with candidates at 1.05-1.06 m/s, refused
   // for the speed limit cycle after cycle (obstacle_rich from a perturbed start, 2026-12-22).
   const double guess_speed = (1.0 - options_.dynamics_margin) * options_.max_speed;
-  guess_duration_ =
+  const double duration =
       std::max(options_.horizon_s, (problem_.tail.col(0) - input.position).norm() / guess_speed);
-  const double dt = guess_duration_ / m;
+  const double dt = duration / m;
   problem_.initial_durations.setConstant(dt);
   if (input.seed_path == nullptr && previous_covers(input.now)) {
     // Warm start: the previous trajectory shifted to now (its last point held beyond its end).
@@ -344,7 +344,7 @@ void RobotPlanner::initial_guess(const PlannerInput& input, PlannerOutput& outpu
     const double warm_cost = guess_cost();
     warm_points_ = problem_.initial_points;
     guess_path_.assign(1, input.position);
-    guess_along_path(guess_duration_);
+    guess_along_path(duration, duration);
     double best_cost = guess_cost();
     if (best_cost < warm_cost) {
       output.initial_guess = InitialGuess::kStraightLine;
@@ -358,22 +358,22 @@ void RobotPlanner::initial_guess(const PlannerInput& input, PlannerOutput& outpu
   }
   // The seed (or just the current position), then straight on to the goal at the guess's end.
   guess_path_.clear();
-  double step = guess_duration_;
+  double step = duration;
   if (input.seed_path != nullptr && !input.seed_path->empty() && input.seed_step_s > 0.0 &&
       std::isfinite(input.seed_step_s)) {
     step = input.seed_step_s;
     for (const Eigen::Vector2d& p : *input.seed_path) {
-      if (static_cast<double>(guess_path_.size()) * step >= guess_duration_) break;
+      if (static_cast<double>(guess_path_.size()) * step >= duration) break;
       if (p.allFinite()) guess_path_.push_back(p);
     }
     output.initial_guess = InitialGuess::kSeedPath;
   }
   if (guess_path_.empty()) {
     guess_path_.push_back(input.position);
-    step = guess_duration_;
+    step = duration;
     output.initial_guess = InitialGuess::kStraightLine;
   }
-  guess_along_path(step);
+  guess_along_path(step, duration);
   if (output.initial_guess == InitialGuess::kStraightLine) {
     try_guide_path(input, output, guess_cost());
   }

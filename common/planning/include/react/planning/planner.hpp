@@ -234,8 +234,8 @@ class RobotPlanner {
            now < previous_->end_time();
   }
   // The initial guess along guess_path_ (vertex k at k * step), then straight on to the goal
-  // at guess_duration_.
-  void guess_along_path(double step);
+  // at `duration`, the guess's total duration (M pieces of duration / M).
+  void guess_along_path(double step, double duration);
   double guess_cost() const;  // the objective at problem_'s initial guess
   // Replaces the initial guess by the guide path's (from the robot to the goal, problem_.tail,
   // evenly resampled as the M - 1 initial points) if there is one and it is cheaper than
@@ -271,7 +271,6 @@ class RobotPlanner {
   JstpProblem problem_;
   trajectory::MincoS3 minco_;
   std::vector<Eigen::Vector2d> guess_path_;  // seed / straight-line polyline
-  double guess_duration_ = 0.0;              // the initial guess's total duration [s]
   Eigen::Matrix2Xd warm_points_;             // the warm start while the straight line is tried
   Eigen::Matrix2Xd best_points_;             // the cheapest guess so far
   // The guide path search (none when guide_cell is 0), its input (the static points without
