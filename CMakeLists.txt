@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(react_fleet VERSION 0.1.0 DESCRIPTION "REACT formation navigation for Ackermann robot fleets"
-        LANGUAGES CXX)
+        LANGUAGES C CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -29,6 +29,9 @@ find_package(PNG REQUIRED)
 find_package(LEMON REQUIRED NAMES lemon)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
+# Eclipse Cyclone DDS: the second DDS implementation of the interoperability tests (tests/interop).
+find_package(CycloneDDS 0.10 REQUIRED)
+find_program(CYCLONEDDS_IDLC idlc REQUIRED)
 
 enable_testing()
 

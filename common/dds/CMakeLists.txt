@@ -10,7 +10,6 @@ react_library(react_dds
     src/qos.cpp
     src/robot_filter.cpp
     src/topics.cpp
-    src/type_objects.cpp
     src/validation.cpp
   DEPS react_core react_msgs
   PRIVATE_DEPS react_log spdlog::spdlog)

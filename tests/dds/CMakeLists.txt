@@ -11,6 +11,12 @@ react_test(react_dds_tests
   LABELS dds
   RESOURCE_LOCK dds_domain)
 
+react_test(react_dds_discovery_tests
+  SOURCES discovery_test.cpp
+  DEPS react_dds_test_support
+  LABELS dds
+  RESOURCE_LOCK dds_domain)
+
 react_test(react_dds_multiprocess_tests
   SOURCES multiprocess_test.cpp
   DEPS react_dds_test_support

@@ -2,15 +2,12 @@
 // its own domain. Timeouts only bound how long a failure takes to show; nothing asserts speed.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <csignal>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
-#include <sstream>
 #include <thread>
 
 #include "child_process.hpp"
@@ -38,48 +35,28 @@ dds::ParticipantOptions options(const std::string& name) {
   return o;
 }
 
-// react_inspect with `args`, its stdout readable through `child`, its stderr in a file (through
-// a shell, since ChildProcess captures stdout only).
+// react_inspect with `args`, its stdout readable through `child`, its stderr captured.
 class Inspect {
  public:
   explicit Inspect(const std::vector<std::string>& args)
-      : stderr_file_("inspect_" + std::to_string(getpid()) + "_" + std::to_string(next_id_++) +
-                     ".stderr"),
-        child_(command(args, stderr_file_), {}) {}
-  ~Inspect() { std::remove(stderr_file_.c_str()); }
-  Inspect(const Inspect&) = delete;
-  Inspect& operator=(const Inspect&) = delete;
+      : child_(command(args), {}, Stderr::kCapture) {}
 
   ChildProcess& child() { return child_; }
 
   // Every remaining line of stdout, until the process closes it.
-  std::vector<std::string> remaining_lines() {
-    std::vector<std::string> lines;
-    while (std::optional<std::string> line = child_.read_line(kGenerous)) lines.push_back(*line);
-    return lines;
-  }
+  std::vector<std::string> remaining_lines() { return child_.remaining_lines(kGenerous); }
 
   bool exited() { return child_.wait(1ms).has_value(); }
 
-  std::string stderr_text() const {
-    std::ifstream in(stderr_file_);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-  }
+  std::string stderr_text() const { return child_.stderr_text(); }
 
  private:
-  static std::vector<std::string> command(const std::vector<std::string>& args,
-                                          const std::string& stderr_file) {
-    // "$0" "$@": the arguments reach react_inspect unchanged, whatever they contain.
-    std::vector<std::string> argv = {"/bin/sh", "-c", "exec \"$0\" \"$@\" 2>" + stderr_file,
-                                     kInspect};
+  static std::vector<std::string> command(const std::vector<std::string>& args) {
+    std::vector<std::string> argv = {kInspect};
     argv.insert(argv.end(), args.begin(), args.end());
     return argv;
   }
 
-  static inline int next_id_ = 0;
-  std::string stderr_file_;
   ChildProcess child_;
 };
 

@@ -18,15 +18,17 @@ TEST(TopicGraph, CountsEndpointsPerTopicWithTheirParticipants) {
   TopicGraph graph;
   graph.participant_seen(guid(1, 0xc1), "react_sim_bridge");
   graph.participant_seen(guid(2, 0xc1), "react_agent/1");
-  graph.endpoint_seen(guid(1, 1), EndpointKind::kWriter, "react/robot_state", "RobotState");
-  graph.endpoint_seen(guid(2, 1), EndpointKind::kReader, "react/robot_state", "RobotState");
-  graph.endpoint_seen(guid(2, 2), EndpointKind::kReader, "react/robot_state", "RobotState");
-  graph.endpoint_seen(guid(2, 3), EndpointKind::kWriter, "react/trajectory", "Trajectory");
+  const std::string state = "react::msg::RobotState";
+  graph.endpoint_seen(guid(1, 1), EndpointKind::kWriter, "react/robot_state", state);
+  graph.endpoint_seen(guid(2, 1), EndpointKind::kReader, "react/robot_state", state);
+  graph.endpoint_seen(guid(2, 2), EndpointKind::kReader, "react/robot_state", state);
+  graph.endpoint_seen(guid(2, 3), EndpointKind::kWriter, "react/trajectory",
+                      "react::msg::Trajectory");
 
   const std::vector<TopicSummary> topics = graph.topics();
   ASSERT_EQ(topics.size(), 2U);
   EXPECT_EQ(topics[0].name, "react/robot_state");
-  EXPECT_EQ(topics[0].types, std::set<std::string>{"RobotState"});
+  EXPECT_EQ(topics[0].types, std::set<std::string>{state});
   EXPECT_EQ(topics[0].writers, 1U);
   EXPECT_EQ(topics[0].readers, 2U);
   EXPECT_EQ(topics[0].writer_participants.at("react_sim_bridge"), 1U);
@@ -37,10 +39,10 @@ TEST(TopicGraph, CountsEndpointsPerTopicWithTheirParticipants) {
             "participants: react_agent/1, react_sim_bridge");
 
   EXPECT_EQ(format_topics(topics),
-            "react/robot_state [RobotState] 1 writer, 2 readers\n"
+            "react/robot_state [react::msg::RobotState] 1 writer, 2 readers\n"
             "  writers: react_sim_bridge\n"
             "  readers: react_agent/1 (x2)\n"
-            "react/trajectory [Trajectory] 1 writer, 0 readers\n"
+            "react/trajectory [react::msg::Trajectory] 1 writer, 0 readers\n"
             "  writers: react_agent/1");
 }
 
@@ -90,6 +92,43 @@ TEST(TopicGraph, DifferentTypeNamesOnOneTopicAreFlagged) {
   ASSERT_EQ(topics.size(), 1U);
   EXPECT_EQ(topics[0].types.size(), 2U);
   EXPECT_NE(format_topics(topics).find("type names differ"), std::string::npos);
+  EXPECT_NE(format_topics(topics).find("react's type is react::msg::LaserScan"), std::string::npos)
+      << format_topics(topics);
+}
+
+// list knows react's topics and their types (topics.hpp): another type on a react topic, or a
+// topic that is not react's, is said so.
+TEST(TopicGraph, ForeignTopicsAndForeignTypesOnReactTopicsAreMarked) {
+  TopicGraph graph;
+  graph.endpoint_seen(guid(1, 1), EndpointKind::kWriter, "rt/chatter", "std_msgs::msg::String");
+  graph.endpoint_seen(guid(1, 2), EndpointKind::kWriter, "react/map", "nav_msgs::OccupancyGrid");
+  graph.endpoint_seen(guid(1, 3), EndpointKind::kWriter, "react/scan", "react::msg::LaserScan");
+  EXPECT_EQ(format_topics(graph.topics()),
+            "react/map [nav_msgs::OccupancyGrid] 1 writer, 0 readers (react's type is "
+            "react::msg::OccupancyGrid: the others do not match the fleet's endpoints)\n"
+            "  writers: 01.00.00.00.00.00.00.00.00.00.00.01\n"
+            "react/scan [react::msg::LaserScan] 1 writer, 0 readers\n"
+            "  writers: 01.00.00.00.00.00.00.00.00.00.00.01\n"
+            "rt/chatter [std_msgs::msg::String] 1 writer, 0 readers (not a react topic)\n"
+            "  writers: 01.00.00.00.00.00.00.00.00.00.00.01");
+}
+
+// The discovery events of a participant (react/dds/discovery.hpp) drive the graph.
+TEST(TopicGraph, AppliesDiscoveryEvents) {
+  using Kind = dds::DiscoveryEvent::Kind;
+  TopicGraph graph;
+  graph.apply({Kind::kParticipantSeen, guid(1, 0xc1), "react_manager", "", ""});
+  graph.apply({Kind::kWriterSeen, guid(1, 1), "", "react/formation", "react::msg::Formation"});
+  graph.apply({Kind::kReaderSeen, guid(1, 2), "", "react/map", "react::msg::OccupancyGrid"});
+  ASSERT_EQ(graph.topics().size(), 2U);
+  EXPECT_EQ(graph.topics()[0].writer_participants.at("react_manager"), 1U);
+  EXPECT_EQ(graph.topics()[1].readers, 1U);
+
+  graph.apply({Kind::kReaderGone, guid(1, 2), "", "react/map", "react::msg::OccupancyGrid"});
+  EXPECT_EQ(graph.topics().size(), 1U);
+  graph.apply({Kind::kParticipantGone, guid(1, 0xc1), "react_manager", "", ""});
+  EXPECT_TRUE(graph.topics().empty());
+  EXPECT_EQ(graph.participant_count(), 0U);
 }
 
 }  // namespace

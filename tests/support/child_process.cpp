@@ -9,7 +9,11 @@
 #include <algorithm>
 #include <cerrno>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -18,7 +22,7 @@ extern char** environ;
 namespace react::test {
 
 ChildProcess::ChildProcess(const std::vector<std::string>& argv,
-                           const std::vector<std::string>& extra_env) {
+                           const std::vector<std::string>& extra_env, Stderr stderr_to) {
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
   posix_spawn_file_actions_t actions;
@@ -26,6 +30,15 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv,
   posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
   posix_spawn_file_actions_addclose(&actions, fds[0]);
   posix_spawn_file_actions_addclose(&actions, fds[1]);
+  if (stderr_to == Stderr::kCapture) {
+    static int next_file = 0;
+    stderr_file_ =
+        (std::filesystem::temp_directory_path() /
+         ("child_" + std::to_string(getpid()) + "_" + std::to_string(next_file++) + ".stderr"))
+            .string();
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_file_.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  }
 
   // extra_env overrides: a variable it sets is dropped from the inherited environment (getenv
   // returns the first match, so appending alone would not override e.g. REACT_DOMAIN_ID).
@@ -33,9 +46,9 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv,
   std::vector<std::string> env_storage;
   for (char** e = environ; *e != nullptr; ++e) {
     const std::string entry(*e);
-    const bool overridden = std::any_of(extra_env.begin(), extra_env.end(), [&](const std::string& x) {
-      return name_of(x) == name_of(entry);
-    });
+    const bool overridden =
+        std::any_of(extra_env.begin(), extra_env.end(),
+                    [&](const std::string& x) { return name_of(x) == name_of(entry); });
     if (!overridden) env_storage.push_back(entry);
   }
   for (const std::string& e : extra_env) env_storage.push_back(e);
@@ -63,6 +76,21 @@ ChildProcess::~ChildProcess() {
     waitpid(pid_, nullptr, 0);
   }
   if (stdout_fd_ >= 0) close(stdout_fd_);
+  if (!stderr_file_.empty()) std::remove(stderr_file_.c_str());
+}
+
+std::vector<std::string> ChildProcess::remaining_lines(std::chrono::milliseconds timeout) {
+  std::vector<std::string> lines;
+  while (std::optional<std::string> line = read_line(timeout)) lines.push_back(*line);
+  return lines;
+}
+
+std::string ChildProcess::stderr_text() const {
+  if (stderr_file_.empty()) return {};
+  std::ifstream in(stderr_file_);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 std::optional<std::string> ChildProcess::read_line(std::chrono::milliseconds timeout) {

@@ -62,7 +62,7 @@ std::string tail_of(const std::filesystem::path& file, std::size_t lines) {
 
 }  // namespace
 
-SystemRunResult run_system(const SystemRunOptions& options) {
+SystemRun::SystemRun(const SystemRunOptions& options) {
   const std::string stem = "systest-" + std::to_string(getpid());
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / (stem + "-" + options.scenario.stem().string());
@@ -72,37 +72,48 @@ SystemRunResult run_system(const SystemRunOptions& options) {
   const std::filesystem::path profile =
       options.dds_profile.empty() ? kSource / "config/dds/udp_only.xml" : options.dds_profile;
   write(dir / "planner.yaml", planner_yaml());
-  write(dir / "react.yaml",
+  config_file_ = dir / "react.yaml";
+  write(config_file_,
         "fleet_file: fleet.yaml\nvehicle_file: " + (kSource / "config/vehicle.yaml").string() +
             "\nplanner_file: planner.yaml\ndds:\n  profiles_file: " + profile.string() + "\n");
 
-  SystemRunResult result;
-  result.out = dir / "out";
+  out_ = dir / "out";
   const std::filesystem::path launcher =
       options.launcher.empty() ? kSource / "tools/launch/run_simulation.sh" : options.launcher;
-  std::vector<std::string> argv = {"/bin/bash",
-                                   launcher.string(),
-                                   options.scenario.string(),
-                                   "--out",
-                                   result.out.string(),
-                                   "--bin",
-                                   (kBinary / "bin").string(),
-                                   "--config",
-                                   (dir / "react.yaml").string(),
-                                   "--json"};
+  std::vector<std::string> argv = {
+      "/bin/bash",           launcher.string(), options.scenario.string(),  "--out",
+      out_.string(),         "--bin",           (kBinary / "bin").string(), "--config",
+      config_file_.string(), "--json"};
   argv.insert(argv.end(), options.extra_args.begin(), options.extra_args.end());
-  const config::ScenarioConfig scenario = config::load_scenario(options.scenario);
-  {
-    ChildProcess launcher_process(argv, {"REACT_DOMAIN_ID=" + std::to_string(test_domain_id())});
-    const auto limit = std::chrono::seconds(static_cast<int>(scenario.duration_s) + 120);
-    const std::optional<int> code = launcher_process.wait(limit);
-    if (code) {
-      result.exit_code = *code;
-    } else {
-      launcher_process.signal(SIGTERM);  // the launcher stops its processes
-      launcher_process.wait(std::chrono::seconds(10));
-    }
+  launcher_ = std::make_unique<ChildProcess>(
+      argv, std::vector<std::string>{"REACT_DOMAIN_ID=" + std::to_string(domain_id())});
+}
+
+SystemRun::~SystemRun() {
+  if (!finished_) stop();
+}
+
+int SystemRun::domain_id() const { return test_domain_id(); }
+
+SystemRunResult SystemRun::wait(std::chrono::seconds limit) {
+  const std::optional<int> code = launcher_->wait(limit);
+  if (!code) {
+    launcher_->signal(SIGTERM);  // the launcher stops its processes
+    launcher_->wait(std::chrono::seconds(10));
   }
+  return finish(code);  // no code: it did not end in time
+}
+
+SystemRunResult SystemRun::stop() {
+  launcher_->signal(SIGTERM);
+  return finish(launcher_->wait(std::chrono::seconds(20)));
+}
+
+SystemRunResult SystemRun::finish(std::optional<int> exit_code) {
+  finished_ = true;
+  SystemRunResult result;
+  result.out = out_;
+  if (exit_code) result.exit_code = *exit_code;
   std::ifstream metrics(result.out / "metrics.json");
   if (metrics) {
     try {
@@ -116,6 +127,11 @@ SystemRunResult run_system(const SystemRunOptions& options) {
     }
   }
   return result;
+}
+
+SystemRunResult run_system(const SystemRunOptions& options) {
+  const config::ScenarioConfig scenario = config::load_scenario(options.scenario);
+  return SystemRun(options).wait(std::chrono::seconds(static_cast<int>(scenario.duration_s) + 120));
 }
 
 double metric(const nlohmann::json& metrics, const std::string& key) {

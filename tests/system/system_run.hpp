@@ -5,13 +5,17 @@
 // vehicle.yaml and planner.yaml, a fleet whose user-space CAN buses have names unique to this
 // test process, a DDS domain of its own. The run's metrics are read back from metrics.json.
 
+#include <chrono>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace react::test {
+
+class ChildProcess;
 
 struct SystemRunOptions {
   std::filesystem::path scenario;       // config/scenarios/NAME.yaml
@@ -29,8 +33,35 @@ struct SystemRunResult {
   std::string logs_tail;                  // the last lines of every log, for failure messages
 };
 
-// Writes the configuration into a fresh directory under the system temp dir and runs the
-// launcher there, waiting at most the scenario's duration plus two minutes.
+// A run in the background: the constructor writes the configuration into a fresh directory
+// under the system temp dir and starts the launcher there; the destructor stops it (SIGTERM,
+// which the launcher passes on to its processes) unless wait() saw it end.
+class SystemRun {
+ public:
+  explicit SystemRun(const SystemRunOptions& options);
+  ~SystemRun();
+  SystemRun(const SystemRun&) = delete;
+  SystemRun& operator=(const SystemRun&) = delete;
+
+  // The run's react.yaml (its fleet, DDS profile and planner) and its DDS domain.
+  const std::filesystem::path& config_file() const { return config_file_; }
+  int domain_id() const;
+
+  // Waits at most `limit` for the launcher to end (SIGTERM after that), then reads the results.
+  SystemRunResult wait(std::chrono::seconds limit);
+  // Ends the run now: SIGTERM, then the results.
+  SystemRunResult stop();
+
+ private:
+  SystemRunResult finish(std::optional<int> exit_code);
+
+  std::filesystem::path config_file_;
+  std::filesystem::path out_;
+  std::unique_ptr<ChildProcess> launcher_;
+  bool finished_ = false;
+};
+
+// A whole run: SystemRun, waiting at most the scenario's duration plus two minutes.
 SystemRunResult run_system(const SystemRunOptions& options);
 
 // A metric as a double (null, e.g. an infinite distance, as +infinity).

@@ -14,7 +14,7 @@ react_library(react_inspect_core
     src/topic_graph.cpp
     src/topics.cpp
   DEPS react_core react_dds react_app nlohmann_json::nlohmann_json
-  PRIVATE_DEPS react_log fastrtps spdlog::spdlog)
+  PRIVATE_DEPS react_log spdlog::spdlog)
 react_executable(react_inspect
   SOURCES main.cpp
   DEPS react_inspect_core react_app CLI11::CLI11)

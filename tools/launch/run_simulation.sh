@@ -74,6 +74,7 @@ fi
 mkdir -p "$out/logs"
 robots="$("$bin/react_sim_bridge" --scenario "$scenario" --print-robots)"
 pids=()
+bridge_pid=""
 namespaces=()
 tag="r$(( $$ % 100000 ))"
 
@@ -109,16 +110,18 @@ on_host() {
   if [[ -n "$netns" ]]; then exec ip netns exec "$tag-$name" "$@"; else exec "$@"; fi
 }
 
+# Stops whatever still runs, the sim_bridge too (a SIGTERM to this script alone reaches none of
+# them; tests/interop stops its fleets that way).
 cleanup() {
-  local pid
-  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
+  local pid all=("${pids[@]}" $bridge_pid)
+  for pid in "${all[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
   for _ in $(seq 50); do
     local alive=0
-    for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
+    for pid in "${all[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
     [[ $alive -eq 0 ]] && break
     sleep 0.1
   done
-  for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
+  for pid in "${all[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
   wait 2>/dev/null || true
   local ns
   for ns in "${namespaces[@]}"; do ip netns del "$ns" 2>/dev/null || true; done

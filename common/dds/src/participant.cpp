@@ -11,7 +11,6 @@
 #include <mutex>
 
 #include "participant_impl.hpp"
-#include "type_objects.hpp"
 
 namespace react::dds {
 
@@ -61,7 +60,74 @@ long long read_rmem_max() {
   return value;
 }
 
+namespace rtps = eprosima::fastrtps::rtps;
+
+Guid to_guid(const rtps::GUID_t& guid) {
+  Guid out{};
+  std::copy_n(guid.guidPrefix.value, rtps::GuidPrefix_t::size, out.begin());
+  std::copy_n(guid.entityId.value, rtps::EntityId_t::size, out.begin() + rtps::GuidPrefix_t::size);
+  return out;
+}
+
+// Forgets what a remote endpoint announced of its type beyond its name. Fast DDS 2.9 calls the
+// listener with the proxy data it keeps (a const reference to a non-const object, under its
+// discovery lock) and only then builds a dynamic type from a complete TypeObject in it
+// (PDP::check_and_notify_type_discovery); an empty one it skips, and matching falls back to the
+// type name. Test: FastDdsTypeObjects.AnnouncingThemDoesNotCrashReactParticipants (tests/interop).
+template <class ProxyData>
+void forget_type_description(const ProxyData& announced) {
+  auto& data = const_cast<ProxyData&>(announced);
+  if (data.has_type()) data.type(fdds::TypeObjectV1());
+  if (data.has_type_id()) data.type_id(fdds::TypeIdV1());
+  if (data.has_type_information()) data.type_information(fdds::xtypes::TypeInformation());
+}
+
 }  // namespace
+
+void DiscoveryListener::on_participant_discovery(fdds::DomainParticipant* /*participant*/,
+                                                 rtps::ParticipantDiscoveryInfo&& info) {
+  if (!on_discovery_) return;
+  DiscoveryEvent event;
+  switch (info.status) {
+    case rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT:
+    case rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT:
+      event.kind = DiscoveryEvent::Kind::kParticipantSeen;
+      break;
+    case rtps::ParticipantDiscoveryInfo::REMOVED_PARTICIPANT:
+    case rtps::ParticipantDiscoveryInfo::DROPPED_PARTICIPANT:
+      event.kind = DiscoveryEvent::Kind::kParticipantGone;
+      break;
+  }
+  event.guid = to_guid(info.info.m_guid);
+  event.name = info.info.m_participantName.to_string();
+  on_discovery_(event);
+}
+
+void DiscoveryListener::on_publisher_discovery(fdds::DomainParticipant* /*participant*/,
+                                               rtps::WriterDiscoveryInfo&& info) {
+  report_endpoint(info.info, info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER
+                                 ? DiscoveryEvent::Kind::kWriterGone
+                                 : DiscoveryEvent::Kind::kWriterSeen);
+}
+
+void DiscoveryListener::on_subscriber_discovery(fdds::DomainParticipant* /*participant*/,
+                                                rtps::ReaderDiscoveryInfo&& info) {
+  report_endpoint(info.info, info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER
+                                 ? DiscoveryEvent::Kind::kReaderGone
+                                 : DiscoveryEvent::Kind::kReaderSeen);
+}
+
+template <class ProxyData>
+void DiscoveryListener::report_endpoint(const ProxyData& data, DiscoveryEvent::Kind kind) {
+  forget_type_description(data);
+  if (!on_discovery_) return;
+  DiscoveryEvent event;
+  event.kind = kind;
+  event.guid = to_guid(data.guid());
+  event.topic = data.topicName().to_string();
+  event.type = data.typeName().to_string();
+  on_discovery_(event);
+}
 
 std::optional<std::string> receive_buffer_warning(std::uint64_t requested, long long rmem_max) {
   if (requested == 0 || rmem_max < 0 || static_cast<std::uint64_t>(rmem_max) >= requested) {
@@ -152,8 +218,8 @@ Participant::Impl::~Impl() {
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
 }
 
-Participant::Participant(const ParticipantOptions& options) : impl_(std::make_unique<Impl>()) {
-  register_type_objects();
+Participant::Participant(const ParticipantOptions& options, DiscoveryCallback on_discovery)
+    : impl_(std::make_unique<Impl>(std::move(on_discovery))) {
   fdds::DomainParticipantFactory* factory = fdds::DomainParticipantFactory::get_instance();
   // Loads FASTRTPS_DEFAULT_PROFILES_FILE (or DEFAULT_FASTRTPS_PROFILES.xml) if present.
   factory->load_profiles();
@@ -183,7 +249,8 @@ Participant::Participant(const ParticipantOptions& options) : impl_(std::make_un
   if (const auto warning = receive_buffer_warning(requested_receive_buffer(qos), read_rmem_max())) {
     spdlog::warn("dds: participant '{}': {}", options.name, *warning);
   }
-  impl_->participant = factory->create_participant(impl_->domain_id, qos);
+  impl_->participant = factory->create_participant(impl_->domain_id, qos, &impl_->discovery,
+                                                   fdds::StatusMask::none());
   if (impl_->participant == nullptr) {
     throw DdsError("cannot create DDS participant '" + options.name + "' on domain " +
                    std::to_string(impl_->domain_id));

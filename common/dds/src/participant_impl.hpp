@@ -3,6 +3,7 @@
 // Internal: the Fast DDS side of a Participant, shared by publishers and subscribers.
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
@@ -12,6 +13,7 @@
 #include <mutex>
 #include <set>
 #include <string>
+#include <utility>
 
 #include "react/dds/participant.hpp"
 #include "robot_filter.hpp"
@@ -20,7 +22,34 @@ namespace react::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
+// Every participant's listener (for discovery only: its status mask is empty). It drops the
+// type descriptions remote endpoints announce before Fast DDS acts on them (participant.hpp),
+// and reports discovery to the participant's DiscoveryCallback.
+class DiscoveryListener final : public fdds::DomainParticipantListener {
+ public:
+  explicit DiscoveryListener(DiscoveryCallback on_discovery)
+      : on_discovery_(std::move(on_discovery)) {}
+
+  void on_participant_discovery(fdds::DomainParticipant* participant,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+  void on_publisher_discovery(fdds::DomainParticipant* participant,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+  void on_subscriber_discovery(fdds::DomainParticipant* participant,
+                               eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override;
+
+ private:
+  template <class ProxyData>
+  void report_endpoint(const ProxyData& data, DiscoveryEvent::Kind kind);
+
+  DiscoveryCallback on_discovery_;
+};
+
 struct Participant::Impl {
+  explicit Impl(DiscoveryCallback on_discovery) : discovery(std::move(on_discovery)) {}
+
+  // Declared first, destroyed last: Fast DDS calls it until the participant is deleted.
+  DiscoveryListener discovery;
+
   fdds::DomainParticipant* participant = nullptr;
   fdds::Publisher* publisher = nullptr;
   fdds::Subscriber* subscriber = nullptr;

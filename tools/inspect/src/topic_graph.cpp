@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "react/inspect/topics.hpp"
+
 namespace react::inspect {
 
 TopicGraph::Prefix TopicGraph::prefix_of(const Guid& guid) {
@@ -19,6 +21,28 @@ std::string TopicGraph::participant_name(const Prefix& prefix) const {
   Guid guid{};
   std::copy(prefix.begin(), prefix.end(), guid.begin());
   return format_prefix(guid);
+}
+
+void TopicGraph::apply(const dds::DiscoveryEvent& event) {
+  using Kind = dds::DiscoveryEvent::Kind;
+  switch (event.kind) {
+    case Kind::kParticipantSeen:
+      participant_seen(event.guid, event.name);
+      break;
+    case Kind::kParticipantGone:
+      participant_gone(event.guid);
+      break;
+    case Kind::kWriterSeen:
+      endpoint_seen(event.guid, EndpointKind::kWriter, event.topic, event.type);
+      break;
+    case Kind::kReaderSeen:
+      endpoint_seen(event.guid, EndpointKind::kReader, event.topic, event.type);
+      break;
+    case Kind::kWriterGone:
+    case Kind::kReaderGone:
+      endpoint_gone(event.guid);
+      break;
+  }
 }
 
 void TopicGraph::participant_seen(const Guid& guid, std::string name) {
@@ -112,6 +136,14 @@ std::string format_topics(const std::vector<TopicSummary>& topics) {
     }
     out << "] " << plural(topic.writers, "writer") << ", " << plural(topic.readers, "reader");
     if (topic.types.size() > 1) out << " (type names differ: these endpoints do not match)";
+    if (const std::optional<std::string_view> react_type = react_type_name(topic.name)) {
+      if (topic.types.size() != 1 || *topic.types.begin() != *react_type) {
+        out << " (react's type is " << *react_type
+            << ": the others do not match the fleet's endpoints)";
+      }
+    } else {
+      out << " (not a react topic)";
+    }
     write_participants(out, "writers", topic.writer_participants);
     write_participants(out, "readers", topic.reader_participants);
   }

@@ -16,4 +16,10 @@ bool is_keyed_topic(std::string_view name) {
   return keyed;
 }
 
+std::optional<std::string_view> react_type_name(std::string_view name) {
+  std::optional<std::string_view> type;
+  visit_topic(name, [&]<class Topic>() { type = Topic::kTypeName; });
+  return type;
+}
+
 }  // namespace react::inspect

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "react/dds/discovery.hpp"
+
 // A Fast DDS domain participant built from configuration. Fast DDS headers stay out of this
 // header; publishers and subscribers reach the participant through the library's internals.
 namespace react::dds {
@@ -47,9 +49,16 @@ int resolve_domain_id(std::optional<int> configured, const char* environment);
 // Participant logs it (warning) at creation.
 std::optional<std::string> receive_buffer_warning(std::uint64_t requested, long long rmem_max);
 
+// A participant takes nothing from what the others announce of their types but the type name:
+// endpoints match by topic and type name, as plain IDL needs, and the TypeObjects and XTypes
+// TypeInformation of remote endpoints are dropped as they are discovered, before Fast DDS 2.9
+// builds dynamic types from them (which crashes on sequences of types it does not know). It
+// announces none of its own (docs/messages.md, "Interoperability").
 class Participant {
  public:
-  explicit Participant(const ParticipantOptions& options = {});  // throws DdsError
+  // `on_discovery`, if set, hears of every other participant and endpoint on the domain from
+  // the first discovery on. Throws DdsError.
+  explicit Participant(const ParticipantOptions& options = {}, DiscoveryCallback on_discovery = {});
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

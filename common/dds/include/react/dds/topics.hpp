@@ -17,6 +17,7 @@
 // A topic trait gives:
 //   Sample               the Eigen-based domain type (react/core)
 //   kName                the DDS topic name
+//   kTypeName            the DDS type name of its IDL type (idl/, module react::msg)
 //   kKeyed               whether samples are keyed by robot_id
 //   key(sample)          the key (0 for unkeyed topics)
 //   sequence(sample)     the number that must increase per writer (and key)
@@ -45,6 +46,7 @@ struct TopicQos {
 struct FormationTopic {
   using Sample = Formation;
   static constexpr std::string_view kName = "react/formation";
+  static constexpr std::string_view kTypeName = "react::msg::Formation";
   static constexpr bool kKeyed = false;
   static RobotId key(const Sample&) { return 0; }
   static std::uint64_t sequence(const Sample& s) { return s.id; }
@@ -54,6 +56,7 @@ struct FormationTopic {
 struct TrajectoryTopic {
   using Sample = PlannedTrajectory;
   static constexpr std::string_view kName = "react/trajectory";
+  static constexpr std::string_view kTypeName = "react::msg::Trajectory";
   static constexpr bool kKeyed = true;
   static RobotId key(const Sample& s) { return s.robot_id; }
   static std::uint64_t sequence(const Sample& s) { return s.seq; }
@@ -63,6 +66,7 @@ struct TrajectoryTopic {
 struct RobotStateTopic {
   using Sample = RobotState;
   static constexpr std::string_view kName = "react/robot_state";
+  static constexpr std::string_view kTypeName = "react::msg::RobotState";
   static constexpr bool kKeyed = true;
   static RobotId key(const Sample& s) { return s.robot_id; }
   static std::uint64_t sequence(const Sample& s) { return s.seq; }
@@ -72,6 +76,7 @@ struct RobotStateTopic {
 struct ScanTopic {
   using Sample = LaserScan;
   static constexpr std::string_view kName = "react/scan";
+  static constexpr std::string_view kTypeName = "react::msg::LaserScan";
   static constexpr bool kKeyed = true;
   static RobotId key(const Sample& s) { return s.robot_id; }
   static std::uint64_t sequence(const Sample& s) { return s.seq; }
@@ -81,6 +86,7 @@ struct ScanTopic {
 struct ObstaclesTopic {
   using Sample = TrackedObstacles;
   static constexpr std::string_view kName = "react/obstacles";
+  static constexpr std::string_view kTypeName = "react::msg::TrackedObstacles";
   static constexpr bool kKeyed = false;
   static RobotId key(const Sample&) { return 0; }
   static std::uint64_t sequence(const Sample& s) { return s.seq; }
@@ -90,6 +96,7 @@ struct ObstaclesTopic {
 struct MapTopic {
   using Sample = OccupancyGrid;
   static constexpr std::string_view kName = "react/map";
+  static constexpr std::string_view kTypeName = "react::msg::OccupancyGrid";
   static constexpr bool kKeyed = false;
   static RobotId key(const Sample&) { return 0; }
   // A map carries no sequence number: its stamp must increase instead.
@@ -100,6 +107,7 @@ struct MapTopic {
 struct AgentStatusTopic {
   using Sample = AgentStatus;
   static constexpr std::string_view kName = "react/agent_status";
+  static constexpr std::string_view kTypeName = "react::msg::AgentStatus";
   static constexpr bool kKeyed = true;
   static RobotId key(const Sample& s) { return s.robot_id; }
   static std::uint64_t sequence(const Sample& s) { return s.seq; }

@@ -47,7 +47,7 @@ struct HzOptions {
 std::optional<std::string> check_topic(std::string_view topic, bool with_key);
 
 // Discovers the DDS graph for `options.duration` (or until stopped) with a participant of its
-// own, configured like `participant` but with a discovery listener, and prints every topic.
+// own, configured like `participant`, from its discovery events, and prints every topic.
 // Throws dds::DdsError if the participant cannot be created.
 int run_list(const dds::ParticipantOptions& participant, const ListOptions& options,
              const StopRequested& stop, std::ostream& out, std::ostream& err);

@@ -8,12 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "react/dds/discovery.hpp"
+
 // What `react_inspect list` learns from DDS discovery: participants and their endpoints, and
-// from those the topics. Pure bookkeeping, fed from Fast DDS's discovery callbacks (list.cpp).
+// from those the topics. Pure bookkeeping, fed from a participant's discovery events (list.cpp).
 namespace react::inspect {
 
-// An RTPS GUID: a 12-byte prefix naming the participant, then a 4-byte entity id.
-using Guid = std::array<std::uint8_t, 16>;
+using dds::Guid;
 
 enum class EndpointKind : std::uint8_t { kWriter, kReader };
 
@@ -31,6 +32,8 @@ struct TopicSummary {
 
 class TopicGraph {
  public:
+  // One discovery event: the matching call below.
+  void apply(const dds::DiscoveryEvent& event);
   // Discovered, or changed its QoS (the name may have changed).
   void participant_seen(const Guid& guid, std::string name);
   // Removed or dropped (lease expired): its endpoints go with it.
@@ -67,6 +70,8 @@ std::string format_prefix(const Guid& guid);
 //   react/robot_state [react::msg::RobotState] 1 writer, 2 readers
 //     writers: react_sim_bridge
 //     readers: react_agent/1, react_agent/2
+// A topic that is not one of react's is marked "(not a react topic)"; a react topic announced
+// with another type than react's says so (its endpoints do not match the fleet's).
 std::string format_topics(const std::vector<TopicSummary>& topics);
 
 // "participants: react_agent/1, react_sim_bridge (x2)"; "" without any.

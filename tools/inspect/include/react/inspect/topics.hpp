@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <tuple>
@@ -27,5 +28,9 @@ std::string topic_names();
 
 // Whether `name` names a react topic that is keyed by robot id.
 bool is_keyed_topic(std::string_view name);
+
+// The IDL type name of the react topic `name` ("react::msg::RobotState"), or nothing if `name`
+// is not a react topic.
+std::optional<std::string_view> react_type_name(std::string_view name);
 
 }  // namespace react::inspect
