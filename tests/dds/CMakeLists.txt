@@ -1,4 +1,5 @@
 add_library(react_dds_test_support STATIC all_topics.cpp)
+target_include_directories(react_dds_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(react_dds_test_support PUBLIC react_dds react_test_support
                       PRIVATE react_warnings)
 

@@ -23,7 +23,17 @@ TrackedObstacles expected(const TrackedObstacles& o) { return make_obstacles(o.s
 OccupancyGrid expected(const OccupancyGrid& m) { return make_map(m.stamp); }
 AgentStatus expected(const AgentStatus& s) { return make_agent_status(s.robot_id, s.seq); }
 
+template <class... Topic>
+std::vector<TopicNames> names_of() {
+  return {TopicNames{std::string(Topic::kName), std::string(Topic::kTypeName), Topic::kKeyed}...};
+}
+
 }  // namespace
+
+std::vector<TopicNames> every_topic() {
+  return names_of<dds::AgentStatusTopic, dds::FormationTopic, dds::MapTopic, dds::ObstaclesTopic,
+                  dds::RobotStateTopic, dds::ScanTopic, dds::TrajectoryTopic>();
+}
 
 AllTopicsPublisher::AllTopicsPublisher(dds::Participant& participant)
     : formation_(participant, {peer_roster(), {}}),

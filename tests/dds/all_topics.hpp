@@ -17,6 +17,16 @@ namespace react::test {
 // The keyed topics carry samples of these robots.
 inline const std::vector<RobotId> kPeerRobots = {1, 2, 3};
 
+// What topics.hpp says of one topic, by name.
+struct TopicNames {
+  std::string name;       // "react/robot_state"
+  std::string type_name;  // "react::msg::RobotState"
+  bool keyed = false;     // by robot id
+};
+
+// Every topic of topics.hpp, by name.
+std::vector<TopicNames> every_topic();
+
 class AllTopicsPublisher {
  public:
   explicit AllTopicsPublisher(dds::Participant& participant);

@@ -13,13 +13,13 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "all_topics.hpp"
 #include "child_process.hpp"
 #include "react/dds/participant.hpp"
-#include "react/dds/topics.hpp"
 
 namespace react::dds {
 namespace {
@@ -59,6 +59,7 @@ class PlainProbe final : public fdds::DomainParticipantListener {
   PlainProbe() {
     participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
         test::test_domain_id(), fdds::PARTICIPANT_QOS_DEFAULT, this, fdds::StatusMask::none());
+    if (participant_ == nullptr) throw std::runtime_error("cannot create the probe participant");
   }
   ~PlainProbe() override {
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
@@ -103,15 +104,10 @@ class PlainProbe final : public fdds::DomainParticipantListener {
   fdds::DomainParticipant* participant_ = nullptr;
 };
 
-template <class... Topic>
-std::map<std::string, std::string> type_names() {
-  return {{std::string(Topic::kName), std::string(Topic::kTypeName)}...};
-}
-
 TEST(Discovery, EndpointsAreAnnouncedByTopicAndTypeNameOnly) {
-  const std::map<std::string, std::string> types =
-      type_names<FormationTopic, TrajectoryTopic, RobotStateTopic, ScanTopic, ObstaclesTopic,
-                 MapTopic, AgentStatusTopic>();
+  std::map<std::string, std::string> types;
+  for (const test::TopicNames& topic : test::every_topic()) types[topic.name] = topic.type_name;
+  ASSERT_EQ(types.size(), 7U);
   PlainProbe probe;
   Participant participant(options("discovery_test"));
   test::AllTopicsPublisher writers(participant);

@@ -50,7 +50,7 @@ react_executable(react_fastdds_typeobject_peer SOURCES fastdds_typeobject_peer.c
 
 react_test(react_interop_tests
   SOURCES interop_test.cpp
-  DEPS react_system_run react_dds nlohmann_json::nlohmann_json
+  DEPS react_system_run react_dds_test_support nlohmann_json::nlohmann_json
   LABELS "interop;multiprocess"
   RESOURCE_LOCK dds_domain)
 target_compile_definitions(

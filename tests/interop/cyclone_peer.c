@@ -270,7 +270,8 @@ static int run_read(long domain, const struct topic* topic, long count, long sec
 }
 
 /* --- write-obstacles: round r writes a well-formed sample (seq 10 r) and, with --malformed, one
- * sample for each rule of docs/messages.md it breaks, each valid but for that rule. */
+ * sample for each rule of docs/messages.md it breaks, each valid but for that rule (seq 10 r + 1
+ * to 3, and 5 for the out-of-order one). */
 
 enum { kObstacles = 2 };
 
@@ -315,8 +316,8 @@ static bool write_malformed(dds_entity_t writer, long round, const char* reason)
   } else if (strcmp(reason, "duplicate id") == 0) {
     sample.seq += 3;
     buffer[1].id = buffer[0].id;
-  } else { /* out-of-order sequence number: below the well-formed sample just written */
-    sample.seq -= 5;
+  } else { /* out-of-order sequence number: below every well-formed one (10, 20, ...) */
+    sample.seq = 5;
   }
   if (!write_sample(writer, &sample)) return false;
   printf("wrote malformed %s seq %" PRIu64 "\n", reason, sample.seq);
@@ -360,13 +361,7 @@ int main(int argc, char** argv) {
     fprintf(stderr, "react_cyclone_peer: unknown command '%s'\n", argv[1]);
     return usage(stderr);
   }
-  long domain = 0, count = 10, seconds = 30, rounds = 0;
-  const char* environment = getenv("REACT_DOMAIN_ID");
-  if (environment != NULL && *environment != '\0' && !parse_long(environment, 0, 232, &domain)) {
-    fprintf(stderr, "react_cyclone_peer: REACT_DOMAIN_ID: must be an integer in 0..232, got '%s'\n",
-            environment);
-    return 2;
-  }
+  long domain = -1, count = 10, seconds = 30, rounds = 0;
   bool malformed = false;
   const struct topic* topic = NULL;
   int i = 2;
@@ -380,32 +375,41 @@ int main(int argc, char** argv) {
   }
   for (; i < argc; ++i) {
     const char* option = argv[i];
-    const char* value = i + 1 < argc ? argv[i + 1] : NULL;
-    bool ok = true;
-    if (strcmp(option, "--malformed") == 0 && !read) {
+    if (!read && strcmp(option, "--malformed") == 0) {
       malformed = true;
       continue;
     }
-    if (value == NULL) {
-      ok = false;
-    } else if (strcmp(option, "--domain") == 0) {
-      ok = parse_long(value, 0, 232, &domain);
-    } else if (strcmp(option, "--count") == 0 && read) {
-      ok = parse_long(value, 1, 1000000, &count);
-    } else if (strcmp(option, "--seconds") == 0 && read) {
-      ok = parse_long(value, 1, 86400, &seconds);
-    } else if (strcmp(option, "--rounds") == 0 && !read) {
-      ok = parse_long(value, 1, 1000000, &rounds);
+    long* target = NULL;
+    long min = 1, max = 1000000;
+    if (strcmp(option, "--domain") == 0) {
+      target = &domain;
+      min = 0;
+      max = 232;
+    } else if (read && strcmp(option, "--count") == 0) {
+      target = &count;
+    } else if (read && strcmp(option, "--seconds") == 0) {
+      target = &seconds;
+      max = 86400;
+    } else if (!read && strcmp(option, "--rounds") == 0) {
+      target = &rounds;
     } else {
-      fprintf(stderr, "react_cyclone_peer: unknown option '%s'\n", option);
+      fprintf(stderr, "react_cyclone_peer: unknown option '%s' for %s\n", option, argv[1]);
       return usage(stderr);
     }
-    if (!ok) {
-      fprintf(stderr, "react_cyclone_peer: %s: bad or missing value\n", option);
+    if (i + 1 >= argc || !parse_long(argv[i + 1], min, max, target)) {
+      fprintf(stderr, "react_cyclone_peer: %s: wants an integer in %ld..%ld\n", option, min, max);
       return 2;
     }
     ++i;
   }
+  const char* environment = getenv("REACT_DOMAIN_ID");
+  if (domain < 0 && environment != NULL && *environment != '\0' &&
+      !parse_long(environment, 0, 232, &domain)) {
+    fprintf(stderr, "react_cyclone_peer: REACT_DOMAIN_ID: must be an integer in 0..232, got '%s'\n",
+            environment);
+    return 2;
+  }
+  if (domain < 0) domain = 0;
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
   return read ? run_read(domain, topic, count, seconds)

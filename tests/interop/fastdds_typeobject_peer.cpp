@@ -4,7 +4,9 @@
 // does not know the type and builds a dynamic type from that crashes; REACT's do not
 // (tests/interop/interop_test.cpp). Prints "ready" once its writer and reader exist, then
 // writes a sample every 50 ms until SIGINT or SIGTERM. The domain id comes from REACT_DOMAIN_ID.
+// It refuses to start unless a complete TypeObject of its type is registered.
 
+#include <fastrtps/types/TypeObjectFactory.h>
 #include <foreign.h>
 #include <foreignPubSubTypes.h>
 #include <foreignTypeObject.h>
@@ -29,35 +31,50 @@ namespace fdds = eprosima::fastdds::dds;
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
+int fail(const std::string& why) {
+  std::cerr << "react_fastdds_typeobject_peer: " << why << "\n";
+  return 1;
+}
+
 }  // namespace
 
 int main() {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const char* domain_text = std::getenv("REACT_DOMAIN_ID");
-  const int domain = domain_text == nullptr ? 0 : std::atoi(domain_text);
+  char* end = nullptr;
+  const long domain = domain_text == nullptr ? 0 : std::strtol(domain_text, &end, 10);
+  if (domain_text != nullptr &&
+      (end == domain_text || *end != '\0' || domain < 0 || domain > 232)) {
+    return fail("REACT_DOMAIN_ID: not a domain id (0..232)");
+  }
 
-  registerforeignTypes();  // the TypeObjects its endpoints announce
+  // The TypeObjects its endpoints announce; without a complete one this peer tests nothing.
+  registerforeignTypes();
+  if (eprosima::fastrtps::types::TypeObjectFactory::get_instance()->get_type_object(
+          "foreign::Path", true) == nullptr) {
+    return fail("no complete TypeObject of foreign::Path registered");
+  }
   fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
   qos.name("fastdds_typeobject_peer");
   fdds::DomainParticipant* participant =
-      fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
-  if (participant == nullptr) {
-    std::cerr << "react_fastdds_typeobject_peer: cannot create a participant\n";
-    return 1;
-  }
+      fdds::DomainParticipantFactory::get_instance()->create_participant(
+          static_cast<fdds::DomainId_t>(domain), qos);
+  if (participant == nullptr) return fail("cannot create a participant");
   fdds::TypeSupport type(new foreign::PathPubSubType());
-  type.register_type(participant);
+  if (type.register_type(participant) != ReturnCode_t::RETCODE_OK) {
+    return fail("cannot register foreign::Path");
+  }
   fdds::Topic* topic =
       participant->create_topic("foreign/path", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  fdds::DataWriter* writer = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT)
-                                 ->create_datawriter(topic, fdds::DATAWRITER_QOS_DEFAULT);
-  fdds::DataReader* reader = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT)
-                                 ->create_datareader(topic, fdds::DATAREADER_QOS_DEFAULT);
-  if (writer == nullptr || reader == nullptr) {
-    std::cerr << "react_fastdds_typeobject_peer: cannot create the writer or the reader\n";
-    return 1;
+  fdds::Publisher* publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::Subscriber* subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (topic == nullptr || publisher == nullptr || subscriber == nullptr) {
+    return fail("cannot create the topic, publisher or subscriber");
   }
+  fdds::DataWriter* writer = publisher->create_datawriter(topic, fdds::DATAWRITER_QOS_DEFAULT);
+  fdds::DataReader* reader = subscriber->create_datareader(topic, fdds::DATAREADER_QOS_DEFAULT);
+  if (writer == nullptr || reader == nullptr) return fail("cannot create the writer or reader");
   std::cout << "ready" << std::endl;
 
   foreign::Path path;

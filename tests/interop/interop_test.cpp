@@ -3,25 +3,28 @@
 //  - Eclipse Cyclone DDS, another DDS implementation (react_cyclone_peer, C, with the types its
 //    idlc generates from idl/), reading what the fleet sends with the values Fast DDS delivers,
 //    and writing react/obstacles that react_inspect echo accepts or rejects per reason;
-//  - a Fast DDS application that announces complete TypeObjects of its own type, which crashed
-//    Fast DDS 2.9 participants that did not know the type (react_inspect list, every sample).
+//  - a Fast DDS application that announces complete TypeObjects of its own type, which crash a
+//    Fast DDS 2.9 participant that does not know the type unless it drops them as REACT's do.
 // Timeouts only bound how long a failure takes to show; nothing asserts speed.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
+#include "all_topics.hpp"
 #include "child_process.hpp"
 #include "react/dds/participant.hpp"
 #include "system_run.hpp"
@@ -38,66 +41,63 @@ const std::string kInspect = REACT_INSPECT;
 const std::string kCyclonePeer = REACT_CYCLONE_PEER;
 const std::string kTypeObjectPeer = REACT_TYPEOBJECT_PEER;
 const std::filesystem::path kConfig = std::filesystem::path(REACT_SOURCE_DIR) / "config";
+constexpr std::size_t kRobots = 7;
 
-// The seven topics and the participants that write them in the simulation.
+// Who writes each topic in the simulation.
+const std::string kAgents =
+    "react_agent/1, react_agent/2, react_agent/3, react_agent/4, react_agent/5, react_agent/6, "
+    "react_agent/7";
 const std::map<std::string, std::string> kWriters = {
-    {"react/agent_status",
-     "react_agent/1, react_agent/2, react_agent/3, react_agent/4, "
-     "react_agent/5, react_agent/6, react_agent/7"},
+    {"react/agent_status", kAgents},
     {"react/formation", "react_manager"},
     {"react/map", "react_sim_bridge"},
     {"react/obstacles", "react_sim_bridge"},
     {"react/robot_state", "react_sim_bridge"},
     {"react/scan", "react_sim_bridge"},
-    {"react/trajectory",
-     "react_agent/1, react_agent/2, react_agent/3, react_agent/4, "
-     "react_agent/5, react_agent/6, react_agent/7"},
+    {"react/trajectory", kAgents},
 };
-const std::map<std::string, std::string> kTypes = {
-    {"react/agent_status", "react::msg::AgentStatus"},
-    {"react/formation", "react::msg::Formation"},
-    {"react/map", "react::msg::OccupancyGrid"},
-    {"react/obstacles", "react::msg::TrackedObstacles"},
-    {"react/robot_state", "react::msg::RobotState"},
-    {"react/scan", "react::msg::LaserScan"},
-    {"react/trajectory", "react::msg::Trajectory"},
-};
+
+// Written once and kept for late joiners (transient local), not streamed.
+bool published_once(const std::string& topic) {
+  return topic == "react/formation" || topic == "react/map";
+}
 
 std::vector<std::string> with(std::string program, std::vector<std::string> args) {
   args.insert(args.begin(), std::move(program));
   return args;
 }
 
-// The convergence scenario at a third of its speed and with time to spare: the fleet must
-// still be driving when every check against it is done, on a loaded machine too.
-std::filesystem::path slow_convergence() {
-  std::ifstream in(kConfig / "scenarios/convergence.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
-  yaml = std::regex_replace(yaml, std::regex("map: \\.\\./"), "map: " + kConfig.string() + "/");
-  yaml = std::regex_replace(yaml, std::regex("speed: 0\\.3 "), "speed: 0.1 ");
-  yaml = std::regex_replace(yaml, std::regex("duration_s: [0-9.]+"), "duration_s: 300");
-  const std::filesystem::path file = std::filesystem::temp_directory_path() /
-                                     ("interop-" + std::to_string(test_domain_id()) + ".yaml");
-  std::ofstream(file) << yaml;
-  return file;
+// `text` with `pattern` replaced; throws if it does not occur (the shipped file changed).
+std::string replaced(const std::string& text, const std::string& pattern,
+                     const std::string& replacement) {
+  const std::regex re(pattern);
+  if (!std::regex_search(text, re)) throw std::runtime_error("no '" + pattern + "' to replace");
+  return std::regex_replace(text, re, replacement);
 }
 
-// How many processes have `file` on their command line (/proc/PID/cmdline).
-int processes_using(const std::filesystem::path& file) {
-  int count = 0;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
-    std::ifstream in(entry.path() / "cmdline");
-    std::string cmdline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (cmdline.find(file.string()) != std::string::npos) ++count;
+// Runs `react_inspect list --duration 2` (argv, env) until `complete(lines)` holds: discovery on
+// a loaded machine takes its time. Success, or the last output and why.
+template <class Complete>
+::testing::AssertionResult list_until(const std::vector<std::string>& argv,
+                                      const std::vector<std::string>& env, Complete complete) {
+  std::string output;
+  const auto deadline = std::chrono::steady_clock::now() + 2 * kGenerous;
+  while (std::chrono::steady_clock::now() < deadline) {
+    ChildProcess list(argv, env, Stderr::kCapture);
+    const std::vector<std::string> lines = list.remaining_lines(kGenerous);
+    if (list.wait(kGenerous) != 0) {
+      return ::testing::AssertionFailure() << "list failed: " << list.stderr_text();
+    }
+    if (complete(lines)) return ::testing::AssertionSuccess();
+    output.clear();
+    for (const std::string& line : lines) output += line + "\n";
   }
-  return count;
+  return ::testing::AssertionFailure() << "the last list:\n" << output;
 }
 
-const std::set<std::string> kKeyed = {"react/agent_status", "react/robot_state", "react/scan",
-                                      "react/trajectory"};
-
+// The fleet of the convergence scenario, kept running until the test ends: its goal is moved
+// off the route, so that the formation drives the route, then stands at its end for as long
+// as the test needs, instead of ending the run at the goal.
 class RunningFleet : public ::testing::Test {
  public:
   // react_inspect ARGS against the fleet (its react.yaml: domain, profile, robot ids).
@@ -116,40 +116,62 @@ class RunningFleet : public ::testing::Test {
   }
 
  protected:
-  RunningFleet() : fleet_(options()) {}
+  RunningFleet() : scenario_(endless_convergence()), fleet_(options(scenario_)) {}
+  ~RunningFleet() override { std::filesystem::remove(scenario_); }
 
-  static SystemRunOptions options() {
+  static std::filesystem::path endless_convergence() {
+    std::ifstream in(kConfig / "scenarios/convergence.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string yaml = replaced(text.str(), "map: \\.\\./", "map: " + kConfig.string() + "/");
+    yaml = replaced(yaml, "duration_s: [0-9.]+", "duration_s: 3600");
+    yaml = replaced(yaml, "position: \\[7\\.6, 2\\.5\\]", "position: [7.6, 4.5]");
+    const std::filesystem::path file = std::filesystem::temp_directory_path() /
+                                       ("interop-" + std::to_string(test_domain_id()) + ".yaml");
+    std::ofstream(file) << yaml;
+    return file;
+  }
+  static SystemRunOptions options(const std::filesystem::path& scenario) {
     SystemRunOptions o;
-    o.scenario = slow_convergence();
+    o.scenario = scenario;
     return o;
   }
 
-  // Runs react_inspect list until it shows the whole fleet: every topic written by its
-  // processes, with react's types (discovery on a loaded machine takes its time).
-  ::testing::AssertionResult wait_for_the_whole_fleet() {
-    std::string output;
-    const auto deadline = std::chrono::steady_clock::now() + 2 * kGenerous;
-    while (std::chrono::steady_clock::now() < deadline) {
-      ChildProcess list = inspect({"list", "--duration", "2"});
-      const std::vector<std::string> lines = list.remaining_lines(kGenerous);
-      if (list.wait(kGenerous) != 0) {
-        return ::testing::AssertionFailure() << "list failed: " << list.stderr_text();
+  // Waits until react_inspect list shows the whole fleet: every topic with react's type and
+  // the processes that write it.
+  ::testing::AssertionResult wait_for_the_whole_fleet() const {
+    std::map<std::string, std::string> type_of;
+    for (const TopicNames& topic : every_topic()) type_of[topic.name] = topic.type_name;
+    return list_until(inspect_argv({"list", "--duration", "2"}), env(),
+                      [&](const std::vector<std::string>& lines) {
+                        std::size_t complete = 0;
+                        for (std::size_t i = 0; i + 1 < lines.size(); ++i) {
+                          for (const auto& [topic, writers] : kWriters) {
+                            const std::string heading = topic + " [" + type_of.at(topic) + "] ";
+                            complete += lines[i].rfind(heading, 0) == 0 &&
+                                        lines[i].find('(') == std::string::npos &&
+                                        lines[i + 1] == "  writers: " + writers;
+                          }
+                        }
+                        return complete == kWriters.size();
+                      });
+  }
+
+  // Waits until a plan of every robot arrived: the formation has started and the fleet drives.
+  ::testing::AssertionResult wait_for_every_robots_plan() const {
+    ChildProcess echo = inspect({"echo", "react/trajectory", "--json"});
+    std::set<int> robots;
+    while (robots.size() < kRobots) {
+      const std::optional<std::string> line = echo.read_line(kGenerous);
+      if (!line) {
+        return ::testing::AssertionFailure() << "plans of " << robots.size() << " robots only\n"
+                                             << echo.stderr_text();
       }
-      output.clear();
-      std::size_t complete = 0;
-      for (std::size_t i = 0; i < lines.size(); ++i) {
-        output += lines[i] + "\n";
-        for (const auto& [topic, writers] : kWriters) {
-          const std::string heading = topic + " [" + kTypes.at(topic) + "] ";
-          if (lines[i].rfind(heading, 0) == 0 && lines[i].find('(') == std::string::npos &&
-              i + 1 < lines.size() && lines[i + 1] == "  writers: " + writers) {
-            ++complete;
-          }
-        }
-      }
-      if (complete == kWriters.size()) return ::testing::AssertionSuccess();
+      robots.insert(json::parse(*line).at("robot_id").get<int>());
     }
-    return ::testing::AssertionFailure() << "the last list:\n" << output;
+    echo.signal(SIGINT);
+    echo.wait(kGenerous);
+    return ::testing::AssertionSuccess();
   }
 
   // Stops the fleet: none of its processes may outlive the launcher.
@@ -158,22 +180,27 @@ class RunningFleet : public ::testing::Test {
     EXPECT_EQ(processes_using(fleet_.config_file()), 0);
   }
 
+  std::filesystem::path scenario_;
   SystemRun fleet_;
 };
 
 // Every line `child` prints until it exits, read on a thread of its own (so that a fast topic
-// never fills the pipe while the test waits for something else).
+// never fills the pipe while the test waits for something else). Destroyed early (a failed
+// assertion), it kills the child to end the thread.
 class LineCollector {
  public:
   explicit LineCollector(ChildProcess& child)
-      : thread_([this, &child] {
-          while (std::optional<std::string> line = child.read_line(kGenerous)) {
+      : child_(child), thread_([this] {
+          while (std::optional<std::string> line = child_.read_line(kGenerous)) {
             std::lock_guard lock(mutex_);
             lines_.push_back(*line);
           }
         }) {}
   ~LineCollector() {
-    if (thread_.joinable()) thread_.join();
+    if (thread_.joinable()) {
+      child_.signal(SIGKILL);
+      thread_.join();
+    }
   }
   LineCollector(const LineCollector&) = delete;
   LineCollector& operator=(const LineCollector&) = delete;
@@ -182,7 +209,7 @@ class LineCollector {
     std::lock_guard lock(mutex_);
     return lines_.size();
   }
-  // Joins the reading thread: the child must have exited (or be about to).
+  // Every line: the child must have exited (or be about to).
   std::vector<std::string> finish() {
     if (thread_.joinable()) thread_.join();
     std::lock_guard lock(mutex_);
@@ -190,61 +217,76 @@ class LineCollector {
   }
 
  private:
+  ChildProcess& child_;
   mutable std::mutex mutex_;
   std::vector<std::string> lines_;
   std::thread thread_;
 };
 
-// "robot 3: 12 samples" lines of one hz window: robot -> samples.
-std::map<int, int> robots_in(const std::vector<std::string>& hz_lines) {
+// What one window of `react_inspect hz` says per robot ("  robot 3: 12 samples ..."):
+// robot -> samples.
+std::map<int, int> robot_samples(const std::vector<std::string>& window) {
   const std::regex robot(R"(^  robot ([0-9]+): ([0-9]+) samples?)");
   std::map<int, int> samples;
-  for (const std::string& line : hz_lines) {
+  for (const std::string& line : window) {
     std::smatch match;
-    if (std::regex_search(line, match, robot)) samples[std::stoi(match[1])] += std::stoi(match[2]);
+    if (std::regex_search(line, match, robot)) samples[std::stoi(match[1])] = std::stoi(match[2]);
   }
   return samples;
 }
 
+// Reads `hz` window by window until one shows what a running fleet must: every robot with
+// samples (keyed topics) or samples at all (a streamed unkeyed one), or any window (a topic
+// written once). Then stops it; false if no such window came.
+bool hz_shows_the_fleet(ChildProcess& hz, const TopicNames& topic) {
+  std::vector<std::string> window;
+  bool shown = false;
+  while (!shown) {
+    const std::optional<std::string> line = hz.read_line(kGenerous);
+    if (!line) break;
+    if (line->rfind("window ", 0) == 0) window.clear();
+    window.push_back(*line);
+    if (!topic.keyed) {
+      shown = window.size() == 1 &&
+              (published_once(topic.name) || line->find(": 0 samples") == std::string::npos);
+    } else {
+      const std::map<int, int> robots = robot_samples(window);
+      shown = robots.size() == kRobots &&
+              std::all_of(robots.begin(), robots.end(), [](const auto& r) { return r.second > 0; });
+    }
+  }
+  hz.signal(SIGINT);
+  return hz.wait(kGenerous) == 0 && shown;
+}
+
 TEST_F(RunningFleet, InspectListsEchoesAndMeasuresEveryTopic) {
   ASSERT_TRUE(wait_for_the_whole_fleet());
+  ASSERT_TRUE(wait_for_every_robots_plan());
 
-  // echo and hz on every topic at once. Formation and map are published once (transient
-  // local), the others continuously.
+  // echo and hz on every topic at once.
   std::map<std::string, std::unique_ptr<ChildProcess>> echoes, rates;
-  for (const auto& [topic, writers] : kWriters) {
-    const bool once = topic == "react/formation" || topic == "react/map";
-    echoes[topic] = std::make_unique<ChildProcess>(
-        inspect_argv({"echo", topic, "--json", "--count", once ? "1" : "3"}), env(),
-        Stderr::kCapture);
-    rates[topic] = std::make_unique<ChildProcess>(
-        inspect_argv({"hz", topic, "--window", "2", "--duration", "4"}), env(), Stderr::kCapture);
+  for (const TopicNames& topic : every_topic()) {
+    echoes[topic.name] =
+        std::make_unique<ChildProcess>(inspect_argv({"echo", topic.name, "--json", "--count",
+                                                     published_once(topic.name) ? "1" : "3"}),
+                                       env(), Stderr::kCapture);
+    rates[topic.name] = std::make_unique<ChildProcess>(
+        inspect_argv({"hz", topic.name, "--window", "1"}), env(), Stderr::kCapture);
   }
   for (auto& [topic, echo] : echoes) {
     SCOPED_TRACE(topic);
     const std::vector<std::string> lines = echo->remaining_lines(kGenerous);
     EXPECT_EQ(echo->wait(kGenerous), 0) << echo->stderr_text();
-    const std::size_t expected = topic == "react/formation" || topic == "react/map" ? 1 : 3;
-    ASSERT_EQ(lines.size(), expected) << echo->stderr_text();
+    ASSERT_EQ(lines.size(), published_once(topic) ? 1U : 3U) << echo->stderr_text();
     for (const std::string& line : lines) EXPECT_TRUE(json::parse(line).is_object()) << line;
     EXPECT_NE(echo->stderr_text().find(" printed, 0 rejected"), std::string::npos)
         << echo->stderr_text();
   }
-  for (auto& [topic, hz] : rates) {
-    SCOPED_TRACE(topic);
-    const std::vector<std::string> lines = hz->remaining_lines(kGenerous);
-    EXPECT_EQ(hz->wait(kGenerous), 0) << hz->stderr_text();
-    ASSERT_FALSE(lines.empty()) << hz->stderr_text();
-    EXPECT_EQ(lines.front().rfind("window ", 0), 0U) << lines.front();
-    if (kKeyed.count(topic) == 1) {
-      // Every robot of the fleet, each with samples.
-      const std::map<int, int> robots = robots_in(lines);
-      ASSERT_EQ(robots.size(), 7U) << lines.back();
-      for (const auto& [robot, samples] : robots) EXPECT_GT(samples, 0) << "robot " << robot;
-    } else if (topic != "react/formation" && topic != "react/map") {
-      EXPECT_EQ(lines.front().find(": 0 samples"), std::string::npos) << lines.front();
-    }
-    EXPECT_NE(hz->stderr_text().find(", 0 rejected"), std::string::npos) << hz->stderr_text();
+  for (const TopicNames& topic : every_topic()) {
+    SCOPED_TRACE(topic.name);
+    ChildProcess& hz = *rates.at(topic.name);
+    EXPECT_TRUE(hz_shows_the_fleet(hz, topic)) << hz.stderr_text();
+    EXPECT_NE(hz.stderr_text().find(", 0 rejected"), std::string::npos) << hz.stderr_text();
   }
 }
 
@@ -328,6 +370,7 @@ void expect_cyclone_reads_like_fast_dds(const RunningFleet& fleet, ChildProcess 
 
 TEST_F(RunningFleet, CycloneDdsReadsWhatTheFleetSends) {
   ASSERT_TRUE(wait_for_the_whole_fleet());
+  ASSERT_TRUE(wait_for_every_robots_plan());
   {
     SCOPED_TRACE("react/robot_state");
     expect_cyclone_reads_like_fast_dds(*this, inspect({"echo", "react/robot_state", "--json"}),
@@ -363,8 +406,8 @@ TEST_F(RunningFleet, CycloneDdsReadsWhatTheFleetSends) {
 // Cyclone DDS writes react/obstacles, round after round: one well-formed sample (seq 10 r) and
 // one breaking each of four rules. react_inspect echo, validating as the fleet's processes do,
 // prints the well-formed ones with the values Cyclone DDS wrote and rejects the others, counted
-// per reason. The first sample it gets may be a round's out-of-order one (seq 10 r - 5): with
-// nothing before it, it is in order.
+// per reason. The first sample it gets may be an out-of-order one (seq 5): with nothing before
+// it, it is in order.
 TEST(CycloneDdsWriter, WellFormedSamplesAreAcceptedAndMalformedOnesRejectedPerReason) {
   const std::vector<std::string> env = {"REACT_DOMAIN_ID=" + std::to_string(test_domain_id())};
   ChildProcess echo(with(kInspect, {"echo", "react/obstacles", "--json", "--count", "10"}), env,
@@ -389,7 +432,7 @@ TEST(CycloneDdsWriter, WellFormedSamplesAreAcceptedAndMalformedOnesRejectedPerRe
     SCOPED_TRACE(printed[i]);
     const json j = json::parse(printed[i]);
     const auto seq = j.at("seq").get<std::uint64_t>();
-    if (i == 0 && seq % 10 == 5) continue;  // an out-of-order sample, first to arrive
+    if (i == 0 && seq == 5) continue;  // an out-of-order sample, first to arrive
     ASSERT_EQ(well_formed.count(seq), 1U);
     const json& w = well_formed.at(seq);
     EXPECT_EQ(j.at("stamp"), w.at("stamp_ns"));
@@ -420,6 +463,7 @@ TEST(FastDdsTypeObjects, AnnouncingThemDoesNotCrashReactParticipants) {
   ASSERT_TRUE(peer.wait_for_line("ready", kGenerous)) << peer.stderr_text();
 
   std::mutex mutex;
+  std::condition_variable changed;
   std::set<std::string> writers;  // "topic [type]" of every writer discovered
   dds::ParticipantOptions options;
   options.name = "interop_test";
@@ -428,28 +472,20 @@ TEST(FastDdsTypeObjects, AnnouncingThemDoesNotCrashReactParticipants) {
     if (event.kind != dds::DiscoveryEvent::Kind::kWriterSeen) return;
     std::lock_guard lock(mutex);
     writers.insert(event.topic + " [" + event.type + "]");
+    changed.notify_all();
   });
+  {
+    std::unique_lock lock(mutex);
+    EXPECT_TRUE(changed.wait_for(
+        lock, kGenerous, [&] { return writers.count("foreign/path [foreign::Path]") == 1; }));
+  }
 
   const std::string expected =
       "foreign/path [foreign::Path] 1 writer, 1 reader (not a react topic)";
-  std::string output;
-  bool listed = false;
-  const auto deadline = std::chrono::steady_clock::now() + kGenerous;
-  while (!listed && std::chrono::steady_clock::now() < deadline) {
-    ChildProcess list(with(kInspect, {"list", "--duration", "2"}), env, Stderr::kCapture);
-    const std::vector<std::string> lines = list.remaining_lines(kGenerous);
-    ASSERT_EQ(list.wait(kGenerous), 0) << list.stderr_text();
-    output.clear();
-    for (const std::string& line : lines) {
-      output += line + "\n";
-      listed = listed || line == expected;
-    }
-  }
-  EXPECT_TRUE(listed) << output;
-  {
-    std::lock_guard lock(mutex);
-    EXPECT_EQ(writers.count("foreign/path [foreign::Path]"), 1U);
-  }
+  EXPECT_TRUE(list_until(with(kInspect, {"list", "--duration", "2"}), env,
+                         [&](const std::vector<std::string>& lines) {
+                           return std::find(lines.begin(), lines.end(), expected) != lines.end();
+                         }));
   EXPECT_FALSE(peer.wait(0ms).has_value()) << "the peer ended: " << peer.stderr_text();
 }
 

@@ -65,6 +65,7 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv,
   close(fds[1]);
   if (rc != 0) {
     close(fds[0]);
+    if (!stderr_file_.empty()) std::remove(stderr_file_.c_str());
     throw std::runtime_error("posix_spawn " + argv[0] + ": " + std::strerror(rc));
   }
   stdout_fd_ = fds[0];

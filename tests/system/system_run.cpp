@@ -5,6 +5,7 @@
 #include <chrono>
 #include <csignal>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <regex>
 #include <sstream>
@@ -97,16 +98,21 @@ int SystemRun::domain_id() const { return test_domain_id(); }
 
 SystemRunResult SystemRun::wait(std::chrono::seconds limit) {
   const std::optional<int> code = launcher_->wait(limit);
-  if (!code) {
-    launcher_->signal(SIGTERM);  // the launcher stops its processes
-    launcher_->wait(std::chrono::seconds(10));
-  }
+  if (!code) terminate();
   return finish(code);  // no code: it did not end in time
 }
 
-SystemRunResult SystemRun::stop() {
-  launcher_->signal(SIGTERM);
-  return finish(launcher_->wait(std::chrono::seconds(20)));
+SystemRunResult SystemRun::stop() { return finish(terminate()); }
+
+std::optional<int> SystemRun::terminate() {
+  launcher_->signal(SIGTERM);  // the launcher stops its processes
+  const std::optional<int> code = launcher_->wait(std::chrono::seconds(20));
+  if (!code) {
+    launcher_->signal(SIGKILL);
+    launcher_->wait(std::chrono::seconds(10));
+    processes_using(config_file_, SIGKILL);
+  }
+  return code;
 }
 
 SystemRunResult SystemRun::finish(std::optional<int> exit_code) {
@@ -132,6 +138,21 @@ SystemRunResult SystemRun::finish(std::optional<int> exit_code) {
 SystemRunResult run_system(const SystemRunOptions& options) {
   const config::ScenarioConfig scenario = config::load_scenario(options.scenario);
   return SystemRun(options).wait(std::chrono::seconds(static_cast<int>(scenario.duration_s) + 120));
+}
+
+int processes_using(const std::filesystem::path& file, int signal) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(entry.path() / "cmdline");
+    const std::string cmdline((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
+    if (cmdline.find(file.string()) == std::string::npos) continue;
+    ++count;
+    if (signal != 0) kill(std::stoi(name), signal);
+  }
+  return count;
 }
 
 double metric(const nlohmann::json& metrics, const std::string& key) {

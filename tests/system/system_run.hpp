@@ -51,8 +51,11 @@ class SystemRun {
   SystemRunResult wait(std::chrono::seconds limit);
   // Ends the run now: SIGTERM, then the results.
   SystemRunResult stop();
+  // Both: a launcher that does not end within 20 s of SIGTERM is killed with every process
+  // of the run (processes_using its react.yaml), so that none outlives the test.
 
  private:
+  std::optional<int> terminate();  // SIGTERM; the launcher's exit code if it ended
   SystemRunResult finish(std::optional<int> exit_code);
 
   std::filesystem::path config_file_;
@@ -60,6 +63,10 @@ class SystemRun {
   std::unique_ptr<ChildProcess> launcher_;
   bool finished_ = false;
 };
+
+// How many processes have `file` on their command line (/proc/PID/cmdline): a run's processes
+// all have its react.yaml. With `signal` (e.g. SIGKILL) each of them gets it.
+int processes_using(const std::filesystem::path& file, int signal = 0);
 
 // A whole run: SystemRun, waiting at most the scenario's duration plus two minutes.
 SystemRunResult run_system(const SystemRunOptions& options);

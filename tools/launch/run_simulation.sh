@@ -167,6 +167,7 @@ fi
 set +e
 wait "$bridge_pid"
 code=$?
+bridge_pid=""  # reaped: its pid may belong to another process by the time cleanup runs
 set -e
 
 # Clean shutdown: SIGTERM, and every process must exit 0 on it within 5 s.
