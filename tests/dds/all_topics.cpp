@@ -23,16 +23,13 @@ TrackedObstacles expected(const TrackedObstacles& o) { return make_obstacles(o.s
 OccupancyGrid expected(const OccupancyGrid& m) { return make_map(m.stamp); }
 AgentStatus expected(const AgentStatus& s) { return make_agent_status(s.robot_id, s.seq); }
 
-template <class... Topic>
-std::vector<TopicNames> names_of() {
-  return {TopicNames{std::string(Topic::kName), std::string(Topic::kTypeName), Topic::kKeyed}...};
-}
-
 }  // namespace
 
 std::vector<TopicNames> every_topic() {
-  return names_of<dds::AgentStatusTopic, dds::FormationTopic, dds::MapTopic, dds::ObstaclesTopic,
-                  dds::RobotStateTopic, dds::ScanTopic, dds::TrajectoryTopic>();
+  return []<class... Topic>(std::tuple<Topic...>*) {
+    return std::vector<TopicNames>{
+        {std::string(Topic::kName), std::string(Topic::kTypeName), Topic::kKeyed}...};
+  }(static_cast<dds::AllTopics*>(nullptr));
 }
 
 AllTopicsPublisher::AllTopicsPublisher(dds::Participant& participant)

@@ -24,7 +24,7 @@ struct TopicNames {
   bool keyed = false;     // by robot id
 };
 
-// Every topic of topics.hpp, by name.
+// Every topic of topics.hpp (dds::AllTopics).
 std::vector<TopicNames> every_topic();
 
 class AllTopicsPublisher {

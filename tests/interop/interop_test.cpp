@@ -62,6 +62,11 @@ bool published_once(const std::string& topic) {
   return topic == "react/formation" || topic == "react/map";
 }
 
+// The environment of a child on `domain`.
+std::vector<std::string> on_domain(int domain) {
+  return {"REACT_DOMAIN_ID=" + std::to_string(domain)};
+}
+
 std::vector<std::string> with(std::string program, std::vector<std::string> args) {
   args.insert(args.begin(), std::move(program));
   return args;
@@ -111,9 +116,7 @@ class RunningFleet : public ::testing::Test {
   ChildProcess cyclone(const std::vector<std::string>& args) const {
     return ChildProcess(with(kCyclonePeer, args), env(), Stderr::kCapture);
   }
-  std::vector<std::string> env() const {
-    return {"REACT_DOMAIN_ID=" + std::to_string(fleet_.domain_id())};
-  }
+  std::vector<std::string> env() const { return on_domain(fleet_.domain_id()); }
 
  protected:
   RunningFleet() : scenario_(endless_convergence()), fleet_(options(scenario_)) {}
@@ -409,7 +412,7 @@ TEST_F(RunningFleet, CycloneDdsReadsWhatTheFleetSends) {
 // per reason. The first sample it gets may be an out-of-order one (seq 5): with nothing before
 // it, it is in order.
 TEST(CycloneDdsWriter, WellFormedSamplesAreAcceptedAndMalformedOnesRejectedPerReason) {
-  const std::vector<std::string> env = {"REACT_DOMAIN_ID=" + std::to_string(test_domain_id())};
+  const std::vector<std::string> env = on_domain(test_domain_id());
   ChildProcess echo(with(kInspect, {"echo", "react/obstacles", "--json", "--count", "10"}), env,
                     Stderr::kCapture);
   ChildProcess writer(with(kCyclonePeer, {"write-obstacles", "--malformed"}), env,
@@ -458,7 +461,7 @@ TEST(CycloneDdsWriter, WellFormedSamplesAreAcceptedAndMalformedOnesRejectedPerRe
 // struct holding a sequence of another struct): a REACT participant hears of its endpoints and
 // carries on, and react_inspect list prints its topic with its type name as a foreign one.
 TEST(FastDdsTypeObjects, AnnouncingThemDoesNotCrashReactParticipants) {
-  const std::vector<std::string> env = {"REACT_DOMAIN_ID=" + std::to_string(test_domain_id())};
+  const std::vector<std::string> env = on_domain(test_domain_id());
   ChildProcess peer({kTypeObjectPeer}, env, Stderr::kCapture);
   ASSERT_TRUE(peer.wait_for_line("ready", kGenerous)) << peer.stderr_text();
 

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <string_view>
+#include <tuple>
 
 #include "react/core/agent_status.hpp"
 #include "react/core/formation.hpp"
@@ -113,5 +114,9 @@ struct AgentStatusTopic {
   static std::uint64_t sequence(const Sample& s) { return s.seq; }
   static TopicQos qos();
 };
+
+// Every topic above, for code that visits them all (react_inspect, tests).
+using AllTopics = std::tuple<FormationTopic, TrajectoryTopic, RobotStateTopic, ScanTopic,
+                             ObstaclesTopic, MapTopic, AgentStatusTopic>;
 
 }  // namespace react::dds

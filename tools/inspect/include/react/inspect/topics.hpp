@@ -10,9 +10,7 @@
 // The react topics react_inspect can echo and measure, by their DDS names.
 namespace react::inspect {
 
-using AllTopics =
-    std::tuple<dds::FormationTopic, dds::TrajectoryTopic, dds::RobotStateTopic, dds::ScanTopic,
-               dds::ObstaclesTopic, dds::MapTopic, dds::AgentStatusTopic>;
+using dds::AllTopics;
 
 // Calls `visitor.template operator()<Topic>()` for the topic named `name` (e.g.
 // "react/robot_state") and returns true, or returns false if no react topic has that name.
