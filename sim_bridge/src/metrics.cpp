@@ -174,9 +174,11 @@ void GroundTruthMetrics::add_step(TimeNs stamp, std::span<const RobotState> robo
                      robots[i].pose.position, now);
       }
     }
+    summary_.min_static_clearance = std::min(summary_.min_static_clearance, clearance);
     for (const auto& obstacle : obstacles.obstacles) {
       const double d = vehicle::signed_distance(body, obstacle.position) - obstacle.radius;
       clearance = std::min(clearance, d);
+      summary_.min_moving_clearance = std::min(summary_.min_moving_clearance, d);
       if (d < 0.0) {
         note_contact({With::kDynamicObstacle, id, obstacle.id}, stamp, robots[i].pose.position,
                      now);

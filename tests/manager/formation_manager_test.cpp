@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
 #include <limits>
 #include <set>
 
@@ -234,6 +235,27 @@ TEST(FormationManager, SetupFromTheTransitionScenario) {
   EXPECT_EQ(d->formation.columns, 3);
   // The scenario's starts are the three-column layout about the route start: nobody moves.
   EXPECT_EQ(d->makespan, 0);
+}
+
+TEST(FormationManager, BoxesAsDiscs) {
+  // A 10 m x 0.2 m wall along x: 50 discs of radius hypot(0.2, 0.2) / 2 that cover it and
+  // leave the width beside it free (one disc round it would reach 5 m across).
+  std::vector<DiscObstacle> discs;
+  append_box_discs(config::BoxObstacle{{5.0, 2.6}, {10.0, 0.2}, 0.0}, discs);
+  ASSERT_EQ(discs.size(), 50u);
+  for (const DiscObstacle& d : discs) {
+    EXPECT_NEAR(d.radius, 0.5 * std::hypot(0.2, 0.2), 1e-12);
+    EXPECT_NEAR(d.center.y(), 2.6, 1e-12);
+  }
+  EXPECT_NEAR(discs.front().center.x(), 0.1, 1e-12);
+  EXPECT_NEAR(discs.back().center.x(), 9.9, 1e-12);
+  // Turned by 90 degrees, a box taller than wide splits along its own long side.
+  discs.clear();
+  append_box_discs(config::BoxObstacle{{0.0, 0.0}, {0.5, 1.0}, std::numbers::pi / 2.0}, discs);
+  ASSERT_EQ(discs.size(), 2u);
+  EXPECT_NEAR(discs[0].center.x(), 0.25, 1e-12);
+  EXPECT_NEAR(discs[1].center.x(), -0.25, 1e-12);
+  EXPECT_NEAR(discs[0].center.y(), 0.0, 1e-12);
 }
 
 }  // namespace

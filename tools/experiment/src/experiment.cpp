@@ -5,10 +5,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
+#include <Eigen/Geometry>
 #include <map>
 #include <memory>
 #include <optional>
 #include <random>
+#include <set>
+#include <span>
 #include <vector>
 
 #include "react/agent/controller.hpp"
@@ -48,7 +52,127 @@ struct Robot {
   bool aeb = false;  // the AEB is braking
 };
 
+// The robots' sensed states (SensingOptions): each robot's true state kept for state_delay_s,
+// then read with noise.
+class SensedStates {
+ public:
+  SensedStates(const SensingOptions& options, double step_s, std::size_t robots)
+      : options_(options),
+        delay_steps_(static_cast<std::size_t>(std::lround(options.state_delay_s / step_s))),
+        history_(robots),
+        noise_(options.seed) {}
+
+  // Adds this step's true states and returns what the robots sense now.
+  const std::vector<vehicle::VehicleState>& sense(const std::vector<Robot>& robots) {
+    sensed_.resize(robots.size());
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      std::deque<vehicle::VehicleState>& past = history_[i];
+      past.push_back(robots[i].state);
+      while (past.size() > delay_steps_ + 1) past.pop_front();
+      vehicle::VehicleState& s = sensed_[i];
+      s = past.front();
+      s.pose.position.x() += options_.pose_sigma_m * normal_(noise_);
+      s.pose.position.y() += options_.pose_sigma_m * normal_(noise_);
+      s.pose.heading += options_.heading_sigma_rad * normal_(noise_);
+    }
+    return sensed_;
+  }
+
+  // Drops each ray's return with probability scan_dropout.
+  void drop_returns(LaserScan& scan) {
+    if (options_.scan_dropout <= 0.0) return;
+    for (float& range : scan.ranges) {
+      if (uniform_(noise_) < options_.scan_dropout) range = std::numeric_limits<float>::infinity();
+    }
+  }
+
+ private:
+  SensingOptions options_;
+  std::size_t delay_steps_;
+  std::vector<std::deque<vehicle::VehicleState>> history_;
+  std::vector<vehicle::VehicleState> sensed_;
+  std::mt19937_64 noise_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+};
+
+// The sensor's world pose for a robot at `pose` (the LiDAR's mount, LidarOptions::mount).
+Pose2 sensor_pose_at(const Pose2& pose, const Pose2& mount) {
+  Pose2 sensor;
+  sensor.position = pose.position + Eigen::Rotation2Dd(pose.heading) * mount.position;
+  sensor.heading = pose.heading + mount.heading;
+  return sensor;
+}
+
+// Finds the robots that stand off their slots (ProgressOptions).
+class ProgressMonitor {
+ public:
+  ProgressMonitor(const ProgressOptions& options, double tolerance)
+      : options_(options), tolerance_(tolerance) {}
+
+  // A new formation: every robot's count starts again.
+  void restart() { progress_.clear(); }
+
+  void add_step(TimeNs now, TimeNs run_start, const formation::MovingFormation& formation,
+                std::span<const RobotState> robots) {
+    for (const RobotState& robot : robots) {
+      const auto slot = formation.slot_index(robot.robot_id);
+      if (!slot) continue;
+      const double d = (robot.pose.position - formation.slot_position(*slot, now)).norm();
+      auto [it, added] = progress_.try_emplace(robot.robot_id, Progress{d, now});
+      Progress& p = it->second;
+      if (d <= tolerance_ || d < p.best - options_.progress_m) {
+        p = Progress{d, now};
+      } else if (now - p.since > from_seconds(options_.stuck_time_s) &&
+                 !reported_.contains(robot.robot_id)) {
+        reported_.insert(robot.robot_id);
+        stuck_.push_back({robot.robot_id, to_seconds(now - run_start), robot.pose.position, d});
+      }
+    }
+  }
+
+  const std::vector<StuckRobot>& stuck() const { return stuck_; }
+
+ private:
+  struct Progress {
+    double best = 0.0;  // the nearest it came to its slot since `since` [m]
+    TimeNs since = 0;   // when it last came progress_m closer
+  };
+  ProgressOptions options_;
+  double tolerance_;
+  std::map<RobotId, Progress> progress_;
+  std::set<RobotId> reported_;
+  std::vector<StuckRobot> stuck_;
+};
+
+// The smallest distance of a reference point to a moving obstacle's disc [m].
+double min_moving_distance(std::span<const RobotState> robots, const TrackedObstacles& obstacles) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const RobotState& r : robots) {
+    for (const TrackedObstacle& o : obstacles.obstacles)
+      best = std::min(best, (r.pose.position - o.position).norm() - o.radius);
+  }
+  return best;
+}
+
 }  // namespace
+
+Result<bool> validate(const SensingOptions& s) {
+  const auto bad = [](const char* field, double value) {
+    return Error{std::string("sensing: ") + field + " out of range: " + std::to_string(value)};
+  };
+  const auto at_least_0 = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  if (!at_least_0(s.pose_sigma_m)) return bad("pose_sigma_m", s.pose_sigma_m);
+  if (!at_least_0(s.heading_sigma_rad)) return bad("heading_sigma_rad", s.heading_sigma_rad);
+  if (!(at_least_0(s.state_delay_s) && s.state_delay_s <= 1.0))
+    return bad("state_delay_s", s.state_delay_s);
+  if (!at_least_0(s.scan_noise_m)) return bad("scan_noise_m", s.scan_noise_m);
+  if (!(at_least_0(s.scan_dropout) && s.scan_dropout < 1.0))
+    return bad("scan_dropout", s.scan_dropout);
+  if (!(at_least_0(s.track_lag_s) && s.track_lag_s <= 1.0))
+    return bad("track_lag_s", s.track_lag_s);
+  return true;
+}
 
 Result<config::ScenarioConfig> perturb_starts(const config::ScenarioConfig& scenario,
                                               const StartPerturbation& perturbation) {
@@ -74,6 +198,10 @@ Result<config::ScenarioConfig> perturb_starts(const config::ScenarioConfig& scen
 Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
                                         const ExperimentOptions& options) {
   const vehicle::VehicleOptions vehicle = config::vehicle_options(options.vehicle);
+  if (Result<bool> sensing = validate(options.sensing); !sensing.ok()) return sensing.error();
+  if (!(options.progress.stuck_time_s > 0.0 && options.progress.progress_m > 0.0)) {
+    return Error{"progress: stuck_time_s and progress_m must be > 0"};
+  }
 
   // The run's clock starts when the formation reference does, start_delay_s after the first
   // formation (as react_manager does it).
@@ -86,7 +214,10 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
   Result<sim::ScriptedObstacles> scripted =
       sim::ScriptedObstacles::create(scenario.dynamic_obstacles, start);
   if (!scripted.ok()) return Error{scripted.error().message};
-  Result<sim::Lidar2D> lidar_created = sim::Lidar2D::create();
+  sim::LidarOptions lidar_options;
+  lidar_options.noise_stddev = options.sensing.scan_noise_m;
+  lidar_options.seed = options.sensing.seed;
+  Result<sim::Lidar2D> lidar_created = sim::Lidar2D::create(lidar_options);
   if (!lidar_created.ok()) return Error{lidar_created.error().message};
   sim::Lidar2D lidar = std::move(lidar_created).value();
   const sim::GridFreeSpace free_space(grid, lidar.options().occupied_threshold);
@@ -155,6 +286,10 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
   const TimeNs manager_period = period_of(options.manager_rate_hz);
   const TimeNs scan_period = period_of(options.scan_rate_hz);
   std::optional<TimeNs> goal_time;
+  SensedStates sensing(options.sensing, options.sim_step_s, robots.size());
+  std::vector<RobotState> sensed_states(robots.size());
+  ProgressMonitor progress(options.progress, scenario.goal.tolerance);
+  const TimeNs track_lag = from_seconds(options.sensing.track_lag_s);
 
   TimeNs last_step = 0;
   for (TimeNs now = 0; now <= start + end; now += step) {
@@ -165,6 +300,14 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
       vehicle::assign_to(robots[i].state, states[i]);
     }
     const TrackedObstacles obstacles = scripted->at(now);
+    // What the robots act on (SensingOptions).
+    const std::vector<vehicle::VehicleState>& sensed = sensing.sense(robots);
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      sensed_states[i].robot_id = robots[i].id;
+      sensed_states[i].stamp = now;
+      vehicle::assign_to(sensed[i], sensed_states[i]);
+    }
+    const TrackedObstacles tracks = scripted->at(std::max<TimeNs>(0, now - track_lag));
 
     for (const Robot& r : robots) positions[r.id] = r.state.pose.position;
 
@@ -182,6 +325,7 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
             formation::MovingFormation::create(decision->formation);
         if (!moving.ok()) return moving.error();
         formation = std::move(moving).value();
+        progress.restart();
         std::vector<RobotId> ids;
         for (const FormationSlot& slot : formation->formation().slots) ids.push_back(slot.robot_id);
         if (Result<bool> set = metrics.set_desired_formation(ids, formation->offsets());
@@ -206,9 +350,13 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
       for (const Robot& r : robots) {
         scene.robots.push_back({r.id, vehicle::footprint_at(r.state.pose, vehicle)});
       }
-      for (Robot& r : robots) {
-        r.scan_points = scan_points(lidar.scan(r.id, r.state.pose, now, scene));
-        agent::mask_robot_returns(r.scan_points, states, r.id, vehicle, now);
+      for (std::size_t i = 0; i < robots.size(); ++i) {
+        Robot& r = robots[i];
+        LaserScan scan = lidar.scan(r.id, r.state.pose, now, scene);
+        scan.sensor_pose = sensor_pose_at(sensed[i].pose, lidar.options().mount);
+        sensing.drop_returns(scan);
+        r.scan_points = scan_points(scan);
+        agent::mask_robot_returns(r.scan_points, sensed_states, r.id, vehicle, now);
       }
     }
 
@@ -224,10 +372,10 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
         }
         agent::PlanningInputs inputs;
         inputs.now = now;
-        inputs.state = r.state;
+        inputs.state = sensed[i];
         inputs.others = others;
         inputs.static_points = &r.scan_points;
-        inputs.obstacles = &obstacles;
+        inputs.obstacles = &tracks;
         const auto solve_start = std::chrono::steady_clock::now();
         Result<planning::PlannerOutput> out = r.planner->plan(inputs);
         plan_ms.push_back(std::chrono::duration<double, std::milli>(
@@ -262,12 +410,12 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
         Robot& r = robots[i];
         agent::ControlInputs inputs;
         inputs.now = now;
-        inputs.state = r.state;
+        inputs.state = sensed[i];
         inputs.trajectory = r.trajectory.pieces.empty() ? nullptr : &r.trajectory;
         inputs.scan_points = r.scan_points;
-        inputs.obstacles = obstacles.obstacles;
-        inputs.obstacles_stamp = obstacles.stamp;
-        inputs.robots = states;
+        inputs.obstacles = tracks.obstacles;
+        inputs.obstacles_stamp = tracks.stamp;
+        inputs.robots = sensed_states;
         inputs.self_id = r.id;
         const agent::ControlOutput out = r.controller->step(inputs);
         if (out.aeb.engaged) ++result.aeb_triggers;
@@ -279,7 +427,12 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
     }
 
     const bool running = now >= start;
-    if (running) metrics.add_step(now, states, obstacles);
+    if (running) {
+      metrics.add_step(now, states, obstacles);
+      result.min_moving_obstacle_distance =
+          std::min(result.min_moving_obstacle_distance, min_moving_distance(states, obstacles));
+      if (formation) progress.add_step(now, start, *formation, states);
+    }
     if (recorder && running) {
       for (const Robot& r : robots) activity[r.id] = {&r.trajectory, r.aeb, false};
       recorder->add_step(now, states, activity, formation ? &*formation : nullptr, obstacles,
@@ -303,6 +456,9 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
   }
 
   sim::take_ground_truth(metrics.summary(), start, result);
+  result.min_static_clearance = metrics.summary().min_static_clearance;
+  result.min_moving_clearance = metrics.summary().min_moving_clearance;
+  result.stuck_robots = progress.stuck();
   result.goal_reached = goal_time.has_value();
   if (!result.goal_reached && formation) {
     result.robots_off_slot =

@@ -8,6 +8,7 @@
 
 namespace react::config {
 struct ScenarioConfig;
+struct BoxObstacle;
 }
 
 // The manager's inputs from a scenario file (the only part of react_manager_core that knows
@@ -22,8 +23,14 @@ struct ManagerSetup {
 };
 
 // formation.* spacing, margin and initial_columns into `base`; static circles as discs, boxes
-// as the disc circumscribing them (conservative). Dynamic obstacles are not copied: the manager
+// as rows of discs (append_box_discs). Dynamic obstacles are not copied: the manager
 // sees them as tracked obstacles.
+// A box as the discs circumscribing the n near-square pieces it splits into along its long
+// side: they cover it and stick out at most (sqrt(2) - 1) / 2 of its short side beyond its
+// long faces; one disc round a long wall would block the whole width
+// (manager_test.cpp: BoxesAsDiscs).
+void append_box_discs(const config::BoxObstacle& box, std::vector<DiscObstacle>& discs);
+
 ManagerSetup setup_from_scenario(const config::ScenarioConfig& scenario,
                                  const ManagerOptions& base = {});
 

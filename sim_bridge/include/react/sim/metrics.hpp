@@ -76,6 +76,9 @@ struct MetricsSummary {
   // clearance_search_radius for the grid (kNone with no obstacle at all).
   double min_obstacle_clearance = kNone;
   TimeNs min_obstacle_clearance_stamp = 0;
+  // The same split: to the map and the static obstacles, and to the moving (dynamic) ones.
+  double min_static_clearance = kNone;
+  double min_moving_clearance = kNone;
   // Contacts (overlap, distance < 0) counted as events: a pair that touches over consecutive
   // steps counts once, and again if it separates and touches anew.
   int collisions = 0;

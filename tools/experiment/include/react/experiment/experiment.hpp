@@ -2,12 +2,15 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
+#include <vector>
 #include <optional>
 #include <string>
 
 #include "react/config/planner.hpp"
 #include "react/config/scenario.hpp"
 #include "react/config/vehicle.hpp"
+#include "react/core/ids.hpp"
 #include "react/core/result.hpp"
 #include "react/render/run_record.hpp"
 #include "react/sim/run_summary.hpp"
@@ -19,6 +22,31 @@
 // time cap is lifted so that its iterations, not the machine's speed, end every solve (plan_ms
 // still reports the wall time each solve took).
 namespace react::experiment {
+
+// What the robots sense, as real robots do: their own and the others' poses on react/robot_state
+// with noise and delay, LiDAR ranges with noise and dropouts, obstacle tracks that lag. The
+// planners and controllers act on what is sensed, the bodies and the metrics on the truth.
+// Defaults: exact and immediate. Deterministic: every draw comes from one generator seeded with
+// `seed`, in the harness's fixed order.
+struct SensingOptions {
+  double pose_sigma_m = 0.0;       // normal noise on each sensed position, x and y [m], >= 0
+  double heading_sigma_rad = 0.0;  // on each sensed heading [rad], >= 0
+  double state_delay_s = 0.0;      // age of the states a robot acts on [s], in [0, 1]
+  double scan_noise_m = 0.0;       // LiDAR range noise (LidarOptions::noise_stddev) [m], >= 0
+  double scan_dropout = 0.0;       // probability that a ray returns nothing, in [0, 1)
+  double track_lag_s = 0.0;        // age of the obstacle tracks [s], in [0, 1]
+  std::uint64_t seed = 0;          // of the noise; default 0
+};
+
+// An error naming the first bad field, else true.
+Result<bool> validate(const SensingOptions& sensing);
+
+// When a robot counts as stuck: it is farther than the goal tolerance from its slot and has not
+// come progress_m closer to it for stuck_time_s (a new formation starts the count again).
+struct ProgressOptions {
+  double stuck_time_s = 10.0;  // [s], > 0; default 10 (a robot may wait that long for a gap)
+  double progress_m = 0.05;    // [m], > 0; default 0.05
+};
 
 struct ExperimentOptions {
   config::PlannerConfig planner;  // planner.yaml (defaults if not loaded)
@@ -37,11 +65,29 @@ struct ExperimentOptions {
   double max_duration_s = 0.0;
   // Keep what the pictures need (ExperimentResult::record); default false.
   bool record = false;
+  SensingOptions sensing;
+  ProgressOptions progress;
+};
+
+// A robot that stood off its slot (ProgressOptions), when it was first found stuck.
+struct StuckRobot {
+  RobotId robot = 0;
+  double t_s = 0.0;                                    // since the run's start [s]
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  // where it stood [m]
+  double distance = 0.0;                               // from its slot [m]
 };
 
 // The metrics (sim::RunSummary, JSON keys in sim::to_json) and, with
 // ExperimentOptions::record, the run for render::render_run.
 struct ExperimentResult : sim::RunSummary {
+  std::vector<StuckRobot> stuck_robots;
+  // min_obstacle_clearance split (body to obstacle [m], MetricsSummary): to the map and the
+  // static obstacles, to the moving ones; +inf where there is none.
+  double min_static_clearance = std::numeric_limits<double>::infinity();
+  double min_moving_clearance = std::numeric_limits<double>::infinity();
+  // The smallest distance of a robot's reference point (rear-axle centre, what the planner's
+  // d_thr_obs bounds) to a moving obstacle's disc [m]; +inf without moving obstacles.
+  double min_moving_obstacle_distance = std::numeric_limits<double>::infinity();
   std::optional<render::RunRecord> record;
 };
 
