@@ -48,8 +48,10 @@ safety:                        # explicit collision check before a plan is used
   check_horizon_s: 1.5         # [s] ahead, >= 0 (0 = the whole plan): the plan is replaced every
                                #   cycle and its later part checked again before it is reached;
                                #   3 x the 0.5 s a stop from full speed takes
-  severity_time_s: 0.5         # [s], > 0: with nothing safe the least severe clearance breach
-                               #   is taken, depth / (time until it + this)
+  severity_time_s: 0.5         # [s], > 0: plans are ranked by how unsafe they are, the worst
+                               #   breach's depth / (time until it + this)
+  obstacle_horizon_s: 4.0      # [s], >= 0: tracked obstacles are checked this far ahead (a plan
+                               #   that stands in the way of one coming later is unsafe now)
 
 publication:                   # which new plans go on react/trajectory (send on delta)
   tolerance_m: 0.02            # [m], >= 0: a plan within this of the last one sent over the

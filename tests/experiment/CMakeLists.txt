@@ -1,8 +1,9 @@
-# react_experiment_tests: the in-process harness runs a paper scenario end to end, in simulated
-# time (deterministic, so the assertions are on the scenario's metrics, never on speed).
+# react_experiment_tests: the in-process harness runs the paper's scenarios and generated scenes
+# (Monte Carlo) end to end, in simulated time (deterministic, so the assertions are on the runs'
+# metrics, never on speed).
 react_test(react_experiment_tests
-  SOURCES experiment_test.cpp
-  DEPS react_experiment_core react_config
+  SOURCES experiment_test.cpp montecarlo_test.cpp
+  DEPS react_experiment_core react_config nlohmann_json::nlohmann_json
   LABELS experiment
   # Not a DDS test, but it keeps a core busy for seconds: sharing the DDS lock keeps it from
   # running beside the real-time multi-process tests (tests/system), which it would slow down.

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace react::planning {
 namespace {
 
@@ -259,6 +261,59 @@ TEST(ChooseSafeTrajectory, WithAnObstacleComingFromBehindTheRobotGetsOutOfItsWay
   EXPECT_NEAR(brake.position_at(from_seconds(1.5)).x(), 0.019, 1e-3);
   EXPECT_GT(clearance_severity(brake, 0, environment, {}), 0.15 / (1.5 + 0.5));
   EXPECT_EQ(clearance_severity(drive_off, 0, environment, {}), 0.0);
+}
+
+// The head-on case: a robot stands (its previous plan) where a disc coming head-on at 0.3 m/s
+// reaches it 2.5 s on, beyond the 1.5 s check horizon. Its candidate steps aside but ends
+// 5 mm inside a wall point's clearance. Over the obstacle horizon standing is far less safe
+// (0.45 m deep 4 s on) than the candidate (5 mm, 1 s on): the candidate is taken. Without the obstacle horizon
+// the standing plan passes and the robot stays in the obstacle's way.
+TEST(ChooseSafeTrajectory, HeadOnObstacleTheRobotStepsAsideRatherThanStandInItsWay) {
+  const std::vector<TrackedObstacle> obstacles = {
+      TrackedObstacle{1, {1.2, 0.0}, {-0.3, 0.0}, 0.15}};
+  const std::vector<Eigen::Vector2d> wall = {{0.0, 0.6 + 0.295}};
+  SafetyEnvironment environment;
+  environment.obstacles = &obstacles;
+  environment.static_points = &wall;
+  SafetyLimits limits;
+  limits.min_obstacle_clearance = 0.30;
+  limits.check_horizon_s = 1.5;
+  limits.obstacle_horizon_s = 4.0;
+  const PlannedTrajectory standing = line({0, 0}, {0, 0}, 4.0);
+  const PlannedTrajectory aside = line({0, 0}, {0, 0.6}, 1.0);
+  ASSERT_TRUE(check_trajectory(standing, 0, environment, limits).ok());
+  ASSERT_EQ(check_trajectory(aside, 0, environment, limits).violation,
+            Violation::kObstacleClearance);
+  EXPECT_NEAR(unsafety(standing, 0, environment, limits).clearance, 0.45 / 4.5, 1e-3);
+  EXPECT_NEAR(unsafety(aside, 0, environment, limits).clearance, 0.005 / 1.5, 1e-3);
+
+  const SafePlan plan = choose_safe_trajectory(aside, standing, {0, 0}, {0, 0}, {0, 0}, 0,
+                                               environment, limits);
+  EXPECT_EQ(plan.outcome, PlanOutcome::kLeastUnsafe);
+  EXPECT_EQ(plan.trajectory, aside);
+
+  limits.obstacle_horizon_s = 0.0;
+  const SafePlan short_sighted = choose_safe_trajectory(aside, standing, {0, 0}, {0, 0}, {0, 0},
+                                                        0, environment, limits);
+  EXPECT_EQ(short_sighted.outcome, PlanOutcome::kKeptPrevious);
+}
+
+// Between equal clearances the limits decide: a candidate 10 % over the speed limit's slack now
+// is 0.1 / 0.5 s over; its clearances are kept. It loses to a safe kept plan and wins over one
+// whose clearance breaks.
+TEST(Unsafety, LimitsRankOnlyBetweenEqualClearances) {
+  SafetyLimits limits;
+  const double speed = 1.1 * limits.max_speed * (1.0 + limits.tolerance);
+  const PlannedTrajectory fast = line({0, 0}, {speed, 0}, 1.0);
+  EXPECT_EQ(check_trajectory(fast, 0, {}, limits).violation, Violation::kSpeed);
+  const Unsafety u = unsafety(fast, 0, {}, limits);
+  EXPECT_EQ(u.clearance, 0.0);
+  EXPECT_NEAR(u.limits, 0.1 / 0.5, 1e-9);
+  EXPECT_TRUE(unsafety(line({0, 0}, {0.5, 0}, 1.0), 0, {}, limits).zero());
+  EXPECT_TRUE(std::isinf(unsafety(PlannedTrajectory{}, 0, {}, limits).clearance));
+  EXPECT_TRUE((Unsafety{0.0, 0.2}).less_than(Unsafety{0.001, 0.0}));
+  EXPECT_TRUE((Unsafety{0.0, 0.1}).less_than(Unsafety{0.0, 0.2}));
+  EXPECT_FALSE((Unsafety{0.0, 0.1}).less_than(Unsafety{0.0, 0.1}));
 }
 
 }  // namespace

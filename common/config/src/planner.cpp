@@ -78,6 +78,7 @@ PlannerConfig read_planner(const detail::Document& document) {
                                           format_number(planner.safety.check_horizon_s));
   }
   safety.optional("severity_time_s", planner.safety.severity_time_s, positive);
+  safety.optional("obstacle_horizon_s", planner.safety.obstacle_horizon_s, non_negative);
   safety.finish();
 
   MapReader publication = root.optional_map("publication");

@@ -43,6 +43,7 @@ planning::RobotPlannerOptions robot_planner_options(const PlannerConfig& planner
   options.safety.check_step_s = planner.safety.check_step_s;
   options.safety.check_horizon_s = planner.safety.check_horizon_s;
   options.safety.severity_time_s = planner.safety.severity_time_s;
+  options.safety.obstacle_horizon_s = planner.safety.obstacle_horizon_s;
   options.continuity_tolerance = planner.continuity_tolerance_mps;
   return options;
 }

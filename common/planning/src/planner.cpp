@@ -119,6 +119,9 @@ const RobotPlannerOptions& validated(const RobotPlannerOptions& o) {
   if (!(std::isfinite(o.safety.severity_time_s) && o.safety.severity_time_s > 0.0)) {
     throw std::invalid_argument("RobotPlanner: safety.severity_time_s must be finite and > 0");
   }
+  if (!(std::isfinite(o.safety.obstacle_horizon_s) && o.safety.obstacle_horizon_s >= 0.0)) {
+    throw std::invalid_argument("RobotPlanner: safety.obstacle_horizon_s must be finite and >= 0");
+  }
   const PlannerWeights& w = o.weights;
   for (const double v : {w.inter, w.obs, w.dyn, w.form, w.ctrl, w.time}) {
     if (!std::isfinite(v) || v < 0.0) {
@@ -189,6 +192,7 @@ SafetyLimits default_planner_safety_limits() {
   limits.min_robot_distance = 0.35;
   limits.min_obstacle_clearance = 0.30;
   limits.check_horizon_s = 1.5;
+  limits.obstacle_horizon_s = 4.0;
   return limits;
 }
 

@@ -194,6 +194,65 @@ double clearance_severity(const PlannedTrajectory& trajectory, TimeNs from,
   return severity;
 }
 
+bool Unsafety::less_than(const Unsafety& other) const {
+  constexpr double kEqual = 1e-9;
+  if (clearance < other.clearance - kEqual) return true;
+  return clearance <= other.clearance + kEqual && limits < other.limits - kEqual;
+}
+
+Unsafety unsafety(const PlannedTrajectory& trajectory, TimeNs from,
+                  const SafetyEnvironment& environment, const SafetyLimits& limits) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (trajectory.pieces.empty()) return {kInf, kInf};
+  const CheckSpan span = check_span(trajectory, from, limits);
+  const Eigen::Vector2d p_begin = trajectory.position_at(span.begin);
+  Unsafety worst;
+  const auto urgency = [&](TimeNs t) {
+    return 1.0 / (to_seconds(t - span.begin) + limits.severity_time_s);
+  };
+  const auto breach = [&](double w) {
+    return [&worst, w](Violation, double d, double limit, double d_begin) {
+      worst.clearance = std::max(worst.clearance, (std::min(limit, d_begin) - d) * w);
+      return false;
+    };
+  };
+  // Within the check horizon: what check_trajectory refuses, measured.
+  if (!check_trajectory(trajectory, from, environment, limits).ok()) {
+    const double static_begin = static_clearance(p_begin, environment);
+    const double slack = 1.0 + limits.tolerance;
+    for (TimeNs t = span.begin; t <= span.end; t = next_sample(t, span)) {
+      const Eigen::Vector2d p = trajectory.position_at(t);
+      const Eigen::Vector2d v = trajectory.velocity_at(t);
+      const Eigen::Vector2d a = trajectory.acceleration_at(t);
+      if (!p.allFinite() || !v.allFinite() || !a.allFinite()) return {kInf, kInf};
+      const double w = urgency(t);
+      const auto excess = [&](double value, double limit) {
+        worst.limits = std::max(worst.limits, (value / (limit * slack) - 1.0) * w);
+      };
+      const double speed = v.norm();
+      excess(speed, limits.max_speed);
+      excess(a.norm(), limits.max_acceleration);
+      if (speed >= limits.curvature_min_speed) {
+        excess(std::abs(v.x() * a.y() - v.y() * a.x()) / (speed * speed * speed),
+               limits.max_curvature);
+      }
+      visit_clearances(t, p, span.begin, p_begin, static_begin, environment, limits, breach(w));
+    }
+  }
+  // Beyond it, to the obstacle horizon: the tracked obstacles.
+  if (environment.obstacles == nullptr || environment.obstacles->empty()) return worst;
+  const TimeNs end = from + from_seconds(limits.obstacle_horizon_s);
+  SafetyEnvironment obstacles_only;
+  obstacles_only.obstacles = environment.obstacles;
+  obstacles_only.obstacles_stamp = environment.obstacles_stamp;
+  for (TimeNs t = span.end + span.step; t <= end; t += span.step) {
+    const Eigen::Vector2d p = trajectory.position_at(t);
+    if (!p.allFinite()) return {kInf, kInf};
+    visit_clearances(t, p, span.begin, p_begin, 0.0, obstacles_only, limits, breach(urgency(t)));
+  }
+  return worst;
+}
+
 PlannedTrajectory braking_trajectory(const Eigen::Vector2d& position,
                                      const Eigen::Vector2d& velocity,
                                      const Eigen::Vector2d& acceleration, TimeNs now,
@@ -246,70 +305,45 @@ SafePlan choose_safe_trajectory(const PlannedTrajectory& candidate,
                                 const Eigen::Vector2d& position, const Eigen::Vector2d& velocity,
                                 const Eigen::Vector2d& acceleration, TimeNs now,
                                 const SafetyEnvironment& environment, const SafetyLimits& limits) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
   SafePlan plan;
   plan.candidate_report = check_trajectory(candidate, now, environment, limits);
-  if (plan.candidate_report.ok()) {
-    plan.trajectory = candidate;
-    plan.outcome = PlanOutcome::kOptimized;
-    return plan;
-  }
-  // The previous trajectory, while it still runs, checked once for both uses below.
+  const bool usable = plan.candidate_report.violation != Violation::kNonFinite;
+  Unsafety best = usable ? unsafety(candidate, now, environment, limits) : Unsafety{kInf, kInf};
+  plan.trajectory = candidate;
+  plan.outcome = plan.candidate_report.ok() ? PlanOutcome::kOptimized : PlanOutcome::kLeastUnsafe;
+  if (best.zero()) return plan;
   const bool has_previous = previous && !previous->pieces.empty() && previous->end_time() > now;
-  const SafetyReport kept =
-      has_previous ? check_trajectory(*previous, now, environment, limits) : SafetyReport{};
-  if (has_previous && kept.ok()) {
-    plan.trajectory = *previous;
-    plan.outcome = PlanOutcome::kKeptPrevious;
-    return plan;
+  if (has_previous) {
+    const Unsafety kept = unsafety(*previous, now, environment, limits);
+    if (kept.less_than(best)) {
+      best = kept;
+      plan.trajectory = *previous;
+      plan.outcome = PlanOutcome::kKeptPrevious;
+      if (best.zero()) return plan;
+    }
   }
-  // Braking, then standing for as long as the check looks ahead. The stop is checked against
+  // Braking, then standing for as long as the check looks ahead. The stop is measured against
   // everything, the standing against the tracked obstacles only: the other robots plan round a
   // standing robot (its trajectory tells them where it stands), an obstacle does not, and a
   // robot that brakes in the way of one that will hit it once it stands must not pass.
-  plan.trajectory =
+  PlannedTrajectory braking =
       braking_trajectory(position, velocity, acceleration, now, limits.max_acceleration,
                          limits.check_horizon_s > 0.0 ? limits.check_horizon_s : kBrakingHoldS);
-  plan.trajectory.robot_id = candidate.robot_id;
-  plan.trajectory.formation_id = candidate.formation_id;
-  plan.outcome = PlanOutcome::kBraking;
-  PlannedTrajectory stop = plan.trajectory;
+  braking.robot_id = candidate.robot_id;
+  braking.formation_id = candidate.formation_id;
+  PlannedTrajectory stop = braking;
   stop.pieces.resize(1);
   SafetyEnvironment obstacles_only;
   obstacles_only.obstacles = environment.obstacles;
   obstacles_only.obstacles_stamp = environment.obstacles_stamp;
-  SafetyReport braking = check_trajectory(stop, now, environment, limits);
-  if (braking.ok()) braking = check_trajectory(plan.trajectory, now, obstacles_only, limits);
-  if (braking.ok()) return plan;
-  // Nothing is safe: the least severe clearance violation (safety.hpp), then the latest first
-  // violation. The candidate and the previous plan take over only when strictly better (and
-  // never a non-finite trajectory).
-  struct Rank {
-    double severity;
-    TimeNs first_violation;
-    bool better_than(const Rank& other) const {
-      constexpr double kEqual = 1e-9;  // [m/s]
-      if (severity < other.severity - kEqual) return true;
-      return severity <= other.severity + kEqual && first_violation > other.first_violation;
-    }
-  };
-  const auto rank = [&](const PlannedTrajectory& t, const SafetyReport& r) {
-    return Rank{clearance_severity(t, now, environment, limits), r.time};
-  };
-  Rank best{std::max(clearance_severity(stop, now, environment, limits),
-                     clearance_severity(plan.trajectory, now, obstacles_only, limits)),
-            braking.time};
-  const auto usable = [](const SafetyReport& r) { return r.violation != Violation::kNonFinite; };
-  if (usable(plan.candidate_report)) {
-    const Rank r = rank(candidate, plan.candidate_report);
-    if (r.better_than(best)) {
-      best = r;
-      plan.trajectory = candidate;
-      plan.outcome = PlanOutcome::kLeastUnsafe;
-    }
-  }
-  if (has_previous && usable(kept) && rank(*previous, kept).better_than(best)) {
-    plan.trajectory = *previous;
-    plan.outcome = PlanOutcome::kKeptPrevious;
+  const Unsafety stopping = unsafety(stop, now, environment, limits);
+  const Unsafety standing = unsafety(braking, now, obstacles_only, limits);
+  const Unsafety braking_unsafety{std::max(stopping.clearance, standing.clearance),
+                                  std::max(stopping.limits, standing.limits)};
+  if (braking_unsafety.less_than(best) || !std::isfinite(best.clearance)) {
+    plan.trajectory = std::move(braking);
+    plan.outcome = PlanOutcome::kBraking;
   }
   return plan;
 }

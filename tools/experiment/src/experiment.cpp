@@ -119,9 +119,11 @@ class ProgressMonitor {
       const auto slot = formation.slot_index(robot.robot_id);
       if (!slot) continue;
       const double d = (robot.pose.position - formation.slot_position(*slot, now)).norm();
+      const double off_slot =
+          tolerance_ + formation.slot_velocity(now).norm() * options_.trail_time_s;
       auto [it, added] = progress_.try_emplace(robot.robot_id, Progress{d, now});
       Progress& p = it->second;
-      if (d <= tolerance_ || d < p.best - options_.progress_m) {
+      if (d <= off_slot || d < p.best - options_.progress_m) {
         p = Progress{d, now};
       } else if (now - p.since > from_seconds(options_.stuck_time_s) &&
                  !reported_.contains(robot.robot_id)) {
@@ -199,8 +201,9 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
                                         const ExperimentOptions& options) {
   const vehicle::VehicleOptions vehicle = config::vehicle_options(options.vehicle);
   if (Result<bool> sensing = validate(options.sensing); !sensing.ok()) return sensing.error();
-  if (!(options.progress.stuck_time_s > 0.0 && options.progress.progress_m > 0.0)) {
-    return Error{"progress: stuck_time_s and progress_m must be > 0"};
+  if (!(options.progress.stuck_time_s > 0.0 && options.progress.progress_m > 0.0 &&
+        options.progress.trail_time_s >= 0.0)) {
+    return Error{"progress: stuck_time_s and progress_m must be > 0, trail_time_s >= 0"};
   }
 
   // The run's clock starts when the formation reference does, start_delay_s after the first

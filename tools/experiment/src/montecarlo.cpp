@@ -237,18 +237,18 @@ std::string to_text(const MonteCarloBatch& batch) {
       << " (separation and clearances [m]: min / p5 / median over the runs)\n";
   out << std::left << std::setw(11) << "family" << std::right << std::setw(5) << "runs"
       << std::setw(7) << "failed" << std::setw(7) << "collis" << std::setw(7) << "goal%"
-      << std::setw(6) << "stuck" << std::setw(7) << "close" << "  " << std::left << std::setw(22)
-      << "robot separation" << std::setw(22) << "static clearance" << std::setw(22)
-      << "moving clearance" << std::setw(22) << "moving distance" << std::right << std::setw(8)
+      << std::setw(6) << "stuck" << std::setw(7) << "close" << "  " << std::left << std::setw(24)
+      << "robot separation" << std::setw(24) << "static clearance" << std::setw(24)
+      << "moving clearance" << std::setw(24) << "moving distance" << std::right << std::setw(8)
       << "AEB/run" << std::setw(7) << "fb%" << std::setw(14) << "t/t_ref med" << "\n";
   const auto row = [&](const std::string& name, const Tally& t) {
     const Spread ratio = spread_of(t.time_ratio);
     out << std::left << std::setw(11) << name << std::right << std::setw(5) << t.runs
         << std::setw(7) << t.failed << std::setw(7) << t.collisions << std::setw(7)
         << fixed(100.0 * t.goal_rate(), 1) << std::setw(6) << t.stuck_robots << std::setw(7)
-        << t.too_close_to_moving << "  " << std::left << std::setw(22)
-        << spread_text(t.separation) << std::setw(22) << spread_text(t.static_clearance)
-        << std::setw(22) << spread_text(t.moving_clearance) << std::setw(22)
+        << t.too_close_to_moving << "  " << std::left << std::setw(24)
+        << spread_text(t.separation) << std::setw(24) << spread_text(t.static_clearance)
+        << std::setw(24) << spread_text(t.moving_clearance) << std::setw(24)
         << spread_text(t.moving_distance) << std::right << std::setw(8)
         << fixed(t.runs > 0 ? static_cast<double>(t.aeb_triggers) / t.runs : 0.0, 2)
         << std::setw(7)

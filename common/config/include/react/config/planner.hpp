@@ -80,6 +80,9 @@ struct SafetyCheck {
   double severity_time_s = 0.5;  // severity_time_s: with nothing safe, a clearance broken now
                                  //   weighs as much as one (1 + t / this) times as deep t from
                                  //   now [s], > 0; default 0.5 (SafetyLimits::severity_time_s)
+  double obstacle_horizon_s = 4.0;  // obstacle_horizon_s: how far ahead the tracked obstacles
+                                    //   are checked [s], >= 0; default 4.0
+                                    //   (SafetyLimits::obstacle_horizon_s)
 
   bool operator==(const SafetyCheck&) const = default;
 };

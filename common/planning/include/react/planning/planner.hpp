@@ -40,7 +40,8 @@ struct PlannerWeights {
 };
 
 // SafetyLimits with min_robot_distance = d_thr_wmr (0.35 m), min_obstacle_clearance = d_thr_obs
-// (0.30 m) and the vehicle limits below (1.0 m/s, 2.0 m/s^2, 3.64 1/m).
+// (0.30 m), the vehicle limits below (1.0 m/s, 2.0 m/s^2, 3.64 1/m), a check horizon of 1.5 s and
+// an obstacle horizon of 4 s (the planning horizon).
 SafetyLimits default_planner_safety_limits();
 
 struct RobotPlannerOptions {

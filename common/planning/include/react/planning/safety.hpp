@@ -41,6 +41,12 @@ struct SafetyLimits {
   // robot brake now. (Checking the tracked obstacles to the end instead made the crossing
   // obstacle of scenario transition hit a robot that braked in its way.)
   double check_horizon_s = 0.0;
+  // How far ahead of `from` the tracked obstacles are checked [s], >= 0; 0 or less than
+  // check_horizon_s: as far as the rest. Beyond check_horizon_s only they are: they come at the
+  // robot whatever it plans, so a plan that stands (kept, or braking) in the way of one that
+  // reaches it later than the check horizon is unsafe now, while it can still get out of the way.
+  // A trajectory holds its last point beyond its end.
+  double obstacle_horizon_s = 0.0;
   double curvature_min_speed = 0.05;  // [m/s]; below it curvature is not checked (undefined)
   // clearance_severity's time offset [s], > 0: a clearance broken now weighs as much as one
   // broken (1 + t / severity_time_s) times as deep t from now. Default 0.5: the time a stop
@@ -98,6 +104,27 @@ SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
 double clearance_severity(const PlannedTrajectory& trajectory, TimeNs from,
                           const SafetyEnvironment& environment, const SafetyLimits& limits);
 
+// How unsafe a trajectory is, the measure choose_safe_trajectory ranks plans by: first how
+// severely its clearances break, the largest (depth, as in clearance_severity) / (t - begin +
+// severity_time_s) over check_horizon_s for everything and over obstacle_horizon_s for the
+// tracked obstacles [m/s]; then, between equal clearances, how far it exceeds the speed,
+// acceleration or curvature limit beyond the tolerance, the largest relative excess / (t -
+// begin + severity_time_s) [1/s]. A limit is what the drives can follow, not a collision: a
+// candidate 6 % over the curvature limit wins over standing in an obstacle's way, and loses to
+// a kept plan that is safe.
+struct Unsafety {
+  double clearance = 0.0;  // [m/s]
+  double limits = 0.0;     // [1/s]
+  bool zero() const { return clearance == 0.0 && limits == 0.0; }
+  // Strictly less unsafe (to within 1e-9 of each).
+  bool less_than(const Unsafety& other) const;
+};
+
+// Zero exactly when the trajectory passes check_trajectory and no tracked obstacle breaks its
+// clearance within obstacle_horizon_s; an empty or non-finite trajectory is +infinity in both.
+Unsafety unsafety(const PlannedTrajectory& trajectory, TimeNs from,
+                  const SafetyEnvironment& environment, const SafetyLimits& limits);
+
 // A single quintic from the current state (p, v, a) to rest, straight along the current
 // velocity, decelerating within max_deceleration: the fallback when nothing else is safe. With
 // hold_s > 0 a second piece stands still there for hold_s [s], so that checks, and the other
@@ -108,19 +135,17 @@ PlannedTrajectory braking_trajectory(const Eigen::Vector2d& position,
                                      const Eigen::Vector2d& acceleration, TimeNs now,
                                      double max_deceleration, double hold_s = 0.0);
 
+// Which plan a cycle chose: of the candidate, the previous plan (while it runs) and braking, the
+// one with the least unsafety(); on a tie the first of that order. A robot in the way of an
+// obstacle coming at it thus takes a candidate that misses a clearance by millimetres over
+// standing where it will be hit (safety_test.cpp: HeadOnObstacle...).
 enum class PlanOutcome {
-  kOptimized,     // the new trajectory passed the check
-  kKeptPrevious,  // it failed; the previous trajectory is still safe from now on
-  // Both failed (or there was no previous one): braking, then standing for the check horizon
-  // (braking_trajectory's hold). The stop passed the check against everything, the standing
+  kOptimized,     // the candidate, which passed the check
+  kKeptPrevious,  // the previous trajectory
+  // Braking to rest, then standing: the stop is measured against everything, the standing
   // against the tracked obstacles (other robots plan round a standing robot, obstacles do not).
   kBraking,
-  // Braking failed too (a tracked obstacle comes at the robot): of the three, the one with the
-  // smallest clearance_severity, then the latest first violation, so that a robot gets out of
-  // the way of an obstacle coming at it rather than stopping in it; a speed, acceleration or
-  // curvature limit exceeded by the candidate weighs less than a clearance. Never chosen while
-  // braking passes. (kKeptPrevious when the previous trajectory is the least unsafe.)
-  kLeastUnsafe,
+  kLeastUnsafe,  // the candidate, which failed the check but was the least unsafe
 };
 
 struct SafePlan {

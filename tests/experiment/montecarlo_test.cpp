@@ -1,0 +1,177 @@
+// The Monte Carlo generator and batch (react_experiment montecarlo): scenes are reproducible from
+// their seed and keep what every family promises (a free lane, free starts and goal area, moving
+// obstacles between the walls); a batch runs its scenes and reports each failure with the
+// command that replays it; a failure the generator found stays fixed.
+
+#include "react/experiment/montecarlo.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <variant>
+
+#include "react/config/planner.hpp"
+#include "react/config/vehicle.hpp"
+#include "react/experiment/generator.hpp"
+
+namespace react::experiment {
+namespace {
+
+const std::filesystem::path kConfig = std::filesystem::path(REACT_SOURCE_DIR) / "config";
+
+ExperimentOptions options() {
+  ExperimentOptions o;
+  o.planner = config::load_planner(kConfig / "planner.yaml");
+  o.vehicle = config::load_vehicle(kConfig / "vehicle.yaml");
+  return o;
+}
+
+TEST(Generator, TheSameSeedGivesTheSameSceneAndAnotherSeedAnother) {
+  for (const Family family : all_families()) {
+    const Result<GeneratedRun> a = generate(family, 42);
+    const Result<GeneratedRun> b = generate(family, 42);
+    const Result<GeneratedRun> c = generate(family, 43);
+    ASSERT_TRUE(a.ok() && b.ok() && c.ok()) << name_of(family);
+    EXPECT_EQ(a->scenario, b->scenario) << name_of(family);
+    EXPECT_EQ(a->sensing.seed, b->sensing.seed);
+    EXPECT_NE(a->scenario, c->scenario) << name_of(family);
+  }
+}
+
+TEST(Generator, FamiliesHaveNamesAndBadFleetSizesAreErrors) {
+  EXPECT_EQ(all_families().size(), 6u);
+  for (const Family family : all_families()) EXPECT_EQ(family_named(name_of(family)), family);
+  EXPECT_FALSE(family_named("lava_field"));
+  EXPECT_NE(family_names().find("head_on"), std::string::npos);
+  EXPECT_FALSE(generate(Family::kField, 1, {0, 3}).ok());
+  EXPECT_FALSE(generate(Family::kField, 1, {5, 4}).ok());
+  EXPECT_FALSE(generate(Family::kField, 1, {3, 65}).ok());
+}
+
+// Over many seeds of every family: the fleet size drawn in range, the sensing valid, static
+// obstacles (bar the walls and narrowings, which reach to the walls) off every start pose,
+// moving obstacles inside the walls, and a route the reference can follow.
+TEST(Generator, ScenesKeepTheirPromisesOverManySeeds) {
+  for (const Family family : all_families()) {
+    std::set<std::size_t> sizes;
+    for (std::uint64_t seed = 0; seed < 50; ++seed) {
+      const Result<GeneratedRun> run = generate(family, seed, {3, 9});
+      ASSERT_TRUE(run.ok()) << run.error().message;
+      const config::ScenarioConfig& s = run->scenario;
+      sizes.insert(s.robots.size());
+      ASSERT_GE(s.robots.size(), 3u);
+      ASSERT_LE(s.robots.size(), 9u);
+      EXPECT_TRUE(validate(run->sensing).ok());
+      EXPECT_GT(run->reference_time_s, 0.0);
+      EXPECT_GT(s.duration_s, run->reference_time_s);
+      const double half_width = std::abs(std::get<config::BoxObstacle>(s.static_obstacles[0]).center.y()) - 0.1;
+      for (const config::StaticObstacle& obstacle : s.static_obstacles) {
+        const auto* circle = std::get_if<config::CircleObstacle>(&obstacle);
+        if (circle == nullptr) continue;
+        for (const config::ScenarioRobot& robot : s.robots) {
+          EXPECT_GT((robot.pose.position - circle->center).norm(), circle->radius + 0.5)
+              << name_of(family) << " seed " << seed;
+        }
+      }
+      for (const config::DynamicObstacle& o : s.dynamic_obstacles) {
+        EXPECT_GT(o.speed, 0.0);
+        for (const Eigen::Vector2d& w : o.waypoints) {
+          EXPECT_LT(std::abs(w.y()) + o.radius, half_width + 1e-9) << name_of(family) << " " << seed;
+        }
+      }
+      const bool moving = family == Family::kCrossing || family == Family::kOvertaking ||
+                          family == Family::kHeadOn || family == Family::kMixed;
+      EXPECT_EQ(s.dynamic_obstacles.size(), moving ? 1u : 0u) << name_of(family);
+    }
+    EXPECT_GT(sizes.size(), 3u) << name_of(family);  // the fleet size varies with the seed
+  }
+}
+
+TEST(MonteCarlo, RunSeedsAreReproducibleAndDistinct) {
+  EXPECT_EQ(run_seed(1, 0), run_seed(1, 0));
+  std::set<std::uint64_t> seeds;
+  for (int k = 0; k < 1000; ++k) seeds.insert(run_seed(7, k));
+  EXPECT_EQ(seeds.size(), 1000u);
+  EXPECT_NE(run_seed(1, 0), run_seed(2, 0));
+}
+
+TEST(MonteCarlo, FailuresNameWhatWentWrong) {
+  ExperimentResult clean;
+  clean.goal_reached = true;
+  EXPECT_TRUE(failures_of(clean, 0.2).empty());
+  ExperimentResult bad = clean;
+  bad.collisions = 1;
+  bad.collision_events.push_back({3.0, "robot 5 and dynamic obstacle 1", 1.0, 2.0});
+  bad.goal_reached = false;
+  bad.stuck_robots.push_back({4, 12.0, {1.0, 1.0}, 2.5});
+  bad.min_moving_obstacle_distance = 0.1;
+  const std::vector<std::string> why = failures_of(bad, 0.2);
+  ASSERT_EQ(why.size(), 4u);
+  EXPECT_NE(why[0].find("robot 5 and dynamic obstacle 1"), std::string::npos);
+  EXPECT_NE(why[1].find("goal not reached"), std::string::npos);
+  EXPECT_NE(why[2].find("robot 4 stuck"), std::string::npos);
+  EXPECT_NE(why[3].find("moving obstacle"), std::string::npos);
+}
+
+// A short batch end to end, as `react_experiment montecarlo --runs 2 --json` runs it: each
+// scene cut at 3 s (the goal is out of reach, so each run fails for it and says how to replay).
+TEST(MonteCarlo, ABatchRunsItsScenesAndPrintsReplayCommands) {
+  MonteCarloOptions o;
+  o.runs = 2;
+  o.seed = 5;
+  o.fleet = {3, 3};
+  o.threads = 2;
+  o.experiment = options();
+  o.experiment.max_duration_s = 3.0;
+  int calls = 0;
+  const Result<MonteCarloBatch> batch =
+      run_montecarlo(o, [&](const MonteCarloRun&, int done, int total) {
+        ++calls;
+        EXPECT_LE(done, total);
+      });
+  ASSERT_TRUE(batch.ok()) << batch.error().message;
+  EXPECT_EQ(calls, 2);
+  ASSERT_EQ(batch->runs.size(), 2u);
+  EXPECT_EQ(batch->runs[0].family, all_families()[0]);
+  EXPECT_EQ(batch->runs[1].family, all_families()[1]);
+  for (const MonteCarloRun& run : batch->runs) {
+    ASSERT_TRUE(run.result.has_value()) << run.error;
+    EXPECT_EQ(run.robots, 3);
+    EXPECT_TRUE(run.failed());
+    EXPECT_EQ(run.result->collisions, 0);
+    EXPECT_NE(replay_command(run).find("--generated " + std::string(name_of(run.family)) +
+                                       " --seed " + std::to_string(run.seed)),
+              std::string::npos);
+  }
+  const nlohmann::json j = nlohmann::json::parse(to_json(*batch));
+  EXPECT_EQ(j["experiment"], "montecarlo");
+  EXPECT_EQ(j["all"]["runs"], 2);
+  EXPECT_EQ(j["all"]["collisions"], 0);
+  EXPECT_EQ(j["failures"].size(), 2u);
+  EXPECT_NE(to_text(*batch).find("failing runs:"), std::string::npos);
+  o.runs = 0;
+  EXPECT_FALSE(run_montecarlo(o).ok());
+}
+
+// Found by the batch (montecarlo --seed 1): a robot-sized obstacle head-on into the middle of
+// eleven robots. Every candidate missed the clearance by millimetres or the curvature limit by
+// a few per cent, the robots stood on their kept plans in its way, and it drove into two of
+// them. Ranked by one measure over the obstacle horizon they step aside.
+TEST(MonteCarlo, HeadOnIntoElevenRobotsNobodyIsHit) {
+  const Result<GeneratedRun> run = generate(Family::kHeadOn, 3506550201, {11, 11});
+  ASSERT_TRUE(run.ok());
+  ExperimentOptions o = options();
+  o.sensing = run->sensing;
+  const Result<ExperimentResult> result = run_experiment(run->scenario, o);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  EXPECT_EQ(result->collisions, 0);
+  EXPECT_TRUE(result->goal_reached);
+  EXPECT_GT(result->min_moving_obstacle_distance, o.planner.collision.d_thr_obs - 0.1);
+}
+
+}  // namespace
+}  // namespace react::experiment
