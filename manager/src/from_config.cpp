@@ -16,8 +16,8 @@ void append_box_discs(const config::BoxObstacle& box, std::vector<DiscObstacle>&
   const auto n = static_cast<int>(std::ceil(long_side / short_side - 1e-9));
   const double piece = long_side / n;
   const double radius = 0.5 * std::hypot(piece, short_side);
-  const Eigen::Vector2d axis = Eigen::Rotation2Dd(box.yaw) *
-                               (along_x ? Eigen::Vector2d::UnitX() : Eigen::Vector2d::UnitY());
+  const Eigen::Vector2d axis =
+      Eigen::Rotation2Dd(box.yaw) * (along_x ? Eigen::Vector2d::UnitX() : Eigen::Vector2d::UnitY());
   for (int k = 0; k < n; ++k) {
     const double offset = (k + 0.5) * piece - 0.5 * long_side;
     discs.push_back({box.center + offset * axis, radius});
@@ -36,7 +36,8 @@ ManagerSetup setup_from_scenario(const config::ScenarioConfig& scenario,
     if (const auto* circle = std::get_if<config::CircleObstacle>(&obstacle)) {
       setup.options.width.static_obstacles.push_back({circle->center, circle->radius});
     } else {
-      append_box_discs(std::get<config::BoxObstacle>(obstacle), setup.options.width.static_obstacles);
+      append_box_discs(std::get<config::BoxObstacle>(obstacle),
+                       setup.options.width.static_obstacles);
     }
   }
   setup.route = scenario.route.waypoints;

@@ -68,7 +68,8 @@ TEST(Generator, ScenesKeepTheirPromisesOverManySeeds) {
       EXPECT_TRUE(validate(run->sensing).ok());
       EXPECT_GT(run->reference_time_s, 0.0);
       EXPECT_GT(s.duration_s, run->reference_time_s);
-      const double half_width = std::abs(std::get<config::BoxObstacle>(s.static_obstacles[0]).center.y()) - 0.1;
+      const double half_width =
+          std::abs(std::get<config::BoxObstacle>(s.static_obstacles[0]).center.y()) - 0.1;
       for (const config::StaticObstacle& obstacle : s.static_obstacles) {
         const auto* circle = std::get_if<config::CircleObstacle>(&obstacle);
         if (circle == nullptr) continue;
@@ -80,7 +81,8 @@ TEST(Generator, ScenesKeepTheirPromisesOverManySeeds) {
       for (const config::DynamicObstacle& o : s.dynamic_obstacles) {
         EXPECT_GT(o.speed, 0.0);
         for (const Eigen::Vector2d& w : o.waypoints) {
-          EXPECT_LT(std::abs(w.y()) + o.radius, half_width + 1e-9) << name_of(family) << " " << seed;
+          EXPECT_LT(std::abs(w.y()) + o.radius, half_width + 1e-9)
+              << name_of(family) << " " << seed;
         }
       }
       const bool moving = family == Family::kCrossing || family == Family::kOvertaking ||

@@ -4,8 +4,8 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <numbers>
 #include <limits>
+#include <numbers>
 #include <set>
 
 #include "corridor.hpp"

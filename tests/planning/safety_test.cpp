@@ -266,8 +266,8 @@ TEST(ChooseSafeTrajectory, WithAnObstacleComingFromBehindTheRobotGetsOutOfItsWay
 // The head-on case: a robot stands (its previous plan) where a disc coming head-on at 0.3 m/s
 // reaches it 2.5 s on, beyond the 1.5 s check horizon. Its candidate steps aside but ends
 // 5 mm inside a wall point's clearance. Over the obstacle horizon standing is far less safe
-// (0.45 m deep 4 s on) than the candidate (5 mm, 1 s on): the candidate is taken. Without the obstacle horizon
-// the standing plan passes and the robot stays in the obstacle's way.
+// (0.45 m deep 4 s on) than the candidate (5 mm, 1 s on): the candidate is taken. Without the
+// obstacle horizon the standing plan passes and the robot stays in the obstacle's way.
 TEST(ChooseSafeTrajectory, HeadOnObstacleTheRobotStepsAsideRatherThanStandInItsWay) {
   const std::vector<TrackedObstacle> obstacles = {
       TrackedObstacle{1, {1.2, 0.0}, {-0.3, 0.0}, 0.15}};
@@ -287,14 +287,14 @@ TEST(ChooseSafeTrajectory, HeadOnObstacleTheRobotStepsAsideRatherThanStandInItsW
   EXPECT_NEAR(unsafety(standing, 0, environment, limits).clearance, 0.45 / 4.5, 1e-3);
   EXPECT_NEAR(unsafety(aside, 0, environment, limits).clearance, 0.005 / 1.5, 1e-3);
 
-  const SafePlan plan = choose_safe_trajectory(aside, standing, {0, 0}, {0, 0}, {0, 0}, 0,
-                                               environment, limits);
+  const SafePlan plan =
+      choose_safe_trajectory(aside, standing, {0, 0}, {0, 0}, {0, 0}, 0, environment, limits);
   EXPECT_EQ(plan.outcome, PlanOutcome::kLeastUnsafe);
   EXPECT_EQ(plan.trajectory, aside);
 
   limits.obstacle_horizon_s = 0.0;
-  const SafePlan short_sighted = choose_safe_trajectory(aside, standing, {0, 0}, {0, 0}, {0, 0},
-                                                        0, environment, limits);
+  const SafePlan short_sighted =
+      choose_safe_trajectory(aside, standing, {0, 0}, {0, 0}, {0, 0}, 0, environment, limits);
   EXPECT_EQ(short_sighted.outcome, PlanOutcome::kKeptPrevious);
 }
 

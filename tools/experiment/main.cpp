@@ -40,8 +40,8 @@ std::optional<FleetSize> parse_fleet(const std::string& text) {
   return FleetSize{*lo, *hi};
 }
 
-int print_run(const react::experiment::ExperimentResult& result, const std::string& name,
-              bool json, const std::filesystem::path& render_dir) {
+int print_run(const react::experiment::ExperimentResult& result, const std::string& name, bool json,
+              const std::filesystem::path& render_dir) {
   if (!render_dir.empty()) {
     auto written = react::render::render_run(*result.record, render_dir);
     if (!written.ok()) {
@@ -120,9 +120,10 @@ int main(int argc, char** argv) {
                          "robots per scene: N or MIN..MAX, drawn per run (default 3..15)");
   montecarlo->add_option("--threads", mc.threads, "workers (default 0: one per core)")
       ->check(CLI::NonNegativeNumber);
-  montecarlo->add_option("--moving-tolerance", mc.moving_tolerance_m,
-                         "a run fails when a robot comes closer to a moving obstacle than "
-                         "d_thr_obs less this [m] (default 0.10)")
+  montecarlo
+      ->add_option("--moving-tolerance", mc.moving_tolerance_m,
+                   "a run fails when a robot comes closer to a moving obstacle than "
+                   "d_thr_obs less this [m] (default 0.10)")
       ->check(CLI::NonNegativeNumber);
   montecarlo->add_flag("--json", mc_json, "print JSON instead of the table");
   CLI11_PARSE(app, argc, argv);

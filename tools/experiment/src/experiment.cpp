@@ -2,11 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <deque>
-#include <Eigen/Geometry>
 #include <map>
 #include <memory>
 #include <optional>

@@ -53,8 +53,7 @@ struct Tally {
   long aeb_triggers = 0;
   long fallbacks = 0;
   long cycles = 0;
-  std::vector<double> separation, static_clearance, moving_clearance, moving_distance,
-      time_ratio;
+  std::vector<double> separation, static_clearance, moving_clearance, moving_distance, time_ratio;
 
   void add(const MonteCarloRun& run, double moving_limit) {
     ++runs;
@@ -143,9 +142,10 @@ std::vector<std::string> failures_of(const ExperimentResult& r, double moving_li
   std::vector<std::string> why;
   if (r.collisions > 0) {
     why.push_back(std::to_string(r.collisions) + " collision(s)" +
-                  (r.collision_events.empty() ? "" : ", first " + r.collision_events.front().what +
-                                                         " at " + fixed(r.collision_events.front().t_s, 1) +
-                                                         " s"));
+                  (r.collision_events.empty()
+                       ? ""
+                       : ", first " + r.collision_events.front().what + " at " +
+                             fixed(r.collision_events.front().t_s, 1) + " s"));
   }
   if (!r.goal_reached) why.push_back("goal not reached in " + fixed(r.simulated_s, 1) + " s");
   for (const StuckRobot& s : r.stuck_robots) {
@@ -172,13 +172,14 @@ Result<MonteCarloBatch> run_montecarlo(
   }
   MonteCarloBatch batch;
   batch.options = options;
-  batch.moving_limit_m = options.experiment.planner.collision.d_thr_obs - options.moving_tolerance_m;
+  batch.moving_limit_m =
+      options.experiment.planner.collision.d_thr_obs - options.moving_tolerance_m;
   batch.runs.resize(static_cast<std::size_t>(options.runs));
   const std::span<const Family> families = all_families();
   for (int k = 0; k < options.runs; ++k) {
     MonteCarloRun& run = batch.runs[static_cast<std::size_t>(k)];
-    run.family = options.family ? *options.family
-                                : families[static_cast<std::size_t>(k) % families.size()];
+    run.family =
+        options.family ? *options.family : families[static_cast<std::size_t>(k) % families.size()];
     run.seed = run_seed(options.seed, k);
   }
   std::atomic<int> next{0};
@@ -213,9 +214,9 @@ Result<MonteCarloBatch> run_montecarlo(
     }
   };
   const unsigned cores = std::max(1U, std::thread::hardware_concurrency());
-  const auto workers = std::min<std::size_t>(
-      options.threads > 0 ? static_cast<std::size_t>(options.threads) : cores,
-      static_cast<std::size_t>(options.runs));
+  const auto workers =
+      std::min<std::size_t>(options.threads > 0 ? static_cast<std::size_t>(options.threads) : cores,
+                            static_cast<std::size_t>(options.runs));
   std::vector<std::thread> threads;
   for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(work);
   work();
@@ -225,8 +226,8 @@ Result<MonteCarloBatch> run_montecarlo(
 
 std::string replay_command(const MonteCarloRun& run) {
   return "react_experiment run --generated " + std::string(name_of(run.family)) + " --seed " +
-         std::to_string(run.seed) + " --robots " + std::to_string(run.robots) +
-         " --render out/" + std::string(name_of(run.family)) + "-" + std::to_string(run.seed);
+         std::to_string(run.seed) + " --robots " + std::to_string(run.robots) + " --render out/" +
+         std::string(name_of(run.family)) + "-" + std::to_string(run.seed);
 }
 
 std::string to_text(const MonteCarloBatch& batch) {
@@ -237,24 +238,25 @@ std::string to_text(const MonteCarloBatch& batch) {
       << " (separation and clearances [m]: min / p5 / median over the runs)\n";
   out << std::left << std::setw(11) << "family" << std::right << std::setw(5) << "runs"
       << std::setw(7) << "failed" << std::setw(7) << "collis" << std::setw(7) << "goal%"
-      << std::setw(6) << "stuck" << std::setw(7) << "close" << "  " << std::left << std::setw(24)
-      << "robot separation" << std::setw(24) << "static clearance" << std::setw(24)
-      << "moving clearance" << std::setw(24) << "moving distance" << std::right << std::setw(8)
-      << "AEB/run" << std::setw(7) << "fb%" << std::setw(14) << "t/t_ref med" << "\n";
+      << std::setw(6) << "stuck" << std::setw(7) << "close"
+      << "  " << std::left << std::setw(24) << "robot separation" << std::setw(24)
+      << "static clearance" << std::setw(24) << "moving clearance" << std::setw(24)
+      << "moving distance" << std::right << std::setw(8) << "AEB/run" << std::setw(7) << "fb%"
+      << std::setw(14) << "t/t_ref med"
+      << "\n";
   const auto row = [&](const std::string& name, const Tally& t) {
     const Spread ratio = spread_of(t.time_ratio);
     out << std::left << std::setw(11) << name << std::right << std::setw(5) << t.runs
         << std::setw(7) << t.failed << std::setw(7) << t.collisions << std::setw(7)
         << fixed(100.0 * t.goal_rate(), 1) << std::setw(6) << t.stuck_robots << std::setw(7)
-        << t.too_close_to_moving << "  " << std::left << std::setw(24)
-        << spread_text(t.separation) << std::setw(24) << spread_text(t.static_clearance)
-        << std::setw(24) << spread_text(t.moving_clearance) << std::setw(24)
-        << spread_text(t.moving_distance) << std::right << std::setw(8)
-        << fixed(t.runs > 0 ? static_cast<double>(t.aeb_triggers) / t.runs : 0.0, 2)
-        << std::setw(7)
+        << t.too_close_to_moving << "  " << std::left << std::setw(24) << spread_text(t.separation)
+        << std::setw(24) << spread_text(t.static_clearance) << std::setw(24)
+        << spread_text(t.moving_clearance) << std::setw(24) << spread_text(t.moving_distance)
+        << std::right << std::setw(8)
+        << fixed(t.runs > 0 ? static_cast<double>(t.aeb_triggers) / t.runs : 0.0, 2) << std::setw(7)
         << fixed(t.cycles > 0 ? 100.0 * static_cast<double>(t.fallbacks) / t.cycles : 0.0, 1)
-        << std::setw(14) << (ratio.count > 0 ? fixed(ratio.median, 2) + " p95 " + fixed(ratio.p95, 2) : "-")
-        << "\n";
+        << std::setw(14)
+        << (ratio.count > 0 ? fixed(ratio.median, 2) + " p95 " + fixed(ratio.p95, 2) : "-") << "\n";
   };
   for (const auto& [name, tally] : families) row(name, tally);
   if (families.size() > 1) row("all", all);
@@ -264,8 +266,7 @@ std::string to_text(const MonteCarloBatch& batch) {
   for (const MonteCarloRun& run : batch.runs) {
     if (!run.failed()) continue;
     if (failing++ == 0) out << "failing runs:\n";
-    out << "  " << name_of(run.family) << " seed " << run.seed << " (" << run.robots
-        << " robots):";
+    out << "  " << name_of(run.family) << " seed " << run.seed << " (" << run.robots << " robots):";
     for (const std::string& why : run.failures) out << " " << why << ";";
     out << "\n    " << replay_command(run) << "\n";
   }
@@ -287,12 +288,9 @@ std::string to_json(const MonteCarloBatch& batch) {
                         {"why", run.failures},
                         {"replay", replay_command(run)}});
   }
-  const nlohmann::json j = {{"experiment", "montecarlo"},
-                            {"runs", batch.runs.size()},
-                            {"seed", batch.options.seed},
-                            {"moving_limit_m", batch.moving_limit_m},
-                            {"families", per_family},
-                            {"all", to_json(all)},
+  const nlohmann::json j = {{"experiment", "montecarlo"}, {"runs", batch.runs.size()},
+                            {"seed", batch.options.seed}, {"moving_limit_m", batch.moving_limit_m},
+                            {"families", per_family},     {"all", to_json(all)},
                             {"failures", failures}};
   return j.dump(2);
 }

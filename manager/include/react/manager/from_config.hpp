@@ -9,7 +9,7 @@
 namespace react::config {
 struct ScenarioConfig;
 struct BoxObstacle;
-}
+}  // namespace react::config
 
 // The manager's inputs from a scenario file (the only part of react_manager_core that knows
 // react_config; the header only forward-declares it).

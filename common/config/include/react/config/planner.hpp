@@ -73,13 +73,13 @@ struct SolverSettings {
 
 // The explicit collision check of the result (planner.yaml safety).
 struct SafetyCheck {
-  double check_step_s = 0.02;    // check_step_s: time step [s], > 0 and <= horizon.duration_s;
-                                 //   default 0.02
-  double check_horizon_s = 1.5;  // check_horizon_s: how far ahead a plan is checked [s], >= 0,
-                                 //   0 = to its end; default 1.5
-  double severity_time_s = 0.5;  // severity_time_s: with nothing safe, a clearance broken now
-                                 //   weighs as much as one (1 + t / this) times as deep t from
-                                 //   now [s], > 0; default 0.5 (SafetyLimits::severity_time_s)
+  double check_step_s = 0.02;       // check_step_s: time step [s], > 0 and <= horizon.duration_s;
+                                    //   default 0.02
+  double check_horizon_s = 1.5;     // check_horizon_s: how far ahead a plan is checked [s], >= 0,
+                                    //   0 = to its end; default 1.5
+  double severity_time_s = 0.5;     // severity_time_s: with nothing safe, a clearance broken now
+                                    //   weighs as much as one (1 + t / this) times as deep t from
+                                    //   now [s], > 0; default 0.5 (SafetyLimits::severity_time_s)
   double obstacle_horizon_s = 4.0;  // obstacle_horizon_s: how far ahead the tracked obstacles
                                     //   are checked [s], >= 0; default 4.0
                                     //   (SafetyLimits::obstacle_horizon_s)

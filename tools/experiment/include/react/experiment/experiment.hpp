@@ -3,9 +3,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
-#include <vector>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "react/config/planner.hpp"
 #include "react/config/scenario.hpp"

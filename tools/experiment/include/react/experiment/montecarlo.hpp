@@ -45,7 +45,7 @@ struct MonteCarloRun {
 
 struct MonteCarloBatch {
   MonteCarloOptions options;
-  double moving_limit_m = 0.0;  // d_thr_obs - moving_tolerance_m
+  double moving_limit_m = 0.0;      // d_thr_obs - moving_tolerance_m
   std::vector<MonteCarloRun> runs;  // in run order
 };
 
