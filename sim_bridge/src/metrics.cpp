@@ -179,6 +179,9 @@ void GroundTruthMetrics::add_step(TimeNs stamp, std::span<const RobotState> robo
       const double d = vehicle::signed_distance(body, obstacle.position) - obstacle.radius;
       clearance = std::min(clearance, d);
       summary_.min_moving_clearance = std::min(summary_.min_moving_clearance, d);
+      summary_.min_moving_obstacle_distance =
+          std::min(summary_.min_moving_obstacle_distance,
+                   (robots[i].pose.position - obstacle.position).norm() - obstacle.radius);
       if (d < 0.0) {
         note_contact({With::kDynamicObstacle, id, obstacle.id}, stamp, robots[i].pose.position,
                      now);

@@ -12,17 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "shipped_options.hpp"
+
 namespace react::experiment {
 namespace {
 
-const std::filesystem::path kConfig = std::filesystem::path(REACT_SOURCE_DIR) / "config";
-
-ExperimentOptions options() {
-  ExperimentOptions o;
-  o.planner = config::load_planner(kConfig / "planner.yaml");
-  o.vehicle = config::load_vehicle(kConfig / "vehicle.yaml");
-  return o;
-}
+using test::kConfig;
+using test::shipped_options;
 
 // At the goal, conflict-free, nobody touching anybody (0.3 m between robots) or anything.
 void expect_clean_run(const ExperimentResult& r) {
@@ -36,7 +32,7 @@ void expect_clean_run(const ExperimentResult& r) {
 TEST(Experiment, ConvergenceReachesTheGoalInFormationWithoutCollisions) {
   const config::ScenarioConfig scenario =
       config::load_scenario(kConfig / "scenarios" / "convergence.yaml");
-  const Result<ExperimentResult> first = run_experiment(scenario, options());
+  const Result<ExperimentResult> first = run_experiment(scenario, shipped_options());
   ASSERT_TRUE(first.ok()) << first.error().message;
   const ExperimentResult& r = *first;
   EXPECT_TRUE(r.goal_reached);
@@ -49,7 +45,7 @@ TEST(Experiment, ConvergenceReachesTheGoalInFormationWithoutCollisions) {
   EXPECT_GT(r.planning_cycles, 0);
 
   // Deterministic: the same run gives the same metrics (only the wall-clock plan times differ).
-  const Result<ExperimentResult> second = run_experiment(scenario, options());
+  const Result<ExperimentResult> second = run_experiment(scenario, shipped_options());
   ASSERT_TRUE(second.ok());
   EXPECT_EQ(second->time_to_goal_s, r.time_to_goal_s);
   EXPECT_EQ(second->max_formation_error, r.max_formation_error);
@@ -65,7 +61,7 @@ TEST(Experiment, ConvergenceReachesTheGoalInFormationWithoutCollisions) {
 TEST(Experiment, TransitionChangesColumnsTwiceAndReachesTheGoalWithoutCollisions) {
   const config::ScenarioConfig scenario =
       config::load_scenario(kConfig / "scenarios" / "transition.yaml");
-  const Result<ExperimentResult> result = run_experiment(scenario, options());
+  const Result<ExperimentResult> result = run_experiment(scenario, shipped_options());
   ASSERT_TRUE(result.ok()) << result.error().message;
   expect_clean_run(*result);
   EXPECT_EQ(result->formation_changes, 2);
@@ -77,7 +73,7 @@ TEST(Experiment, TransitionChangesColumnsTwiceAndReachesTheGoalWithoutCollisions
 TEST(Experiment, ObstacleRichReachesTheGoalWithoutCollisions) {
   const config::ScenarioConfig scenario =
       config::load_scenario(kConfig / "scenarios" / "obstacle_rich.yaml");
-  const Result<ExperimentResult> result = run_experiment(scenario, options());
+  const Result<ExperimentResult> result = run_experiment(scenario, shipped_options());
   ASSERT_TRUE(result.ok()) << result.error().message;
   expect_clean_run(*result);
 }
@@ -118,7 +114,7 @@ TEST(Experiment, DynamicObstacleFromPerturbedStartsOvertakesAndReachesTheGoal) {
     config::ScenarioConfig perturbed = scenario;
     ASSERT_EQ(perturbed.robots.size(), poses.size());
     for (std::size_t i = 0; i < poses.size(); ++i) perturbed.robots[i].pose = poses[i];
-    const Result<ExperimentResult> result = run_experiment(perturbed, options());
+    const Result<ExperimentResult> result = run_experiment(perturbed, shipped_options());
     ASSERT_TRUE(result.ok()) << result.error().message;
     SCOPED_TRACE("robot 4 starting at " + std::to_string(poses[3].position.x()) + ", " +
                  std::to_string(poses[3].position.y()));
@@ -144,7 +140,7 @@ TEST(Experiment, ObstacleRichFromPerturbedStartsReachesTheGoal) {
   // The starts themselves: rounded to the millimetre the run changes and did not jam before.
   const Result<config::ScenarioConfig> perturbed = perturb_starts(scenario, {108, 0.15, 0.1});
   ASSERT_TRUE(perturbed.ok()) << perturbed.error().message;
-  const Result<ExperimentResult> result = run_experiment(*perturbed, options());
+  const Result<ExperimentResult> result = run_experiment(*perturbed, shipped_options());
   ASSERT_TRUE(result.ok()) << result.error().message;
   expect_clean_run(*result);
 }
@@ -175,7 +171,7 @@ TEST(Experiment, ABadScenarioIsAnErrorNotACrash) {
   config::ScenarioConfig scenario =
       config::load_scenario(kConfig / "scenarios" / "convergence.yaml");
   scenario.map_file = kConfig / "maps" / "does_not_exist.yaml";
-  const Result<ExperimentResult> result = run_experiment(scenario, options());
+  const Result<ExperimentResult> result = run_experiment(scenario, shipped_options());
   ASSERT_FALSE(result.ok());
   EXPECT_NE(result.error().message.find("does_not_exist"), std::string::npos)
       << result.error().message;

@@ -14,21 +14,13 @@
 #include <string>
 #include <variant>
 
-#include "react/config/planner.hpp"
-#include "react/config/vehicle.hpp"
 #include "react/experiment/generator.hpp"
+#include "shipped_options.hpp"
 
 namespace react::experiment {
 namespace {
 
-const std::filesystem::path kConfig = std::filesystem::path(REACT_SOURCE_DIR) / "config";
-
-ExperimentOptions options() {
-  ExperimentOptions o;
-  o.planner = config::load_planner(kConfig / "planner.yaml");
-  o.vehicle = config::load_vehicle(kConfig / "vehicle.yaml");
-  return o;
-}
+using test::shipped_options;
 
 TEST(Generator, TheSameSeedGivesTheSameSceneAndAnotherSeedAnother) {
   for (const Family family : all_families()) {
@@ -127,7 +119,7 @@ TEST(MonteCarlo, ABatchRunsItsScenesAndPrintsReplayCommands) {
   o.seed = 5;
   o.fleet = {3, 3};
   o.threads = 2;
-  o.experiment = options();
+  o.experiment = shipped_options();
   o.experiment.max_duration_s = 3.0;
   int calls = 0;
   const Result<MonteCarloBatch> batch =
@@ -166,7 +158,7 @@ TEST(MonteCarlo, ABatchRunsItsScenesAndPrintsReplayCommands) {
 TEST(MonteCarlo, HeadOnIntoElevenRobotsNobodyIsHit) {
   const Result<GeneratedRun> run = generate(Family::kHeadOn, 3506550201, {11, 11});
   ASSERT_TRUE(run.ok());
-  ExperimentOptions o = options();
+  ExperimentOptions o = shipped_options();
   o.sensing = run->sensing;
   const Result<ExperimentResult> result = run_experiment(run->scenario, o);
   ASSERT_TRUE(result.ok()) << result.error().message;

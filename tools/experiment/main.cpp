@@ -25,7 +25,7 @@ namespace {
 
 using react::experiment::FleetSize;
 
-// "N" or "MIN..MAX".
+// "N" or "MIN..MAX" (the numbers' range is validate(FleetSize)'s to check).
 std::optional<FleetSize> parse_fleet(const std::string& text) {
   const auto number = [](std::string_view s) -> std::optional<int> {
     int v = 0;
@@ -36,7 +36,7 @@ std::optional<FleetSize> parse_fleet(const std::string& text) {
   const std::size_t dots = text.find("..");
   const auto lo = number(std::string_view(text).substr(0, dots));
   const auto hi = dots == std::string::npos ? lo : number(std::string_view(text).substr(dots + 2));
-  if (!lo || !hi || *lo < 1 || *hi < *lo || *hi > 64) return std::nullopt;
+  if (!lo || !hi) return std::nullopt;
   return FleetSize{*lo, *hi};
 }
 
@@ -145,8 +145,7 @@ int main(int argc, char** argv) {
     }
     const auto fleet = parse_fleet(mc_fleet_text);
     if (!fleet) {
-      std::cerr << "react_experiment: --robots " << mc_fleet_text
-                << ": want N or MIN..MAX with 1 <= MIN <= MAX <= 64\n";
+      std::cerr << "react_experiment: --robots " << mc_fleet_text << ": want N or MIN..MAX\n";
       return 2;
     }
     mc.fleet = *fleet;
@@ -177,7 +176,7 @@ int main(int argc, char** argv) {
     if (!family || !fleet) {
       std::cerr << "react_experiment: "
                 << (!family ? "--generated " + generated + ": not one of " + families
-                            : "--robots " + fleet_text + ": want N or MIN..MAX, 1..64")
+                            : "--robots " + fleet_text + ": want N or MIN..MAX")
                 << "\n";
       return 2;
     }

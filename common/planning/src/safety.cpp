@@ -174,24 +174,96 @@ SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
   return report;
 }
 
-double clearance_severity(const PlannedTrajectory& trajectory, TimeNs from,
-                          const SafetyEnvironment& environment, const SafetyLimits& limits) {
-  if (trajectory.pieces.empty()) return std::numeric_limits<double>::infinity();
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The tracked obstacles of `environment` alone.
+SafetyEnvironment obstacles_of(const SafetyEnvironment& environment) {
+  SafetyEnvironment obstacles;
+  obstacles.obstacles = environment.obstacles;
+  obstacles.obstacles_stamp = environment.obstacles_stamp;
+  return obstacles;
+}
+
+// How deep a clearance breach at t weighs: per second until it, plus severity_time_s.
+double urgency(TimeNs t, TimeNs begin, const SafetyLimits& limits) {
+  return 1.0 / (to_seconds(t - begin) + limits.severity_time_s);
+}
+
+// Raises `worst` by each clearance breach of position p at t (clearance_severity's measure).
+void add_breaches(TimeNs t, const Eigen::Vector2d& p, TimeNs begin, const Eigen::Vector2d& p_begin,
+                  double static_begin, const SafetyEnvironment& environment,
+                  const SafetyLimits& limits, Unsafety& worst) {
+  const double w = urgency(t, begin, limits);
+  visit_clearances(t, p, begin, p_begin, static_begin, environment, limits,
+                   [&](Violation, double d, double limit, double d_begin) {
+                     worst.clearance =
+                         std::max(worst.clearance, (std::min(limit, d_begin) - d) * w);
+                     return false;
+                   });
+}
+
+// The clearance breaches over the check span, and with `with_limits` the limits' excess.
+Unsafety measure_check_span(const PlannedTrajectory& trajectory, TimeNs from,
+                            const SafetyEnvironment& environment, const SafetyLimits& limits,
+                            bool with_limits) {
+  if (trajectory.pieces.empty()) return {kInf, kInf};
   const CheckSpan span = check_span(trajectory, from, limits);
   const Eigen::Vector2d p_begin = trajectory.position_at(span.begin);
   const double static_begin = static_clearance(p_begin, environment);
-  double severity = 0.0;
+  const double slack = 1.0 + limits.tolerance;
+  Unsafety worst;
   for (TimeNs t = span.begin; t <= span.end; t = next_sample(t, span)) {
     const Eigen::Vector2d p = trajectory.position_at(t);
-    if (!p.allFinite()) return std::numeric_limits<double>::infinity();
-    const double urgency = 1.0 / (to_seconds(t - span.begin) + limits.severity_time_s);
-    visit_clearances(t, p, span.begin, p_begin, static_begin, environment, limits,
-                     [&](Violation, double d, double limit, double d_begin) {
-                       severity = std::max(severity, (std::min(limit, d_begin) - d) * urgency);
-                       return false;
-                     });
+    if (!p.allFinite()) return {kInf, kInf};
+    add_breaches(t, p, span.begin, p_begin, static_begin, environment, limits, worst);
+    if (!with_limits) continue;
+    const Eigen::Vector2d v = trajectory.velocity_at(t);
+    const Eigen::Vector2d a = trajectory.acceleration_at(t);
+    if (!v.allFinite() || !a.allFinite()) return {kInf, kInf};
+    const double w = urgency(t, span.begin, limits);
+    const auto excess = [&](double value, double limit) {
+      worst.limits = std::max(worst.limits, (value / (limit * slack) - 1.0) * w);
+    };
+    const double speed = v.norm();
+    excess(speed, limits.max_speed);
+    excess(a.norm(), limits.max_acceleration);
+    if (speed >= limits.curvature_min_speed) {
+      excess(std::abs(v.x() * a.y() - v.y() * a.x()) / (speed * speed * speed),
+             limits.max_curvature);
+    }
   }
-  return severity;
+  return worst;
+}
+
+// unsafety() with check_trajectory's `report` of the same trajectory already at hand.
+Unsafety unsafety_given(const PlannedTrajectory& trajectory, const SafetyReport& report,
+                        TimeNs from, const SafetyEnvironment& environment,
+                        const SafetyLimits& limits) {
+  if (trajectory.pieces.empty()) return {kInf, kInf};
+  // Within the check horizon: what check_trajectory refuses, measured.
+  Unsafety worst;
+  if (!report.ok()) worst = measure_check_span(trajectory, from, environment, limits, true);
+  // Beyond it, to the obstacle horizon: the tracked obstacles.
+  if (environment.obstacles == nullptr || environment.obstacles->empty()) return worst;
+  const CheckSpan span = check_span(trajectory, from, limits);
+  const Eigen::Vector2d p_begin = trajectory.position_at(span.begin);
+  const SafetyEnvironment obstacles = obstacles_of(environment);
+  const TimeNs end = from + from_seconds(limits.obstacle_horizon_s);
+  for (TimeNs t = span.end + span.step; t <= end; t += span.step) {
+    const Eigen::Vector2d p = trajectory.position_at(t);
+    if (!p.allFinite()) return {kInf, kInf};
+    add_breaches(t, p, span.begin, p_begin, 0.0, obstacles, limits, worst);
+  }
+  return worst;
+}
+
+}  // namespace
+
+double clearance_severity(const PlannedTrajectory& trajectory, TimeNs from,
+                          const SafetyEnvironment& environment, const SafetyLimits& limits) {
+  return measure_check_span(trajectory, from, environment, limits, false).clearance;
 }
 
 bool Unsafety::less_than(const Unsafety& other) const {
@@ -202,55 +274,8 @@ bool Unsafety::less_than(const Unsafety& other) const {
 
 Unsafety unsafety(const PlannedTrajectory& trajectory, TimeNs from,
                   const SafetyEnvironment& environment, const SafetyLimits& limits) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  if (trajectory.pieces.empty()) return {kInf, kInf};
-  const CheckSpan span = check_span(trajectory, from, limits);
-  const Eigen::Vector2d p_begin = trajectory.position_at(span.begin);
-  Unsafety worst;
-  const auto urgency = [&](TimeNs t) {
-    return 1.0 / (to_seconds(t - span.begin) + limits.severity_time_s);
-  };
-  const auto breach = [&](double w) {
-    return [&worst, w](Violation, double d, double limit, double d_begin) {
-      worst.clearance = std::max(worst.clearance, (std::min(limit, d_begin) - d) * w);
-      return false;
-    };
-  };
-  // Within the check horizon: what check_trajectory refuses, measured.
-  if (!check_trajectory(trajectory, from, environment, limits).ok()) {
-    const double static_begin = static_clearance(p_begin, environment);
-    const double slack = 1.0 + limits.tolerance;
-    for (TimeNs t = span.begin; t <= span.end; t = next_sample(t, span)) {
-      const Eigen::Vector2d p = trajectory.position_at(t);
-      const Eigen::Vector2d v = trajectory.velocity_at(t);
-      const Eigen::Vector2d a = trajectory.acceleration_at(t);
-      if (!p.allFinite() || !v.allFinite() || !a.allFinite()) return {kInf, kInf};
-      const double w = urgency(t);
-      const auto excess = [&](double value, double limit) {
-        worst.limits = std::max(worst.limits, (value / (limit * slack) - 1.0) * w);
-      };
-      const double speed = v.norm();
-      excess(speed, limits.max_speed);
-      excess(a.norm(), limits.max_acceleration);
-      if (speed >= limits.curvature_min_speed) {
-        excess(std::abs(v.x() * a.y() - v.y() * a.x()) / (speed * speed * speed),
-               limits.max_curvature);
-      }
-      visit_clearances(t, p, span.begin, p_begin, static_begin, environment, limits, breach(w));
-    }
-  }
-  // Beyond it, to the obstacle horizon: the tracked obstacles.
-  if (environment.obstacles == nullptr || environment.obstacles->empty()) return worst;
-  const TimeNs end = from + from_seconds(limits.obstacle_horizon_s);
-  SafetyEnvironment obstacles_only;
-  obstacles_only.obstacles = environment.obstacles;
-  obstacles_only.obstacles_stamp = environment.obstacles_stamp;
-  for (TimeNs t = span.end + span.step; t <= end; t += span.step) {
-    const Eigen::Vector2d p = trajectory.position_at(t);
-    if (!p.allFinite()) return {kInf, kInf};
-    visit_clearances(t, p, span.begin, p_begin, 0.0, obstacles_only, limits, breach(urgency(t)));
-  }
-  return worst;
+  return unsafety_given(trajectory, check_trajectory(trajectory, from, environment, limits), from,
+                        environment, limits);
 }
 
 PlannedTrajectory braking_trajectory(const Eigen::Vector2d& position,
@@ -305,11 +330,12 @@ SafePlan choose_safe_trajectory(const PlannedTrajectory& candidate,
                                 const Eigen::Vector2d& position, const Eigen::Vector2d& velocity,
                                 const Eigen::Vector2d& acceleration, TimeNs now,
                                 const SafetyEnvironment& environment, const SafetyLimits& limits) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
   SafePlan plan;
   plan.candidate_report = check_trajectory(candidate, now, environment, limits);
   const bool usable = plan.candidate_report.violation != Violation::kNonFinite;
-  Unsafety best = usable ? unsafety(candidate, now, environment, limits) : Unsafety{kInf, kInf};
+  Unsafety best = usable
+                      ? unsafety_given(candidate, plan.candidate_report, now, environment, limits)
+                      : Unsafety{kInf, kInf};
   plan.trajectory = candidate;
   plan.outcome = plan.candidate_report.ok() ? PlanOutcome::kOptimized : PlanOutcome::kLeastUnsafe;
   if (best.zero()) return plan;
@@ -334,11 +360,8 @@ SafePlan choose_safe_trajectory(const PlannedTrajectory& candidate,
   braking.formation_id = candidate.formation_id;
   PlannedTrajectory stop = braking;
   stop.pieces.resize(1);
-  SafetyEnvironment obstacles_only;
-  obstacles_only.obstacles = environment.obstacles;
-  obstacles_only.obstacles_stamp = environment.obstacles_stamp;
   const Unsafety stopping = unsafety(stop, now, environment, limits);
-  const Unsafety standing = unsafety(braking, now, obstacles_only, limits);
+  const Unsafety standing = unsafety(braking, now, obstacles_of(environment), limits);
   const Unsafety braking_unsafety{std::max(stopping.clearance, standing.clearance),
                                   std::max(stopping.limits, standing.limits)};
   if (braking_unsafety.less_than(best) || !std::isfinite(best.clearance)) {

@@ -11,7 +11,6 @@
 #include <memory>
 #include <optional>
 #include <random>
-#include <set>
 #include <span>
 #include <vector>
 
@@ -104,31 +103,28 @@ Pose2 sensor_pose_at(const Pose2& pose, const Pose2& mount) {
   return sensor;
 }
 
-// Finds the robots that stand off their slots (ProgressOptions).
+// Finds the robots that stand off their slots (ProgressOptions), each reported once.
 class ProgressMonitor {
  public:
-  ProgressMonitor(const ProgressOptions& options, double tolerance)
-      : options_(options), tolerance_(tolerance) {}
+  ProgressMonitor(const ProgressOptions& options, double tolerance, TimeNs run_start)
+      : options_(options), tolerance_(tolerance), run_start_(run_start) {}
 
   // A new formation: every robot's count starts again.
   void restart() { progress_.clear(); }
 
-  void add_step(TimeNs now, TimeNs run_start, const formation::MovingFormation& formation,
+  void add_step(TimeNs now, const formation::MovingFormation& formation,
                 std::span<const RobotState> robots) {
+    const double off_slot =
+        tolerance_ + formation.slot_velocity(now).norm() * options_.trail_time_s;
     for (const RobotState& robot : robots) {
       const auto slot = formation.slot_index(robot.robot_id);
       if (!slot) continue;
       const double d = (robot.pose.position - formation.slot_position(*slot, now)).norm();
-      const double off_slot =
-          tolerance_ + formation.slot_velocity(now).norm() * options_.trail_time_s;
-      auto [it, added] = progress_.try_emplace(robot.robot_id, Progress{d, now});
-      Progress& p = it->second;
+      Progress& p = progress_.try_emplace(robot.robot_id, Progress{d, now}).first->second;
       if (d <= off_slot || d < p.best - options_.progress_m) {
         p = Progress{d, now};
-      } else if (now - p.since > from_seconds(options_.stuck_time_s) &&
-                 !reported_.contains(robot.robot_id)) {
-        reported_.insert(robot.robot_id);
-        stuck_.push_back({robot.robot_id, to_seconds(now - run_start), robot.pose.position, d});
+      } else if (now - p.since > from_seconds(options_.stuck_time_s) && !reported(robot.robot_id)) {
+        stuck_.push_back({robot.robot_id, to_seconds(now - run_start_), robot.pose.position, d});
       }
     }
   }
@@ -140,22 +136,16 @@ class ProgressMonitor {
     double best = 0.0;  // the nearest it came to its slot since `since` [m]
     TimeNs since = 0;   // when it last came progress_m closer
   };
+  bool reported(RobotId id) const {
+    return std::any_of(stuck_.begin(), stuck_.end(),
+                       [id](const StuckRobot& s) { return s.robot == id; });
+  }
   ProgressOptions options_;
   double tolerance_;
+  TimeNs run_start_;
   std::map<RobotId, Progress> progress_;
-  std::set<RobotId> reported_;
   std::vector<StuckRobot> stuck_;
 };
-
-// The smallest distance of a reference point to a moving obstacle's disc [m].
-double min_moving_distance(std::span<const RobotState> robots, const TrackedObstacles& obstacles) {
-  double best = std::numeric_limits<double>::infinity();
-  for (const RobotState& r : robots) {
-    for (const TrackedObstacle& o : obstacles.obstacles)
-      best = std::min(best, (r.pose.position - o.position).norm() - o.radius);
-  }
-  return best;
-}
 
 }  // namespace
 
@@ -291,7 +281,7 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
   std::optional<TimeNs> goal_time;
   SensedStates sensing(options.sensing, options.sim_step_s, robots.size());
   std::vector<RobotState> sensed_states(robots.size());
-  ProgressMonitor progress(options.progress, scenario.goal.tolerance);
+  ProgressMonitor progress(options.progress, scenario.goal.tolerance, start);
   const TimeNs track_lag = from_seconds(options.sensing.track_lag_s);
 
   TimeNs last_step = 0;
@@ -432,9 +422,7 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
     const bool running = now >= start;
     if (running) {
       metrics.add_step(now, states, obstacles);
-      result.min_moving_obstacle_distance =
-          std::min(result.min_moving_obstacle_distance, min_moving_distance(states, obstacles));
-      if (formation) progress.add_step(now, start, *formation, states);
+      if (formation) progress.add_step(now, *formation, states);
     }
     if (recorder && running) {
       for (const Robot& r : robots) activity[r.id] = {&r.trajectory, r.aeb, false};
@@ -461,6 +449,7 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
   sim::take_ground_truth(metrics.summary(), start, result);
   result.min_static_clearance = metrics.summary().min_static_clearance;
   result.min_moving_clearance = metrics.summary().min_moving_clearance;
+  result.min_moving_obstacle_distance = metrics.summary().min_moving_obstacle_distance;
   result.stuck_robots = progress.stuck();
   result.goal_reached = goal_time.has_value();
   if (!result.goal_reached && formation) {

@@ -15,6 +15,9 @@ namespace {
 
 constexpr std::array kFamilies = {Family::kField,      Family::kNarrowing, Family::kCrossing,
                                   Family::kOvertaking, Family::kHeadOn,    Family::kMixed};
+// Their names, in the enum's order.
+constexpr std::array<std::string_view, kFamilies.size()> kNames = {
+    "field", "narrowing", "crossing", "overtaking", "head_on", "mixed"};
 
 // The scene's fixed dimensions [m].
 constexpr double kLaneHalfWidth = 0.5;  // the free lane: one column and d_thr_obs to spare
@@ -258,23 +261,7 @@ SensingOptions draw_sensing(Draw& draw) {
 
 std::span<const Family> all_families() { return kFamilies; }
 
-std::string_view name_of(Family family) {
-  switch (family) {
-    case Family::kField:
-      return "field";
-    case Family::kNarrowing:
-      return "narrowing";
-    case Family::kCrossing:
-      return "crossing";
-    case Family::kOvertaking:
-      return "overtaking";
-    case Family::kHeadOn:
-      return "head_on";
-    case Family::kMixed:
-      return "mixed";
-  }
-  return "?";
-}
+std::string_view name_of(Family family) { return kNames[static_cast<std::size_t>(family)]; }
 
 std::optional<Family> family_named(std::string_view name) {
   for (const Family family : kFamilies) {
@@ -292,11 +279,16 @@ std::string family_names() {
   return names;
 }
 
-Result<GeneratedRun> generate(Family family, std::uint64_t seed, const FleetSize& fleet) {
+Result<bool> validate(const FleetSize& fleet) {
   if (fleet.min < 1 || fleet.max < fleet.min || fleet.max > 64) {
     return Error{"fleet size " + std::to_string(fleet.min) + ".." + std::to_string(fleet.max) +
-                 ": want 1 <= min <= max <= 64"};
+                 ": want N or MIN..MAX with 1 <= MIN <= MAX <= 64"};
   }
+  return true;
+}
+
+Result<GeneratedRun> generate(Family family, std::uint64_t seed, const FleetSize& fleet) {
+  if (Result<bool> valid = validate(fleet); !valid.ok()) return valid.error();
   Draw draw(seed);
   const int robots = draw.integer(fleet.min, fleet.max);
   const bool dynamic =

@@ -167,8 +167,8 @@ Result<MonteCarloBatch> run_montecarlo(
   if (!(std::isfinite(options.moving_tolerance_m) && options.moving_tolerance_m >= 0.0)) {
     return Error{"montecarlo: the moving-obstacle tolerance must be finite and >= 0"};
   }
-  if (options.fleet.min < 1 || options.fleet.max < options.fleet.min || options.fleet.max > 64) {
-    return Error{"montecarlo: --robots must be N or MIN..MAX with 1 <= MIN <= MAX <= 64"};
+  if (Result<bool> fleet = validate(options.fleet); !fleet.ok()) {
+    return Error{"montecarlo: --robots: " + fleet.error().message};
   }
   MonteCarloBatch batch;
   batch.options = options;

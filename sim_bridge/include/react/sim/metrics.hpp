@@ -79,6 +79,9 @@ struct MetricsSummary {
   // The same split: to the map and the static obstacles, and to the moving (dynamic) ones.
   double min_static_clearance = kNone;
   double min_moving_clearance = kNone;
+  // Smallest distance of a reference point (what the planner's d_thr_obs bounds) to a moving
+  // obstacle's disc [m]; kNone without moving obstacles.
+  double min_moving_obstacle_distance = kNone;
   // Contacts (overlap, distance < 0) counted as events: a pair that touches over consecutive
   // steps counts once, and again if it separates and touches anew.
   int collisions = 0;

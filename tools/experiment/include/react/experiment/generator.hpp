@@ -15,7 +15,7 @@
 // route along +x between two side walls, a fleet that starts in an interlaced formation of up to
 // three columns at the route's start (poses perturbed), and the family's obstacles; every run
 // also draws how well the robots sense (SensingOptions). Deterministic: the same family, seed
-// and fleet size give the same scene (tests/experiment/generator_test.cpp).
+// and fleet size give the same scene (tests/experiment/montecarlo_test.cpp).
 namespace react::experiment {
 
 enum class Family {
@@ -42,6 +42,9 @@ struct FleetSize {
   int max = 15;  // >= min, <= 64
 };
 
+// An error naming the fleet size unless 1 <= min <= max <= 64.
+Result<bool> validate(const FleetSize& fleet);
+
 struct GeneratedRun {
   config::ScenarioConfig scenario;
   SensingOptions sensing;
@@ -50,7 +53,7 @@ struct GeneratedRun {
 
 // The scene of `family` for `seed`. The lane along the route that the obstacles leave free is at
 // least 1.0 m wide (one column passes with d_thr_obs to spare), the start formation and the goal
-// area are free, and moving obstacles stay between the walls. Errors: a bad fleet size.
+// area are free, and moving obstacles stay between the walls. Errors: validate(fleet).
 Result<GeneratedRun> generate(Family family, std::uint64_t seed, const FleetSize& fleet = {});
 
 }  // namespace react::experiment

@@ -39,7 +39,7 @@ struct MonteCarloRun {
   double reference_time_s = 0.0;
   std::optional<ExperimentResult> result;  // none when the run could not be set up (error)
   std::string error;
-  std::vector<std::string> failures;  // why it failed ("collision", "stuck robot 3", ...)
+  std::vector<std::string> failures;  // why it failed (failures_of, or "error: ...")
   bool failed() const { return !failures.empty(); }
 };
 
@@ -53,7 +53,7 @@ struct MonteCarloBatch {
 std::vector<std::string> failures_of(const ExperimentResult& result, double moving_limit_m);
 
 // Runs the batch; `on_run` (optional) is called after each run, from the worker that ran it,
-// one call at a time. Errors: bad options.
+// one call at a time. Errors: bad options (runs, threads, tolerance, validate(fleet)).
 Result<MonteCarloBatch> run_montecarlo(
     const MonteCarloOptions& options,
     const std::function<void(const MonteCarloRun&, int done, int total)>& on_run = {});
