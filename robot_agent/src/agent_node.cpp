@@ -164,7 +164,7 @@ struct AgentNode::Impl {
   std::uint32_t iterations = 0;
   bool planner_failed = false;
   std::string planner_detail;
-  // The control loop's last mode was starting or fault (or it has not run yet): the robot
+  // The control loop's last mode was starting, fault or braking (or it has not run yet): the robot
   // stands or is being stopped (drives not up, stopped or stopping, no fresh state) and does not
   // drive its plans.
   bool not_driving = true;
@@ -272,9 +272,11 @@ void AgentNode::Impl::plan_once(TimeNs now) {
     stands = not_driving;
     deceleration = stop_deceleration;
   }
-  // In modes starting and fault the robot does not drive its plans (its drives are not up, are
-  // stopped or stopping, or its state is stale): the others are told where it stops, from its
-  // last state, instead of an optimised plan that drives on.
+  // In modes starting, fault and braking the robot does not drive its plans (its drives are not
+  // up, are stopped or stopping, its state is stale, or its AEB brakes): the others are told
+  // where it stops, from its last state, instead of an optimised plan that drives on (an
+  // AEB-held robot whose plan drove on into the robot ahead held that one by its safety check:
+  // Monte Carlo field seed 816810478).
   if (stands) {
     if (have_state) publish_stop(own, deceleration, now);
     return;
@@ -428,7 +430,8 @@ void AgentNode::Impl::control_once(TimeNs now, TimeNs steady_now) {
     std::lock_guard lock(shared_mutex);
     ++counters.control_cycles;
     if (out.aeb.engaged) ++counters.aeb_engagements;
-    not_driving = status.mode == AgentMode::kStarting || status.mode == AgentMode::kFault;
+    not_driving = status.mode == AgentMode::kStarting || status.mode == AgentMode::kFault ||
+                  status.mode == AgentMode::kBraking;
     stop_deceleration = braking_deceleration(driver.status(), options.driver);
   }
   const bool changed = status.mode != last_status.mode || status.faults != last_status.faults ||

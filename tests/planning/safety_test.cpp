@@ -52,6 +52,20 @@ TEST(SafetyCheck, ChecksOnlyUpToTheCheckHorizon) {
   EXPECT_EQ(check_trajectory(t, 0, environment, limits).violation, Violation::kObstacleClearance);
 }
 
+// Two robots that start 0.30 m apart (threshold 0.35 m), the other's plan closing in from
+// behind at 0.1 m/s: a plan that drives away at 0.05 m/s comes closer than it started, but no
+// closer than standing would: it passes. One that backs towards the other fails.
+TEST(SafetyCheck, AlreadyTooCloseIsFineWhileNoCloserThanStanding) {
+  const std::vector<PlannedTrajectory> others = {line({-0.30, 0.0}, {-0.10, 0.0}, 2.0)};
+  SafetyEnvironment environment;
+  environment.others = &others;
+  SafetyLimits limits;
+  limits.min_robot_distance = 0.35;
+  EXPECT_TRUE(check_trajectory(line({0, 0}, {0.1, 0.0}, 2.0), 0, environment, limits).ok());
+  EXPECT_EQ(check_trajectory(line({0, 0}, {-0.1, 0.0}, 2.0), 0, environment, limits).violation,
+            Violation::kRobotDistance);
+}
+
 TEST(SafetyCheck, AlreadyTooCloseIsFineWhileGettingNoCloser) {
   // Another robot parked 0.30 m to the left (the threshold is 0.35 m) and a point 0.10 m to the
   // right (threshold 0.15 m): staying or driving on passes, moving towards either fails.

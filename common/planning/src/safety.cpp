@@ -74,13 +74,23 @@ bool visit_clearances(TimeNs t, const Eigen::Vector2d& p, TimeNs begin,
                       const Eigen::Vector2d& p_begin, double static_begin,
                       const SafetyEnvironment& environment, const SafetyLimits& limits,
                       Visit visit) {
+  // A robot that starts inside a moving thing's clearance is measured against what standing
+  // where it starts would give as well: it cannot do better than that by not moving, so a plan
+  // no closer than standing is not refused for the other's approach (two robots that started
+  // 0.31 m apart each refused every plan for the other's plan coming closer, and stood there:
+  // Monte Carlo field seed 816810478).
+  const auto reference = [&](double d_begin, double limit, double d_standing) {
+    return d_begin < limit ? std::min(d_begin, d_standing) : d_begin;
+  };
   if (environment.others != nullptr) {
     for (const PlannedTrajectory& other : *environment.others) {
       if (other.pieces.empty()) continue;
-      const double d = (other.position_at(t) - p).norm();
+      const Eigen::Vector2d q = other.position_at(t);
+      const double d = (q - p).norm();
       if (d < limits.min_robot_distance &&
           visit(Violation::kRobotDistance, d, limits.min_robot_distance,
-                (other.position_at(begin) - p_begin).norm())) {
+                reference((other.position_at(begin) - p_begin).norm(), limits.min_robot_distance,
+                          (q - p_begin).norm()))) {
         return true;
       }
     }
@@ -98,11 +108,13 @@ bool visit_clearances(TimeNs t, const Eigen::Vector2d& p, TimeNs begin,
     const double dt = to_seconds(t - environment.obstacles_stamp);
     const double dt_begin = to_seconds(begin - environment.obstacles_stamp);
     for (const TrackedObstacle& obstacle : *environment.obstacles) {
-      const double d = (obstacle.position + obstacle.velocity * dt - p).norm() - obstacle.radius;
+      const Eigen::Vector2d q = obstacle.position + obstacle.velocity * dt;
+      const double d = (q - p).norm() - obstacle.radius;
       if (d < limits.min_obstacle_clearance &&
           visit(Violation::kObstacleClearance, d, limits.min_obstacle_clearance,
-                (obstacle.position + obstacle.velocity * dt_begin - p_begin).norm() -
-                    obstacle.radius)) {
+                reference((obstacle.position + obstacle.velocity * dt_begin - p_begin).norm() -
+                              obstacle.radius,
+                          limits.min_obstacle_clearance, (q - p_begin).norm() - obstacle.radius))) {
         return true;
       }
     }

@@ -358,6 +358,16 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
       std::vector<PlannedTrajectory> chosen(robots.size());
       for (std::size_t i = 0; i < robots.size(); ++i) {
         Robot& r = robots[i];
+        // While its AEB brakes the robot does not drive its plans: the others are told where it
+        // stops, as the agent does (AgentNode).
+        if (r.aeb) {
+          Result<PlannedTrajectory> stop =
+              r.planner->stop(sensed[i], now, now, vehicle.max_acceleration);
+          if (!stop.ok())
+            return Error{"robot " + std::to_string(r.id) + ": " + stop.error().message};
+          chosen[i] = std::move(stop).value();
+          continue;
+        }
         others.clear();
         for (std::size_t u = 0; u < robots.size(); ++u) {
           const auto& sent = robots[u].publication->last_sent();
@@ -411,8 +421,15 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
         inputs.robots = sensed_states;
         inputs.self_id = r.id;
         const agent::ControlOutput out = r.controller->step(inputs);
-        if (out.aeb.engaged) ++result.aeb_triggers;
-        r.aeb = out.aeb.command.emergency_stop;
+        if (out.aeb.engaged) {
+          ++result.aeb_triggers;
+          if (spdlog::should_log(spdlog::level::debug)) {
+            spdlog::debug("t {:.2f} s: robot {} at ({:.2f}, {:.2f}): AEB: {}",
+                          to_seconds(now - start), r.id, r.state.pose.position.x(),
+                          r.state.pose.position.y(), agent::describe_aeb(out.aeb, inputs));
+          }
+        }
+        r.aeb = out.aeb.braking;
         r.command.speed = out.command.speed;
         r.command.steering = out.command.steering;
         r.command.emergency_stop = out.aeb.command.emergency_stop;

@@ -24,8 +24,8 @@
 // Inputs come from the subscribers' latest-sample caches, so neither loop waits on the network.
 // The own state older than `state_timeout_s` brakes the robot (fault bit STATE_STALE). A drive
 // fault brakes it too (DriveSupervisor) and is reset after a while if it clears (see
-// fault_reset_interval_s). While the control loop reports mode starting or fault, the robot
-// does not drive its plans: the planner thread then publishes a stop plan from the last state
+// fault_reset_interval_s). While the control loop reports mode starting, fault or braking, the
+// robot does not drive its plans: the planner thread then publishes a stop plan from the last state
 // (FormationPlanner::stop) instead of optimising, so that the others plan round where it stops.
 namespace react::agent {
 
@@ -63,7 +63,7 @@ struct AgentCounters {
   std::uint64_t planning_deadline_misses = 0;  // cycles that started a period or more late
   std::uint64_t safety_fallbacks = 0;          // plans that were not the optimised candidate
   std::uint64_t plans_sent = 0;                // new plans beyond the publication tolerance
-  std::uint64_t stop_plans = 0;  // planner cycles in mode starting or fault: a stop plan, no solve
+  std::uint64_t stop_plans = 0;  // planner cycles in mode starting, fault or braking: a stop plan
   std::uint64_t control_cycles = 0;
   std::uint64_t control_overruns = 0;  // control steps a period or more late
   std::uint64_t aeb_engagements = 0;

@@ -53,8 +53,8 @@ class FormationPlanner {
   // state). A failed solve is not an error (the output carries the safety fallback).
   Result<planning::PlannerOutput> plan(const PlanningInputs& inputs);
 
-  // The plan while the robot does not drive its plans (the agent in mode starting or fault):
-  // braking from `state`, measured at time `at`, to rest at `deceleration`, then standing
+  // The plan while the robot does not drive its plans (the agent in mode starting, fault or
+  // braking): braking from `state`, measured at time `at`, to rest at `deceleration`, then standing
   // (planning::RobotPlanner::stop), in the current formation. Errors: a non-finite state, `at`
   // after `now`, a deceleration not finite and > 0.
   Result<PlannedTrajectory> stop(const vehicle::VehicleState& state, TimeNs at, TimeNs now,

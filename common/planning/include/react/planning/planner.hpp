@@ -203,8 +203,9 @@ class RobotPlanner {
   // an error: the safety fallback is returned with solver_ok = false.
   Result<PlannerOutput> plan(const PlannerInput& input);
 
-  // The plan while the robot does not drive its plans (its agent in mode starting or fault: the
-  // drives not up, stopped or stopping, or no fresh state), for the others to plan round: braking
+  // The plan while the robot does not drive its plans (its agent in mode starting, fault or
+  // braking: the drives not up, stopped or stopping, no fresh state, or the AEB braking), for the
+  // others to plan round: braking
   // from the measured (p, v, a) at time `at` to rest at `deceleration` [m/s^2] (what the robot
   // brakes with: its drives' profile deceleration, or their quick stop), then standing until the
   // check horizon after `now` (braking_trajectory), numbered as the next plan. A plan optimised
