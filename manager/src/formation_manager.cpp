@@ -65,6 +65,7 @@ FormationManager::FormationManager(const ManagerOptions& options, RouteReference
     : options_(options),
       route_(std::move(route)),
       robots_(std::move(robots)),
+      members_(robots_),
       generator_(selector_options(options).layout),
       selector_(selector_options(options)),
       width_(route_, options.width) {}
@@ -106,9 +107,10 @@ std::optional<Error> FormationManager::check_positions(
 }
 
 Result<ManagerDecision> FormationManager::make_formation(
-    TimeNs now, const std::map<RobotId, Eigen::Vector2d>& positions, int columns) const {
+    TimeNs now, const std::map<RobotId, Eigen::Vector2d>& positions, int columns,
+    const std::vector<RobotId>& members) const {
   if (auto e = check_positions(positions)) return *e;
-  const int n = static_cast<int>(robots_.size());
+  const int n = static_cast<int>(members.size());
   const formation::Result<formation::InterlacedLayout> layout = generator_.layout(n, columns);
   if (!layout) return from_formation(layout.error());
 
@@ -117,7 +119,7 @@ Result<ManagerDecision> FormationManager::make_formation(
   const Eigen::Rotation2Dd to_route(-centre.heading);
   std::vector<Eigen::Vector2d> starts;
   std::vector<Eigen::Vector2d> targets;
-  for (RobotId id : robots_) starts.push_back(to_route * (positions.at(id) - centre.position));
+  for (RobotId id : members) starts.push_back(to_route * (positions.at(id) - centre.position));
   for (const formation::InterlacedSlot& slot : layout->slots) targets.push_back(slot.offset);
 
   assignment::GridOptions grid;
@@ -169,16 +171,16 @@ Result<ManagerDecision> FormationManager::make_formation(
   f.slots.resize(layout->slots.size());
   for (std::size_t j = 0; j < layout->slots.size(); ++j)
     f.slots[j].offset = layout->slots[j].offset;
-  for (std::size_t i = 0; i < robots_.size(); ++i) {
-    f.slots[static_cast<std::size_t>(solution.assignment[i])].robot_id = robots_[i];
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    f.slots[static_cast<std::size_t>(solution.assignment[i])].robot_id = members[i];
   }
 
   const std::vector<std::vector<Eigen::Vector2d>> metric =
       assignment::metric_paths(instance->frame, solution);
   const double shift = instance->frame.target_shift_x;
-  for (std::size_t i = 0; i < robots_.size(); ++i) {
+  for (std::size_t i = 0; i < members.size(); ++i) {
     SeedPath& seed = f.seed_paths.emplace_back();
-    seed.robot_id = robots_[i];
+    seed.robot_id = members[i];
     for (int k = 0; k <= makespan; ++k) {
       const double fraction = makespan > 0 ? static_cast<double>(k) / makespan : 1.0;
       const Eigen::Vector2d relative =
@@ -192,12 +194,29 @@ Result<ManagerDecision> FormationManager::make_formation(
 
 Result<ManagerDecision> FormationManager::update(
     TimeNs now, const std::map<RobotId, Eigen::Vector2d>& positions, const OccupancyGrid* grid,
-    const TrackedObstacles* obstacles) {
+    const TrackedObstacles* obstacles, const std::set<RobotId>& out) {
   if (auto e = check_positions(positions)) return *e;
-  const int n = static_cast<int>(robots_.size());
+  std::vector<RobotId> members;
+  for (RobotId id : robots_) {
+    if (!out.contains(id)) members.push_back(id);
+  }
+  if (members.empty()) return Error{"manager: every robot is left out of the formation"};
+  const bool regroup = members != members_;
+  // The robots left out stand in the way: discs in the navigable width.
+  TrackedObstacles with_out;
+  if (!out.empty()) {
+    if (obstacles != nullptr) with_out = *obstacles;
+    for (RobotId id : robots_) {
+      if (!out.contains(id)) continue;
+      with_out.obstacles.push_back({kRobotObstacleId + id, positions.at(id),
+                                    Eigen::Vector2d::Zero(), 0.5 * options_.robot_size});
+    }
+    obstacles = &with_out;
+  }
+  const int n = static_cast<int>(members.size());
   const int cap = std::min(n, selector_.options().layout.max_columns);
   const int current_columns =
-      current_ ? current_->columns : std::clamp(options_.initial_columns, 1, cap);
+      current_ ? std::min(current_->columns, cap) : std::clamp(options_.initial_columns, 1, cap);
 
   // Sec. II-B: the width profile from beside the formation to `lookahead` ahead of its front.
   const formation::Result<double> length = generator_.length(n, current_columns);
@@ -217,20 +236,28 @@ Result<ManagerDecision> FormationManager::update(
 
   formation::ColumnDecision columns;
   columns.columns = current_columns;
-  if (current_) {
+  if (current_ && regroup) {
+    // Other robots: as many columns as the narrowest width holds (up to the cap), not the
+    // current count, which was chosen for other robots and another width (left out of a
+    // narrowing, a robot's disc left room for one column; taken back, that one stayed for the
+    // rest of the run: transition with --kill-agent 4:12:10).
+    const formation::Result<int> fit = generator_.fit_columns(n, min_width);
+    if (!fit) return from_formation(fit.error());
+    columns.columns = std::min(*fit, cap);
+  } else if (current_) {
     const formation::Result<formation::ColumnDecision> decided =
         selector_.decide(current_columns, n, *profile);
     if (!decided) return from_formation(decided.error());
     columns = *decided;
   }
-  if (current_ && columns.columns == current_columns) {
+  if (current_ && columns.columns == current_columns && !regroup) {
     ManagerDecision keep;
     keep.formation = *current_;
     keep.columns = columns;
     keep.min_width = min_width;
     return keep;
   }
-  Result<ManagerDecision> made = make_formation(now, positions, columns.columns);
+  Result<ManagerDecision> made = make_formation(now, positions, columns.columns, members);
   if (!made) return made;
   ManagerDecision decision = std::move(made).value();
   decision.publish = true;
@@ -238,6 +265,7 @@ Result<ManagerDecision> FormationManager::update(
   decision.min_width = min_width;
   decision.formation.id = next_id_++;
   current_ = decision.formation;
+  members_ = std::move(members);
   return decision;
 }
 

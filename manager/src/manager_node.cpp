@@ -30,10 +30,13 @@ struct ManagerNode::Io {
 
 ManagerNode::ManagerNode(dds::Participant& participant, const config::ScenarioConfig& scenario,
                          const ManagerNodeOptions& options)
-    : options_(options), setup_(setup_from_scenario(scenario)) {
+    : options_(options), setup_(setup_from_scenario(scenario)), membership_(options.membership) {
   if (!(options.rate_hz > 0.0) || !(options.start_delay_s >= 0.0) ||
       !(options.state_timeout_s > 0.0)) {
     throw std::invalid_argument("manager: rate must be > 0, start delay >= 0, state timeout > 0");
+  }
+  if (Result<bool> valid = validate(options.membership); !valid.ok()) {
+    throw std::invalid_argument("manager: " + valid.error().message);
   }
   if (const auto error = validate(setup_.options)) throw std::invalid_argument(error->message);
   // Each robot's state at most four times per decision: plenty, and the pose source's writer
@@ -46,14 +49,31 @@ ManagerNode::~ManagerNode() = default;
 
 ManagerTick ManagerNode::tick(TimeNs now) {
   ManagerTick tick;
-  // The robots' positions: every robot, and fresh.
+  // Once started, who is left out (their agent gone or in fault).
+  if (manager_) {
+    std::map<RobotId, std::optional<AgentStatus>> statuses;
+    for (RobotId id : setup_.robots) statuses[id] = io_->agents.latest(id);
+    const std::set<RobotId> before = membership_.out();
+    tick.left_out = membership_.update(now, statuses);
+    for (RobotId id : tick.left_out) {
+      if (!before.contains(id)) {
+        spdlog::warn("robot {} left out of the formation: its agent is {}", id,
+                     statuses[id] && statuses[id]->mode == AgentMode::kFault ? "in fault" : "gone");
+      }
+    }
+    for (RobotId id : before) {
+      if (!tick.left_out.contains(id)) spdlog::info("robot {} back in the formation", id);
+    }
+  }
+  // The robots' positions: every robot, and fresh (a robot left out: where it was last seen).
   std::map<RobotId, Eigen::Vector2d> positions;
   std::string missing;
   for (RobotId id : setup_.robots) {
     const std::optional<RobotState> state = io_->states.latest(id);
     if (!state) {
       missing += (missing.empty() ? "" : ", ") + std::string("robot ") + std::to_string(id);
-    } else if (now - state->stamp > from_seconds(options_.state_timeout_s)) {
+    } else if (now - state->stamp > from_seconds(options_.state_timeout_s) &&
+               !tick.left_out.contains(id)) {
       missing +=
           (missing.empty() ? "" : ", ") + std::string("fresh state of robot ") + std::to_string(id);
     } else {
@@ -109,8 +129,9 @@ ManagerTick ManagerNode::tick(TimeNs now) {
   tick.started = true;
 
   const std::optional<TrackedObstacles> obstacles = io_->obstacles.latest();
-  Result<ManagerDecision> decision = manager_->update(
-      now, positions, io_->grid ? &*io_->grid : nullptr, obstacles ? &*obstacles : nullptr);
+  Result<ManagerDecision> decision =
+      manager_->update(now, positions, io_->grid ? &*io_->grid : nullptr,
+                       obstacles ? &*obstacles : nullptr, tick.left_out);
   if (!decision.ok()) {
     tick.error = decision.error();
     return tick;
@@ -125,10 +146,10 @@ ManagerTick ManagerNode::tick(TimeNs now) {
     }
     tick.published = true;
     spdlog::info(
-        "formation {}: {} columns (narrowest width {:.2f} m), makespan {}, {} column "
-        "changes",
-        decision->formation.id, decision->formation.columns, decision->min_width,
-        decision->makespan, decision->column_changes);
+        "formation {}: {} robots in {} columns (narrowest width {:.2f} m), makespan {}, {} "
+        "column changes",
+        decision->formation.id, decision->formation.slots.size(), decision->formation.columns,
+        decision->min_width, decision->makespan, decision->column_changes);
   }
   return tick;
 }

@@ -170,6 +170,10 @@ struct AgentNode::Impl {
   bool not_driving = true;
   // What the robot brakes with meanwhile [m/s^2] (braking_deceleration).
   double stop_deceleration = options.driver.max_acceleration;
+  // The others without a fresh plan, as the planner sees them (stand_in_for_stale_plans): they
+  // brake as this robot's drives do and stand for the check horizon.
+  const StandInOptions stand_in{StandInOptions{}.stale_after_s, options.driver.max_acceleration,
+                                options.planner.safety.check_horizon_s};
   AgentCounters counters;
   AgentStatus last_status;
 
@@ -288,6 +292,7 @@ void AgentNode::Impl::plan_once(TimeNs now) {
   const std::vector<RobotState>& states = plan_states;
   trajectory_sub.latest_per_key(others);
   std::erase_if(others, [self](const PlannedTrajectory& t) { return t.robot_id == self; });
+  stand_in_for_stale_plans(others, states, self, now, stand_in);
   plan_points.clear();
   if (scan_sub.latest(self, plan_scan)) {
     scan_points(plan_scan, plan_points);

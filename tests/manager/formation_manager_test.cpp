@@ -10,7 +10,9 @@
 
 #include "corridor.hpp"
 #include "react/config/scenario.hpp"
+#include "react/formation/moving_formation.hpp"
 #include "react/manager/from_config.hpp"
+#include "react/manager/membership.hpp"
 
 namespace react::manager {
 namespace {
@@ -256,6 +258,85 @@ TEST(FormationManager, BoxesAsDiscs) {
   EXPECT_NEAR(discs[0].center.x(), 0.25, 1e-12);
   EXPECT_NEAR(discs[1].center.x(), -0.25, 1e-12);
   EXPECT_NEAR(discs[0].center.y(), 0.0, 1e-12);
+}
+
+// A robot left out (its agent gone): the next update forms the formation among the six others
+// at once (new id, the same reference), the robot left out is in no slot and stands in the
+// navigable width; taken back, it has a slot again.
+TEST(FormationManager, ARobotLeftOutIsReformedAroundAndTakenBack) {
+  FormationManager m = manager();
+  const OccupancyGrid grid = transition_grid();
+  const Formation first = m.update(0, scattered(), &grid, nullptr).value().formation;
+  const TimeNs t = from_seconds(4.0);
+  Positions now = on_slots(first, m.route(), t);
+  const ManagerDecision kept = m.update(t, now, &grid, nullptr).value();
+  EXPECT_FALSE(kept.publish);
+
+  const ManagerDecision without = m.update(t, now, &grid, nullptr, {4}).value();
+  ASSERT_TRUE(without.publish);
+  EXPECT_EQ(without.formation.id, first.id + 1);
+  EXPECT_EQ(without.formation.slots.size(), 6u);
+  EXPECT_EQ(without.formation.seed_paths.size(), 6u);
+  for (const FormationSlot& slot : without.formation.slots) EXPECT_NE(slot.robot_id, 4u);
+  EXPECT_EQ(without.formation.reference_path, first.reference_path);
+  EXPECT_EQ(m.members(), (std::vector<RobotId>{1, 2, 3, 5, 6, 7}));
+  EXPECT_EQ(formation::seed_path_conflicts(without.formation).total(), 0);
+  // It stays out: nothing new.
+  EXPECT_FALSE(m.update(t + from_seconds(0.5), now, &grid, nullptr, {4}).value().publish);
+
+  const ManagerDecision back = m.update(t + from_seconds(1.0), now, &grid, nullptr).value();
+  ASSERT_TRUE(back.publish);
+  EXPECT_EQ(back.formation.slots.size(), 7u);
+  EXPECT_EQ(m.members().size(), 7u);
+
+  const auto all_out = m.update(t, now, &grid, nullptr, {1, 2, 3, 4, 5, 6, 7});
+  ASSERT_FALSE(all_out.ok());
+  EXPECT_NE(all_out.error().message.find("every robot"), std::string::npos);
+  EXPECT_EQ(m.members().size(), 7u);  // unchanged on an error
+}
+
+// The robot left out narrows the width: standing on the route in a 2.4 m corridor, it leaves
+// the others no room for three columns beside it.
+TEST(FormationManager, ARobotLeftOutIsAnObstacleInTheNavigableWidth) {
+  FormationManager m = manager();
+  const OccupancyGrid grid = transition_grid();
+  const Formation first = m.update(0, scattered(), &grid, nullptr).value().formation;
+  const TimeNs t = from_seconds(4.0);
+  Positions now = on_slots(first, m.route(), t);
+  const Eigen::Vector2d ahead = m.route().pose_at(t).position + Eigen::Vector2d(1.5, 0.0);
+  now[4] = ahead;  // stopped ahead of the formation, on the route
+  const ManagerDecision d = m.update(t, now, &grid, nullptr, {4}).value();
+  ASSERT_TRUE(d.publish);
+  EXPECT_LT(d.min_width, 1.2 + 1e-9);  // the wider side: (2.4 - 0.29) / 2
+  EXPECT_LT(d.formation.columns, 3);
+}
+
+TEST(Membership, AgentsGoneOrInFaultTooLongAreLeftOutAndTakenBack) {
+  Membership membership({1.5, 3.0});
+  const auto status = [](RobotId id, TimeNs stamp, AgentMode mode) {
+    AgentStatus s;
+    s.robot_id = id;
+    s.stamp = stamp;
+    s.mode = mode;
+    return std::optional<AgentStatus>(s);
+  };
+  const TimeNs t0 = from_seconds(100.0);
+  std::map<RobotId, std::optional<AgentStatus>> statuses = {
+      {1, status(1, t0, AgentMode::kFollowing)},
+      {2, status(2, t0, AgentMode::kFault)},
+      {3, std::nullopt}};  // never heard: not left out (the manager waits for it at the start)
+  EXPECT_TRUE(membership.update(t0, statuses).empty());
+  // 2 s on: robot 1's agent fell silent 2 s ago (gone); robot 2 is in fault, for 2 s only.
+  statuses[2] = status(2, t0 + from_seconds(2.0), AgentMode::kFault);
+  EXPECT_EQ(membership.update(t0 + from_seconds(2.0), statuses), (std::set<RobotId>{1}));
+  // 3.5 s on: robot 2 has been in fault for 3.5 s.
+  statuses[2] = status(2, t0 + from_seconds(3.5), AgentMode::kFault);
+  EXPECT_EQ(membership.update(t0 + from_seconds(3.5), statuses), (std::set<RobotId>{1, 2}));
+  // Robot 1's agent restarted (idle, no slot yet), robot 2's fault cleared: both back.
+  statuses[1] = status(1, t0 + from_seconds(4.0), AgentMode::kIdle);
+  statuses[2] = status(2, t0 + from_seconds(4.0), AgentMode::kFollowing);
+  EXPECT_TRUE(membership.update(t0 + from_seconds(4.0), statuses).empty());
+  EXPECT_FALSE(validate(MembershipOptions{0.0, 3.0}).ok());
 }
 
 }  // namespace

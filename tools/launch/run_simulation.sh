@@ -15,6 +15,10 @@
 #   --log-level L      every process's log level (default info)
 #   --agents-late S    start the processes in the reverse order, the agents S seconds after the
 #                      sim_bridge and the manager (which waits for them)
+#   --kill-agent ID:AT[:BACK]
+#                      fault injection: SIGKILL robot ID's agent AT seconds after the start
+#                      and, with BACK, start it again BACK seconds later (its exit by SIGKILL
+#                      does not count as unclean)
 #   --netns PREFIX     run every process in its own network namespace (needs root and `ip`),
 #                      joined by veth pairs to one bridge on PREFIX.0/24 (e.g. 10.77.0), with
 #                      UDP only between them: the topology of docker's bridge network, as
@@ -42,6 +46,7 @@ max_duration=0
 log_level=info
 netns=""
 agents_late=""
+kill_agent=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     -h|--help) usage; exit 0 ;;
@@ -53,6 +58,7 @@ while [[ $# -gt 0 ]]; do
     --max-duration) max_duration="${2:?--max-duration needs seconds}"; shift 2 ;;
     --log-level) log_level="${2:?--log-level needs a level}"; shift 2 ;;
     --agents-late) agents_late="${2:?--agents-late needs seconds}"; shift 2 ;;
+    --kill-agent) kill_agent="${2:?--kill-agent needs ID:AT[:BACK]}"; shift 2 ;;
     --netns) netns="${2:?--netns needs a subnet prefix like 10.77.0}"; shift 2 ;;
     -*) die "unknown option $1 (see --help)" ;;
     *) [[ -z "$scenario" ]] || die "one scenario only (got '$scenario' and '$1')"; scenario="$1"; shift ;;
@@ -73,6 +79,10 @@ fi
 
 mkdir -p "$out/logs"
 robots="$("$bin/react_sim_bridge" --scenario "$scenario" --print-robots)"
+if [[ -n "$kill_agent" ]]; then
+  [[ "$kill_agent" =~ ^[0-9]+:[0-9.]+(:[0-9.]+)?$ ]] || die "--kill-agent: want ID:AT[:BACK], got $kill_agent"
+  [[ " $robots " == *" ${kill_agent%%:*} "* ]] || die "--kill-agent: robot ${kill_agent%%:*} is not in the scenario"
+fi
 pids=()
 bridge_pid=""
 namespaces=()
@@ -132,12 +142,33 @@ trap 'exit 130' INT TERM
 
 common=(--config "$config" --log-level "$log_level")
 names=()  # names[k] is the process of pids[k]
+start_agent() {  # ID [LOG]: one agent; its pid in $!
+  on_host "agent$1" "$bin/react_agent" "${common[@]}" --robot-id "$1" \
+    >>"${2:-$out/logs/agent_$1.log}" 2>&1 &
+}
 start_agents() {
   local id
   for id in $robots; do
-    on_host "agent$id" "$bin/react_agent" "${common[@]}" --robot-id "$id" \
-      >"$out/logs/agent_$id.log" 2>&1 &
+    start_agent "$id"
     pids+=($!); names+=("react_agent/$id")
+  done
+}
+# --kill-agent ID:AT[:BACK]: in the foreground, while the sim_bridge runs.
+inject_kill() {
+  local id at back k
+  IFS=: read -r id at back <<<"$kill_agent"
+  sleep "$at"
+  for k in "${!names[@]}"; do
+    [[ "${names[$k]}" == "react_agent/$id" ]] || continue
+    printf 'run_simulation: %s fault injection: SIGKILL to react_agent/%s\n' "$(date +%T.%3N)" "$id" >&2
+    kill -KILL "${pids[$k]}" 2>/dev/null || true
+    wait "${pids[$k]}" 2>/dev/null || true
+    [[ -n "$back" ]] || { unset 'pids[k]' 'names[k]'; return; }
+    sleep "$back"
+    printf 'run_simulation: %s fault injection: react_agent/%s started again\n' "$(date +%T.%3N)" \
+      "$id" >&2
+    start_agent "$id"
+    pids[$k]=$!
   done
 }
 start_manager() {
@@ -164,6 +195,7 @@ else  # the reverse order, the agents last: the manager waits for them
   sleep "$agents_late"
   start_agents
 fi
+[[ -z "$kill_agent" ]] || inject_kill
 set +e
 wait "$bridge_pid"
 code=$?

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <map>
 #include <optional>
+#include <set>
 #include <vector>
 
 #include "react/assignment/tcf_r2t.hpp"
@@ -79,6 +80,9 @@ std::optional<Error> validate(const ManagerOptions& options);
 // The formation::ColumnSelector (and InterlacedGenerator) options these manager options mean.
 formation::ColumnSelectorOptions selector_options(const ManagerOptions& options);
 
+// The navigable width's disc for a robot left out of the formation has this id plus the robot's.
+inline constexpr std::uint32_t kRobotObstacleId = 1'000'000;
+
 // What one update() decided.
 struct ManagerDecision {
   bool publish = false;               // a new formation: publish `formation` on react/formation
@@ -100,31 +104,45 @@ class FormationManager {
 
   // One decision at time `now` from every robot's current world position (exactly the robots of
   // create()). The first call publishes the initial formation; later ones publish when the
-  // column count changes. grid and obstacles may be null. Errors (state unchanged): unknown or
-  // missing robot ids, non-finite positions, a too narrow passage, TCF-R2T failure.
+  // column count changes or the robots in the formation do. `out`: robots left out (their
+  // agent gone or in fault, Membership); the formation is formed among the others, TCF-R2T from
+  // their positions, and each robot left out stands where `positions` says, a disc of
+  // robot_size in the navigable width. grid and obstacles may be null. Errors (state
+  // unchanged): unknown or missing robot ids, non-finite positions, no robot left, a too
+  // narrow passage, TCF-R2T failure.
   Result<ManagerDecision> update(TimeNs now, const std::map<RobotId, Eigen::Vector2d>& positions,
-                                 const OccupancyGrid* grid, const TrackedObstacles* obstacles);
+                                 const OccupancyGrid* grid, const TrackedObstacles* obstacles,
+                                 const std::set<RobotId>& out = {});
 
   // The last published formation, if any.
   const std::optional<Formation>& current() const { return current_; }
   const RouteReference& route() const { return route_; }
   const ManagerOptions& options() const { return options_; }
   const std::vector<RobotId>& robots() const { return robots_; }
+  // The robots of the current formation (sorted): robots() less those left out.
+  const std::vector<RobotId>& members() const { return members_; }
 
-  // The formation of `columns` columns at `now` (does not publish it: current() unchanged).
+  // The formation of `columns` columns at `now` among members() (does not publish it:
+  // current() unchanged).
   Result<ManagerDecision> make_formation(TimeNs now,
                                          const std::map<RobotId, Eigen::Vector2d>& positions,
-                                         int columns) const;
+                                         int columns) const {
+    return make_formation(now, positions, columns, members_);
+  }
 
  private:
   FormationManager(const ManagerOptions& options, RouteReference route,
                    std::vector<RobotId> robots);
 
   std::optional<Error> check_positions(const std::map<RobotId, Eigen::Vector2d>& positions) const;
+  Result<ManagerDecision> make_formation(TimeNs now,
+                                         const std::map<RobotId, Eigen::Vector2d>& positions,
+                                         int columns, const std::vector<RobotId>& members) const;
 
   ManagerOptions options_;
   RouteReference route_;
-  std::vector<RobotId> robots_;  // sorted
+  std::vector<RobotId> robots_;   // sorted
+  std::vector<RobotId> members_;  // sorted, those of current_ (robots_ before the first)
   formation::InterlacedGenerator generator_;
   formation::ColumnSelector selector_;
   NavigableWidth width_;

@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "react/config/scenario.hpp"
@@ -9,6 +10,7 @@
 #include "react/dds/participant.hpp"
 #include "react/manager/formation_manager.hpp"
 #include "react/manager/from_config.hpp"
+#include "react/manager/membership.hpp"
 
 // The react_manager process's object (core class / node wrapper / thin main): FormationManager
 // wired to DDS. It reads react/robot_state, react/map and react/obstacles, and publishes
@@ -17,8 +19,10 @@
 // Start in any order: the formation reference (the virtual centre) starts moving only once
 // every robot of the scenario has reported its state, every robot's agent is ready and the map
 // has arrived, `start_delay` after that, so the agents have the formation before it moves.
-// Until then tick() says what it waits for. Once started it never waits again (an agent that
-// restarts catches up from the transient-local formation).
+// Until then tick() says what it waits for. Once started it does not wait for a robot whose
+// agent is gone or in fault: it forms the formation among the others (Membership), and takes
+// the robot back when its restarted agent reports (which catches up from the transient-local
+// formation).
 namespace react::manager {
 
 struct ManagerNodeOptions {
@@ -30,6 +34,10 @@ struct ManagerNodeOptions {
   // Every robot's agent ready (react/agent_status mode idle or following: drives up, own state
   // fresh) before the first formation; default true. Off: agents may join late.
   bool wait_for_agents = true;
+  // Once started: who is left out of the formation while its agent is gone or in fault, and
+  // taken back when it reports again (Membership). A robot left out may have a stale state: it
+  // stands where it was last seen.
+  MembershipOptions membership;
 };
 
 // What one tick did, for the log and tests.
@@ -40,6 +48,7 @@ struct ManagerTick {
   std::optional<Error> error;  // the manager refused this tick's input (state unchanged)
   std::uint32_t formation_id = 0;
   int columns = 0;
+  std::set<RobotId> left_out;  // robots left out of the formation (Membership)
 };
 
 class ManagerNode {
@@ -62,6 +71,7 @@ class ManagerNode {
   ManagerSetup setup_;
   std::unique_ptr<Io> io_;
   std::optional<FormationManager> manager_;
+  Membership membership_;
 };
 
 }  // namespace react::manager

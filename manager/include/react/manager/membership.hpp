@@ -1,0 +1,46 @@
+#pragma once
+
+#include <map>
+#include <optional>
+#include <set>
+
+#include "react/core/agent_status.hpp"
+#include "react/core/ids.hpp"
+#include "react/core/result.hpp"
+#include "react/core/time.hpp"
+
+// Which robots the formation counts on (issue: a failed robot): a robot is left out while its
+// agent is gone (no react/agent_status for agent_timeout_s: killed, cut off, its host down) or
+// has been in mode fault for fault_timeout_s; it is taken back once its agent reports again
+// and is not in fault (a restarted agent reports mode idle: it has no slot yet). Pure: the
+// caller passes time and the latest statuses (membership_test in tests/manager).
+namespace react::manager {
+
+struct MembershipOptions {
+  // [s], > 0; default 1.5: the agents report at least every 0.2 s (status_rate_hz 5).
+  double agent_timeout_s = 1.5;
+  // [s], > 0; default 3.0: longer than a fault reset takes (the agent tries one after 2 s).
+  double fault_timeout_s = 3.0;
+};
+
+// An error naming the bad option, else true.
+Result<bool> validate(const MembershipOptions& options);
+
+class Membership {
+ public:
+  explicit Membership(const MembershipOptions& options = {}) : options_(options) {}
+
+  // The robots left out at `now`, given each robot's latest status (none: never heard).
+  // Robots never heard from are not left out (the manager waits for them at the start).
+  const std::set<RobotId>& update(TimeNs now,
+                                  const std::map<RobotId, std::optional<AgentStatus>>& statuses);
+
+  const std::set<RobotId>& out() const { return out_; }
+
+ private:
+  MembershipOptions options_;
+  std::map<RobotId, TimeNs> fault_since_;
+  std::set<RobotId> out_;
+};
+
+}  // namespace react::manager
