@@ -254,6 +254,31 @@ TEST(SystemFaults, AKilledAgentIsLeftOutAndTakenBackWhenRestarted) {
   }
 }
 
+// The simulator (the robots' hardware) stops for 2 s (SIGSTOP) in transition's narrowing: no
+// states, scans or drive heartbeats. Every agent goes to mode fault (its state stale, or its
+// drives' heartbeat lost) and stops, then follows again once the sim_bridge continues; nobody is left out (a
+// fault of 2 s is shorter than the manager's 3 s) and the run reaches its goal.
+TEST(SystemFaults, APausedSimBridgeStopsEveryRobotAndTheFleetGoesOn) {
+  SystemRunOptions options;
+  options.scenario = kConfig / "scenarios" / "transition.yaml";
+  options.extra_args = {"--pause-bridge", "12:2"};
+  const SystemRunResult run = run_system(options);
+  ASSERT_TRUE(ran(run));
+  SCOPED_TRACE(run.metrics->dump(2));
+  expect_safe_run(*run.metrics, config::load_scenario(options.scenario));
+  for (int id = 1; id <= 7; ++id) {
+    std::ifstream file(run.out / "logs" / ("agent_" + std::to_string(id) + ".log"));
+    const std::string log((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    const std::size_t fault = log.find("mode fault: ");
+    ASSERT_NE(fault, std::string::npos) << "agent " << id << " never stopped";
+    EXPECT_NE(log.find("mode following", fault), std::string::npos) << "agent " << id;
+  }
+  std::ifstream file(run.out / "logs" / "manager.log");
+  const std::string manager((std::istreambuf_iterator<char>(file)),
+                            std::istreambuf_iterator<char>());
+  EXPECT_EQ(manager.find("left out"), std::string::npos);
+}
+
 // Measured as processes against the harness (tools/launch/run_simulation.sh, 2026-12-12):
 //  - convergence: f_e mean 0.06 against 0.003, goal within 2 s;
 //  - transition (crossing at the goal then): f_e mean 0.08 to 0.10 against 0.07, goal within

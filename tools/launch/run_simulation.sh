@@ -19,6 +19,9 @@
 #                      fault injection: SIGKILL robot ID's agent AT seconds after the start
 #                      and, with BACK, start it again BACK seconds later (its exit by SIGKILL
 #                      does not count as unclean)
+#   --pause-bridge AT:FOR
+#                      fault injection: SIGSTOP the sim_bridge AT seconds after the start and
+#                      SIGCONT it FOR seconds later (no states, scans or drives meanwhile)
 #   --netns PREFIX     run every process in its own network namespace (needs root and `ip`),
 #                      joined by veth pairs to one bridge on PREFIX.0/24 (e.g. 10.77.0), with
 #                      UDP only between them: the topology of docker's bridge network, as
@@ -47,6 +50,7 @@ log_level=info
 netns=""
 agents_late=""
 kill_agent=""
+pause_bridge=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     -h|--help) usage; exit 0 ;;
@@ -58,6 +62,7 @@ while [[ $# -gt 0 ]]; do
     --max-duration) max_duration="${2:?--max-duration needs seconds}"; shift 2 ;;
     --log-level) log_level="${2:?--log-level needs a level}"; shift 2 ;;
     --agents-late) agents_late="${2:?--agents-late needs seconds}"; shift 2 ;;
+    --pause-bridge) pause_bridge="${2:?--pause-bridge needs AT:FOR}"; shift 2 ;;
     --kill-agent) kill_agent="${2:?--kill-agent needs ID:AT[:BACK]}"; shift 2 ;;
     --netns) netns="${2:?--netns needs a subnet prefix like 10.77.0}"; shift 2 ;;
     -*) die "unknown option $1 (see --help)" ;;
@@ -79,6 +84,9 @@ fi
 
 mkdir -p "$out/logs"
 robots="$("$bin/react_sim_bridge" --scenario "$scenario" --print-robots)"
+[[ -z "$pause_bridge" || "$pause_bridge" =~ ^[0-9.]+:[0-9.]+$ ]] ||
+  die "--pause-bridge: want AT:FOR, got $pause_bridge"
+[[ -z "$kill_agent" || -z "$pause_bridge" ]] || die "--kill-agent and --pause-bridge: one at a time"
 if [[ -n "$kill_agent" ]]; then
   [[ "$kill_agent" =~ ^[0-9]+:[0-9.]+(:[0-9.]+)?$ ]] || die "--kill-agent: want ID:AT[:BACK], got $kill_agent"
   [[ " $robots " == *" ${kill_agent%%:*} "* ]] || die "--kill-agent: robot ${kill_agent%%:*} is not in the scenario"
@@ -196,6 +204,14 @@ else  # the reverse order, the agents last: the manager waits for them
   start_agents
 fi
 [[ -z "$kill_agent" ]] || inject_kill
+if [[ -n "$pause_bridge" ]]; then
+  sleep "${pause_bridge%%:*}"
+  printf 'run_simulation: %s fault injection: SIGSTOP to react_sim_bridge\n' "$(date +%T.%3N)" >&2
+  kill -STOP "$bridge_pid"
+  sleep "${pause_bridge##*:}"
+  kill -CONT "$bridge_pid"
+  printf 'run_simulation: %s fault injection: SIGCONT to react_sim_bridge\n' "$(date +%T.%3N)" >&2
+fi
 set +e
 wait "$bridge_pid"
 code=$?
