@@ -238,9 +238,9 @@ Result<ManagerDecision> FormationManager::update(
   columns.columns = current_columns;
   if (current_ && regroup) {
     // Other robots: as many columns as the narrowest width holds (up to the cap), not the
-    // current count, which was chosen for other robots and another width (left out of a
-    // narrowing, a robot's disc left room for one column; taken back, that one stayed for the
-    // rest of the run: transition with --kill-agent 4:12:10).
+    // current count, which was chosen for other robots and another width: a robot left out in a
+    // narrowing leaves room for one column beside it, and with it taken back the selector's
+    // hysteresis would keep that one column to the goal (SystemFaults.AKilledAgent...).
     const formation::Result<int> fit = generator_.fit_columns(n, min_width);
     if (!fit) return from_formation(fit.error());
     columns.columns = std::min(*fit, cap);

@@ -225,6 +225,12 @@ constexpr const char* kObstacleRichJam =
     "coming closer at +0.02 s; 1 of 12 on 2026-12-21; none of 24 since 2026-12-22, one late at "
     "51.2 s); the in-process harness passes, also from perturbed starts";
 
+// The whole log of one process of a run (logs/NAME.log).
+std::string log_of(const SystemRunResult& run, const std::string& name) {
+  std::ifstream file(run.out / "logs" / (name + ".log"));
+  return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+}
+
 // A failed robot: agent 4 gets SIGKILL in transition's narrowing (12 s after the launch) and is
 // started again 10 s later. Its drives stop on their own (heartbeat); the manager leaves the
 // robot out, re-forms the six others past it, and takes it back once its agent reports; no
@@ -240,9 +246,7 @@ TEST(SystemFaults, AKilledAgentIsLeftOutAndTakenBackWhenRestarted) {
   const SystemRunResult run = run_system(options);
   ASSERT_TRUE(ran(run));
   SCOPED_TRACE(run.metrics->dump(2));
-  std::ifstream log(run.out / "logs" / "manager.log");
-  const std::string manager((std::istreambuf_iterator<char>(log)),
-                            std::istreambuf_iterator<char>());
+  const std::string manager = log_of(run, "manager");
   EXPECT_NE(manager.find("robot 4 left out of the formation: its agent is gone"),
             std::string::npos);
   EXPECT_NE(manager.find("6 robots in"), std::string::npos) << "no formation without robot 4";
@@ -256,8 +260,8 @@ TEST(SystemFaults, AKilledAgentIsLeftOutAndTakenBackWhenRestarted) {
 
 // The simulator (the robots' hardware) stops for 2 s (SIGSTOP) in transition's narrowing: no
 // states, scans or drive heartbeats. Every agent goes to mode fault (its state stale, or its
-// drives' heartbeat lost) and stops, then follows again once the sim_bridge continues; nobody is left out (a
-// fault of 2 s is shorter than the manager's 3 s) and the run reaches its goal.
+// drives' heartbeat lost) and stops, then follows again once the sim_bridge continues; nobody is
+// left out (a fault of 2 s is shorter than the manager's 3 s) and the run reaches its goal.
 TEST(SystemFaults, APausedSimBridgeStopsEveryRobotAndTheFleetGoesOn) {
   SystemRunOptions options;
   options.scenario = kConfig / "scenarios" / "transition.yaml";
@@ -267,16 +271,34 @@ TEST(SystemFaults, APausedSimBridgeStopsEveryRobotAndTheFleetGoesOn) {
   SCOPED_TRACE(run.metrics->dump(2));
   expect_safe_run(*run.metrics, config::load_scenario(options.scenario));
   for (int id = 1; id <= 7; ++id) {
-    std::ifstream file(run.out / "logs" / ("agent_" + std::to_string(id) + ".log"));
-    const std::string log((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    const std::string log = log_of(run, "agent_" + std::to_string(id));
     const std::size_t fault = log.find("mode fault: ");
     ASSERT_NE(fault, std::string::npos) << "agent " << id << " never stopped";
     EXPECT_NE(log.find("mode following", fault), std::string::npos) << "agent " << id;
   }
-  std::ifstream file(run.out / "logs" / "manager.log");
-  const std::string manager((std::istreambuf_iterator<char>(file)),
-                            std::istreambuf_iterator<char>());
-  EXPECT_EQ(manager.find("left out"), std::string::npos);
+  EXPECT_EQ(log_of(run, "manager").find("left out"), std::string::npos);
+}
+
+// One agent's network cut for 3 s (its link down in the network-namespace topology: its DDS
+// and its robot's CAN bus): its robot stops on its own (the drives' heartbeat), the manager
+// leaves it out and re-forms the others, and takes it back once its link is up.
+TEST(SystemFaults, AnAgentCutOffIsLeftOutAndRejoins) {
+  if (geteuid() != 0) GTEST_SKIP() << "network namespaces need root";
+  if (std::system("ip netns list > /dev/null 2>&1") != 0) GTEST_SKIP() << "no ip netns here";
+  const std::filesystem::path file = kConfig / "scenarios" / "convergence.yaml";
+  SystemRunOptions options;
+  options.scenario = file;
+  options.dds_profile = kConfig / "dds" / "udp_only.xml";
+  const std::string prefix = "10.78." + std::to_string(test_domain_id());
+  options.can_udp_address = prefix + ".255";
+  options.extra_args = {"--netns", prefix, "--cut-agent", "4:8:3"};
+  const SystemRunResult run = run_system(options);
+  ASSERT_TRUE(ran(run));
+  SCOPED_TRACE(run.metrics->dump(2));
+  expect_safe_run(*run.metrics, config::load_scenario(file));
+  const std::string manager = log_of(run, "manager");
+  EXPECT_NE(manager.find("robot 4 left out of the formation"), std::string::npos);
+  EXPECT_NE(manager.find("robot 4 back in the formation"), std::string::npos);
 }
 
 // Measured as processes against the harness (tools/launch/run_simulation.sh, 2026-12-12):

@@ -22,6 +22,9 @@
 #   --pause-bridge AT:FOR
 #                      fault injection: SIGSTOP the sim_bridge AT seconds after the start and
 #                      SIGCONT it FOR seconds later (no states, scans or drives meanwhile)
+#   --cut-agent ID:AT:FOR
+#                      fault injection (with --netns): robot ID's agent's link down AT seconds
+#                      after the start, up again FOR seconds later (its DDS and its CAN bus)
 #   --netns PREFIX     run every process in its own network namespace (needs root and `ip`),
 #                      joined by veth pairs to one bridge on PREFIX.0/24 (e.g. 10.77.0), with
 #                      UDP only between them: the topology of docker's bridge network, as
@@ -51,6 +54,7 @@ netns=""
 agents_late=""
 kill_agent=""
 pause_bridge=""
+cut_agent=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     -h|--help) usage; exit 0 ;;
@@ -62,6 +66,7 @@ while [[ $# -gt 0 ]]; do
     --max-duration) max_duration="${2:?--max-duration needs seconds}"; shift 2 ;;
     --log-level) log_level="${2:?--log-level needs a level}"; shift 2 ;;
     --agents-late) agents_late="${2:?--agents-late needs seconds}"; shift 2 ;;
+    --cut-agent) cut_agent="${2:?--cut-agent needs ID:AT:FOR}"; shift 2 ;;
     --pause-bridge) pause_bridge="${2:?--pause-bridge needs AT:FOR}"; shift 2 ;;
     --kill-agent) kill_agent="${2:?--kill-agent needs ID:AT[:BACK]}"; shift 2 ;;
     --netns) netns="${2:?--netns needs a subnet prefix like 10.77.0}"; shift 2 ;;
@@ -86,7 +91,14 @@ mkdir -p "$out/logs"
 robots="$("$bin/react_sim_bridge" --scenario "$scenario" --print-robots)"
 [[ -z "$pause_bridge" || "$pause_bridge" =~ ^[0-9.]+:[0-9.]+$ ]] ||
   die "--pause-bridge: want AT:FOR, got $pause_bridge"
-[[ -z "$kill_agent" || -z "$pause_bridge" ]] || die "--kill-agent and --pause-bridge: one at a time"
+faults=0
+for f in "$kill_agent" "$pause_bridge" "$cut_agent"; do [[ -z "$f" ]] || faults=$((faults + 1)); done
+[[ $faults -le 1 ]] || die "--kill-agent, --pause-bridge, --cut-agent: one at a time"
+if [[ -n "$cut_agent" ]]; then
+  [[ "$cut_agent" =~ ^[0-9]+:[0-9.]+:[0-9.]+$ ]] || die "--cut-agent: want ID:AT:FOR, got $cut_agent"
+  [[ -n "$netns" ]] || die "--cut-agent needs --netns (each agent on a link of its own)"
+  [[ " $robots " == *" ${cut_agent%%:*} "* ]] || die "--cut-agent: robot ${cut_agent%%:*} is not in the scenario"
+fi
 if [[ -n "$kill_agent" ]]; then
   [[ "$kill_agent" =~ ^[0-9]+:[0-9.]+(:[0-9.]+)?$ ]] || die "--kill-agent: want ID:AT[:BACK], got $kill_agent"
   [[ " $robots " == *" ${kill_agent%%:*} "* ]] || die "--kill-agent: robot ${kill_agent%%:*} is not in the scenario"
@@ -204,6 +216,16 @@ else  # the reverse order, the agents last: the manager waits for them
   start_agents
 fi
 [[ -z "$kill_agent" ]] || inject_kill
+if [[ -n "$cut_agent" ]]; then
+  IFS=: read -r cut_id cut_at cut_for <<<"$cut_agent"
+  sleep "$cut_at"
+  printf 'run_simulation: %s fault injection: react_agent/%s link down\n' "$(date +%T.%3N)" "$cut_id" >&2
+  ip -n "$tag-agent$cut_id" link set eth0 down
+  sleep "$cut_for"
+  ip -n "$tag-agent$cut_id" link set eth0 up
+  ip -n "$tag-agent$cut_id" route replace default dev eth0
+  printf 'run_simulation: %s fault injection: react_agent/%s link up\n' "$(date +%T.%3N)" "$cut_id" >&2
+fi
 if [[ -n "$pause_bridge" ]]; then
   sleep "${pause_bridge%%:*}"
   printf 'run_simulation: %s fault injection: SIGSTOP to react_sim_bridge\n' "$(date +%T.%3N)" >&2
