@@ -261,7 +261,8 @@ TEST(SystemFaults, AKilledAgentIsLeftOutAndTakenBackWhenRestarted) {
 // The simulator (the robots' hardware) stops for 2 s (SIGSTOP) in transition's narrowing: no
 // states, scans or drive heartbeats. Every agent goes to mode fault (its state stale, or its
 // drives' heartbeat lost) and stops, then follows again once the sim_bridge continues; nobody is
-// left out (a fault of 2 s is shorter than the manager's 3 s) and the run reaches its goal.
+// left out (their recovery, fault resets included, ends within the manager's fault_timeout_s) and
+// the run reaches its goal.
 TEST(SystemFaults, APausedSimBridgeStopsEveryRobotAndTheFleetGoesOn) {
   SystemRunOptions options;
   options.scenario = kConfig / "scenarios" / "transition.yaml";

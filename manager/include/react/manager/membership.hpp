@@ -19,8 +19,11 @@ namespace react::manager {
 struct MembershipOptions {
   // [s], > 0; default 1.5: the agents report at least every 0.2 s (status_rate_hz 5).
   double agent_timeout_s = 1.5;
-  // [s], > 0; default 3.0: longer than a fault reset takes (the agent tries one after 2 s).
-  double fault_timeout_s = 3.0;
+  // [s], > 0; default 7.0: longer than the agent's own recovery, up to max_fault_resets (3)
+  // resets fault_reset_interval_s (2 s) apart, of which the first may come too early (a drive
+  // still in its fault reaction after the simulator paused recovered on the second, 4.1 s after
+  // the fault: SystemFaults.APausedSimBridge...).
+  double fault_timeout_s = 7.0;
 };
 
 // An error naming the bad option, else true.
