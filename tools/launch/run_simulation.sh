@@ -162,13 +162,14 @@ trap 'exit 130' INT TERM
 
 common=(--config "$config" --log-level "$log_level")
 names=()  # names[k] is the process of pids[k]
-start_agent() {  # ID [LOG]: one agent; its pid in $!
+start_agent() {  # ID: one agent, its log appended to (a restarted agent's goes on); pid in $!
   on_host "agent$1" "$bin/react_agent" "${common[@]}" --robot-id "$1" \
-    >>"${2:-$out/logs/agent_$1.log}" 2>&1 &
+    >>"$out/logs/agent_$1.log" 2>&1 &
 }
 start_agents() {
   local id
   for id in $robots; do
+    : >"$out/logs/agent_$id.log"
     start_agent "$id"
     pids+=($!); names+=("react_agent/$id")
   done
