@@ -1,11 +1,14 @@
 // react_manager: the fleet's formation manager (one per fleet). Reads the robots' states, the
 // map and the tracked obstacles over DDS; publishes react/formation.
-//   react_manager --scenario FILE [--config FILE] [--rate HZ] [--start-delay S] [--log-level L]
+//   react_manager --scenario FILE [--config FILE] [--state FILE] [--rate HZ] [--start-delay S]
+//                 [--log-level L]
 
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cstdlib>
+#include <cstring>
 #include <iostream>
 
 #include "react/app/process.hpp"
@@ -31,11 +34,22 @@ int main(int argc, char** argv) {
                  "seconds from all robots heard to the formation moving")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  std::string state_file;
+  app.add_option("--state", state_file,
+                 "keep the last formation in FILE and resume it after a restart (default: "
+                 "$STATE_DIRECTORY/formation.state when systemd sets STATE_DIRECTORY, else none)");
   bool no_wait = false;
   app.add_flag("--no-wait-for-agents", no_wait,
                "start the formation without waiting for every agent to be ready");
   CLI11_PARSE(app, argc, argv);
   options.wait_for_agents = !no_wait;
+  if (state_file.empty()) {
+    if (const char* dir = std::getenv("STATE_DIRECTORY"); dir != nullptr && *dir != '\0') {
+      const std::string first(dir, std::strcspn(dir, ":"));  // the first of a list
+      state_file = first + "/formation.state";
+    }
+  }
+  if (!state_file.empty()) options.state_file = state_file;
 
   const auto system = react::app::start_process("react_manager", common);
   if (!system) return 2;

@@ -9,6 +9,7 @@ react_library(react_dds
     src/participant.cpp
     src/qos.cpp
     src/robot_filter.cpp
+    src/sample_file.cpp
     src/topics.cpp
     src/validation.cpp
   DEPS react_core react_msgs

@@ -87,6 +87,34 @@ Result<FormationManager> FormationManager::create(const ManagerOptions& options,
   return FormationManager(options, std::move(route), std::move(robots));
 }
 
+Result<FormationManager> FormationManager::resume(const ManagerOptions& options,
+                                                  const std::vector<Eigen::Vector2d>& route,
+                                                  double speed, std::vector<RobotId> robots,
+                                                  const Formation& last) {
+  const std::string name = "manager: formation " + std::to_string(last.id);
+  if (last.reference_path != route || last.reference_speed != speed) {
+    return Error{name + " follows another route or speed than the scenario's"};
+  }
+  Result<RouteReference> reference = RouteReference::from_formation(last);
+  if (!reference) return Error{name + ": " + reference.error().message};
+  Result<FormationManager> made = create(options, std::move(reference).value(), std::move(robots));
+  if (!made) return made;
+  FormationManager& manager = made.value();
+  std::vector<RobotId> members;
+  for (const FormationSlot& slot : last.slots) {
+    if (!std::binary_search(manager.robots_.begin(), manager.robots_.end(), slot.robot_id)) {
+      return Error{name + " has robot " + std::to_string(slot.robot_id) + ", not in the fleet"};
+    }
+    members.push_back(slot.robot_id);
+  }
+  if (members.empty()) return Error{name + " has no robots"};
+  std::sort(members.begin(), members.end());
+  manager.members_ = std::move(members);
+  manager.current_ = last;
+  manager.next_id_ = last.id + 1;
+  return made;
+}
+
 std::optional<Error> FormationManager::check_positions(
     const std::map<RobotId, Eigen::Vector2d>& positions) const {
   if (positions.empty()) return Error{"manager: no robot positions"};

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "react/dds/publisher.hpp"
+#include "react/dds/sample_file.hpp"
 #include "react/dds/subscriber.hpp"
 
 namespace react::manager {
@@ -43,12 +44,85 @@ ManagerNode::ManagerNode(dds::Participant& participant, const config::ScenarioCo
   // drops the rest (dds::RobotFilter).
   io_ = std::make_unique<Io>(participant, dds::RobotRoster(setup_.robots),
                              from_seconds(0.25 / options.rate_hz));
+  if (options.state_file && std::filesystem::exists(*options.state_file)) {
+    Result<Formation> saved =
+        dds::load_sample<dds::FormationTopic>(*options.state_file, dds::RobotRoster(setup_.robots));
+    if (!saved.ok()) {
+      throw std::invalid_argument("manager: state file " + saved.error().message +
+                                  " (remove it to start afresh)");
+    }
+    saved_ = std::move(saved).value();
+    spdlog::info("state file {}: formation {}", options.state_file->string(), saved_->id);
+  }
+}
+
+std::uint32_t ManagerNode::followed_formation() const {
+  std::uint32_t followed = 0;
+  for (RobotId id : setup_.robots) {
+    if (const std::optional<AgentStatus> status = io_->agents.latest(id)) {
+      followed = std::max(followed, status->formation_id);
+    }
+  }
+  return followed;
+}
+
+void ManagerNode::resume(TimeNs now, std::uint32_t followed, ManagerTick& tick) {
+  if (!saved_ || saved_->id != followed) {
+    tick.error = Error{
+        "the agents follow formation " + std::to_string(followed) + ", and this manager has " +
+        (saved_ ? "formation " + std::to_string(saved_->id) + " in its state file"
+                : std::string(options_.state_file ? "no state file yet" : "no --state file")) +
+        ": it publishes nothing (a new formation would restart the route); restart the agents "
+        "to start afresh"};
+    return;
+  }
+  Result<FormationManager> resumed =
+      FormationManager::resume(setup_.options, setup_.route, setup_.speed, setup_.robots, *saved_);
+  if (!resumed.ok()) {
+    tick.error =
+        Error{"state file " + options_.state_file->string() + ": " + resumed.error().message};
+    return;
+  }
+  manager_.emplace(std::move(resumed).value());
+  tick.started = true;
+  tick.resumed = true;
+  tick.formation_id = saved_->id;
+  tick.columns = saved_->columns;
+  spdlog::info(
+      "resumed formation {} from {}: {} robots in {} columns, the reference at {:.2f} "
+      "of {:.2f} m",
+      saved_->id, options_.state_file->string(), saved_->slots.size(), saved_->columns,
+      manager_->route().arc_length_at(now), manager_->route().length());
+  publish(*saved_, tick);
+}
+
+void ManagerNode::publish(const Formation& formation, ManagerTick& tick) {
+  if (const auto refused = io_->formation.publish(formation)) {
+    tick.error = Error{"formation " + std::to_string(formation.id) +
+                       " refused by the publisher: " + refused->detail};
+    return;
+  }
+  tick.published = true;
+  if (!options_.state_file) return;
+  if (Result<bool> kept = dds::save_sample<dds::FormationTopic>(*options_.state_file, formation);
+      !kept.ok()) {
+    spdlog::error("formation {} not kept, a restarted manager cannot resume it: {}", formation.id,
+                  kept.error().message);
+  }
 }
 
 ManagerNode::~ManagerNode() = default;
 
 ManagerTick ManagerNode::tick(TimeNs now) {
   ManagerTick tick;
+  if (!first_tick_) first_tick_ = now;
+  // Restarted: the agents follow a formation already (none of its robots' positions needed).
+  if (!manager_) {
+    if (const std::uint32_t followed = followed_formation(); followed > 0) {
+      resume(now, followed, tick);
+      return tick;
+    }
+  }
   // Once started, who is left out (their agent gone or in fault).
   if (manager_) {
     std::map<RobotId, std::optional<AgentStatus>> statuses;
@@ -103,6 +177,11 @@ ManagerTick ManagerNode::tick(TimeNs now) {
       }
     }
   }
+  if (saved_ && !manager_ &&
+      now - *first_tick_ <= from_seconds(options_.membership.agent_timeout_s)) {
+    missing += (missing.empty() ? "" : ", ") + std::string("the agents' statuses (to resume ") +
+               "formation " + std::to_string(saved_->id) + " if they follow it)";
+  }
   if (!missing.empty()) {
     tick.started = manager_.has_value();
     tick.waiting_for = missing;
@@ -125,6 +204,10 @@ ManagerTick ManagerNode::tick(TimeNs now) {
     manager_.emplace(std::move(created).value());
     spdlog::info("all {} robots heard: the formation reference starts in {} s",
                  setup_.robots.size(), options_.start_delay_s);
+    if (saved_) {
+      spdlog::info("no agent follows a formation: the state file's formation {} is not resumed",
+                   saved_->id);
+    }
   }
   tick.started = true;
 
@@ -139,12 +222,8 @@ ManagerTick ManagerNode::tick(TimeNs now) {
   tick.formation_id = decision->formation.id;
   tick.columns = decision->formation.columns;
   if (decision->publish) {
-    if (const auto refused = io_->formation.publish(decision->formation)) {
-      tick.error = Error{"formation " + std::to_string(decision->formation.id) +
-                         " refused by the publisher: " + refused->detail};
-      return tick;
-    }
-    tick.published = true;
+    publish(decision->formation, tick);
+    if (!tick.published) return tick;
     spdlog::info(
         "formation {}: {} robots in {} columns (narrowest width {:.2f} m), makespan {}, {} "
         "column changes",

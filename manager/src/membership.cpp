@@ -16,8 +16,13 @@ Result<bool> validate(const MembershipOptions& o) {
 
 const std::set<RobotId>& Membership::update(
     TimeNs now, const std::map<RobotId, std::optional<AgentStatus>>& statuses) {
+  if (!first_update_) first_update_ = now;
+  const bool waited = now - *first_update_ > from_seconds(options_.agent_timeout_s);
   for (const auto& [id, status] : statuses) {
-    if (!status) continue;
+    if (!status) {
+      if (waited) out_.insert(id);
+      continue;
+    }
     if (status->mode != AgentMode::kFault) {
       fault_since_.erase(id);
     } else if (!fault_since_.contains(id)) {

@@ -7,7 +7,7 @@ target_link_libraries(react_dds_test_support PUBLIC react_dds react_test_support
 react_executable(react_dds_peer SOURCES dds_peer.cpp DEPS react_dds_test_support)
 
 react_test(react_dds_tests
-  SOURCES conversion_test.cpp validation_test.cpp participant_test.cpp
+  SOURCES conversion_test.cpp validation_test.cpp participant_test.cpp sample_file_test.cpp
   DEPS react_dds react_config react_test_support
   LABELS dds
   RESOURCE_LOCK dds_domain)

@@ -6,3 +6,10 @@ react_test(react_manager_tests
     formation_manager_test.cpp
   DEPS react_manager_core react_assignment react_config
   LABELS manager)
+
+# ManagerNode itself, restarted: real Fast DDS in this process.
+react_test(react_manager_node_tests
+  SOURCES manager_node_test.cpp
+  DEPS react_manager_node react_test_support
+  LABELS "manager;dds"
+  RESOURCE_LOCK dds_domain)

@@ -311,6 +311,42 @@ TEST(FormationManager, ARobotLeftOutIsAnObstacleInTheNavigableWidth) {
   EXPECT_LT(d.formation.columns, 3);
 }
 
+// A manager restarted from the formation its previous life published last decides as the one
+// that never stopped: the same reference, and the next formation with the next id.
+TEST(FormationManager, ResumedItDecidesAsTheManagerThatNeverStopped) {
+  FormationManager before = manager();
+  const OccupancyGrid grid = transition_grid();
+  const TimeNs t0 = from_seconds(2.0);
+  const Formation last = before.update(t0, scattered(), &grid, nullptr).value().formation;
+  FormationManager after =
+      FormationManager::resume({}, route().points(), route().speed(), {1, 2, 3, 4, 5, 6, 7}, last)
+          .value();
+  EXPECT_EQ(after.current(), before.current());
+  EXPECT_EQ(after.members(), before.members());
+  EXPECT_NEAR(to_seconds(after.route().start_time() - before.route().start_time()), 0.0, 1e-9);
+
+  const TimeNs t = from_seconds(4.0);
+  const Positions now = on_slots(last, before.route(), t);
+  const ManagerDecision kept_before = before.update(t, now, &grid, nullptr).value();
+  const ManagerDecision kept_after = after.update(t, now, &grid, nullptr).value();
+  EXPECT_FALSE(kept_after.publish);
+  EXPECT_EQ(kept_after.formation, kept_before.formation);
+  // Robot 4 left out: both re-form into formation 2, the same.
+  const ManagerDecision next_before = before.update(t, now, &grid, nullptr, {4}).value();
+  const ManagerDecision next_after = after.update(t, now, &grid, nullptr, {4}).value();
+  ASSERT_TRUE(next_after.publish);
+  EXPECT_EQ(next_after.formation.id, last.id + 1);
+  EXPECT_EQ(next_after.formation, next_before.formation);
+
+  // Not this scenario's formation: another route, or a robot the fleet does not have.
+  EXPECT_FALSE(
+      FormationManager::resume({}, {{1.0, 2.0}, {19.0, 2.0}}, 0.5, {1, 2, 3, 4, 5, 6, 7}, last)
+          .ok());
+  EXPECT_FALSE(
+      FormationManager::resume({}, route().points(), 0.4, {1, 2, 3, 4, 5, 6, 7}, last).ok());
+  EXPECT_FALSE(FormationManager::resume({}, route().points(), 0.5, {1, 2, 3, 4, 5, 6}, last).ok());
+}
+
 TEST(Membership, AgentsGoneOrInFaultTooLongAreLeftOutAndTakenBack) {
   Membership membership({1.5, 3.0});
   const auto status = [](RobotId id, TimeNs stamp, AgentMode mode) {
@@ -324,17 +360,20 @@ TEST(Membership, AgentsGoneOrInFaultTooLongAreLeftOutAndTakenBack) {
   std::map<RobotId, std::optional<AgentStatus>> statuses = {
       {1, status(1, t0, AgentMode::kFollowing)},
       {2, status(2, t0, AgentMode::kFault)},
-      {3, std::nullopt}};  // never heard: not left out (the manager waits for it at the start)
+      {3, std::nullopt}};  // never heard: left out once agent_timeout_s has passed
   EXPECT_TRUE(membership.update(t0, statuses).empty());
   // 2 s on: robot 1's agent fell silent 2 s ago (gone); robot 2 is in fault, for 2 s only.
   statuses[2] = status(2, t0 + from_seconds(2.0), AgentMode::kFault);
-  EXPECT_EQ(membership.update(t0 + from_seconds(2.0), statuses), (std::set<RobotId>{1}));
+  // Robot 3 still unheard 2 s after the first update: left out.
+  EXPECT_EQ(membership.update(t0 + from_seconds(2.0), statuses), (std::set<RobotId>{1, 3}));
   // 3.5 s on: robot 2 has been in fault for 3.5 s.
   statuses[2] = status(2, t0 + from_seconds(3.5), AgentMode::kFault);
-  EXPECT_EQ(membership.update(t0 + from_seconds(3.5), statuses), (std::set<RobotId>{1, 2}));
-  // Robot 1's agent restarted (idle, no slot yet), robot 2's fault cleared: both back.
+  EXPECT_EQ(membership.update(t0 + from_seconds(3.5), statuses), (std::set<RobotId>{1, 2, 3}));
+  // Robot 1's agent restarted (idle, no slot yet), robot 2's fault cleared, robot 3's agent
+  // came: all back.
   statuses[1] = status(1, t0 + from_seconds(4.0), AgentMode::kIdle);
   statuses[2] = status(2, t0 + from_seconds(4.0), AgentMode::kFollowing);
+  statuses[3] = status(3, t0 + from_seconds(4.0), AgentMode::kIdle);
   EXPECT_TRUE(membership.update(t0 + from_seconds(4.0), statuses).empty());
   EXPECT_FALSE(validate(MembershipOptions{0.0, 3.0}).ok());
 }

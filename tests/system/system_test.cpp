@@ -16,6 +16,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <regex>
+#include <vector>
 
 #include "child_process.hpp"
 #include "react/config/planner.hpp"
@@ -300,6 +302,50 @@ TEST(SystemFaults, AnAgentCutOffIsLeftOutAndRejoins) {
   const std::string manager = log_of(run, "manager");
   EXPECT_NE(manager.find("robot 4 left out of the formation"), std::string::npos);
   EXPECT_NE(manager.find("robot 4 back in the formation"), std::string::npos);
+}
+
+// The formation ids a log names in lines "formation K: " (published by the manager, taken by
+// an agent), in order.
+std::vector<std::uint32_t> formation_ids(const std::string& log) {
+  static const std::regex line("\\] formation ([0-9]+): ");
+  std::vector<std::uint32_t> ids;
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), line); it != std::sregex_iterator();
+       ++it) {
+    ids.push_back(static_cast<std::uint32_t>(std::stoul((*it)[1].str())));
+  }
+  return ids;
+}
+
+// The manager gets SIGKILL in transition's narrowing (8 s after the launch) and is started again
+// 3 s later. The agents keep following the last formation meanwhile; the new manager resumes it
+// from its state file (react_manager --state) without publishing it anew under another id, and
+// its next formation (the widening) has the next id, which every agent takes: the ids each agent
+// took are exactly those published, 1, 2, ... across both lives. The run is safe and reaches its
+// goal.
+TEST(SystemFaults, AKilledManagerIsRestartedAndResumesItsFormation) {
+  SystemRunOptions options;
+  options.scenario = kConfig / "scenarios" / "transition.yaml";
+  options.extra_args = {"--kill-manager", "8:3"};
+  const SystemRunResult run = run_system(options);
+  ASSERT_TRUE(ran(run));
+  SCOPED_TRACE(run.metrics->dump(2));
+  expect_safe_run(*run.metrics, config::load_scenario(options.scenario));
+  const std::string manager = log_of(run, "manager");
+  const std::smatch resumed = [&] {
+    std::smatch m;
+    std::regex_search(manager, m, std::regex("resumed formation ([0-9]+) from "));
+    return m;
+  }();
+  ASSERT_FALSE(resumed.empty()) << manager;
+  const std::vector<std::uint32_t> published = formation_ids(manager);
+  ASSERT_FALSE(published.empty());
+  for (std::size_t k = 0; k < published.size(); ++k) EXPECT_EQ(published[k], k + 1) << manager;
+  const std::uint32_t resumed_id = static_cast<std::uint32_t>(std::stoul(resumed[1].str()));
+  EXPECT_GT(published.back(), resumed_id) << "no formation after the restart";
+  for (int id = 1; id <= 7; ++id) {
+    EXPECT_EQ(formation_ids(log_of(run, "agent_" + std::to_string(id))), published)
+        << "agent " << id;
+  }
 }
 
 // Measured as processes against the harness (tools/launch/run_simulation.sh, 2026-12-12):

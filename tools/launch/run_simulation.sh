@@ -19,6 +19,10 @@
 #                      fault injection: SIGKILL robot ID's agent AT seconds after the start
 #                      and, with BACK, start it again BACK seconds later (its exit by SIGKILL
 #                      does not count as unclean)
+#   --kill-manager AT[:BACK]
+#                      fault injection: SIGKILL the manager AT seconds after the start and,
+#                      with BACK, start it again BACK seconds later: it resumes its formation
+#                      from DIR/manager.state (react_manager --state)
 #   --pause-bridge AT:FOR
 #                      fault injection: SIGSTOP the sim_bridge AT seconds after the start and
 #                      SIGCONT it FOR seconds later (no states, scans or drives meanwhile)
@@ -53,6 +57,7 @@ log_level=info
 netns=""
 agents_late=""
 kill_agent=""
+kill_manager=""
 pause_bridge=""
 cut_agent=""
 while [[ $# -gt 0 ]]; do
@@ -69,6 +74,7 @@ while [[ $# -gt 0 ]]; do
     --cut-agent) cut_agent="${2:?--cut-agent needs ID:AT:FOR}"; shift 2 ;;
     --pause-bridge) pause_bridge="${2:?--pause-bridge needs AT:FOR}"; shift 2 ;;
     --kill-agent) kill_agent="${2:?--kill-agent needs ID:AT[:BACK]}"; shift 2 ;;
+    --kill-manager) kill_manager="${2:?--kill-manager needs AT[:BACK]}"; shift 2 ;;
     --netns) netns="${2:?--netns needs a subnet prefix like 10.77.0}"; shift 2 ;;
     -*) die "unknown option $1 (see --help)" ;;
     *) [[ -z "$scenario" ]] || die "one scenario only (got '$scenario' and '$1')"; scenario="$1"; shift ;;
@@ -92,8 +98,10 @@ robots="$("$bin/react_sim_bridge" --scenario "$scenario" --print-robots)"
 [[ -z "$pause_bridge" || "$pause_bridge" =~ ^[0-9.]+:[0-9.]+$ ]] ||
   die "--pause-bridge: want AT:FOR, got $pause_bridge"
 faults=0
-for f in "$kill_agent" "$pause_bridge" "$cut_agent"; do [[ -z "$f" ]] || faults=$((faults + 1)); done
-[[ $faults -le 1 ]] || die "--kill-agent, --pause-bridge, --cut-agent: one at a time"
+for f in "$kill_agent" "$kill_manager" "$pause_bridge" "$cut_agent"; do
+  [[ -z "$f" ]] || faults=$((faults + 1))
+done
+[[ $faults -le 1 ]] || die "--kill-agent, --kill-manager, --pause-bridge, --cut-agent: one at a time"
 if [[ -n "$cut_agent" ]]; then
   [[ "$cut_agent" =~ ^[0-9]+:[0-9.]+:[0-9.]+$ ]] || die "--cut-agent: want ID:AT:FOR, got $cut_agent"
   [[ -n "$netns" ]] || die "--cut-agent needs --netns (each agent on a link of its own)"
@@ -103,6 +111,8 @@ if [[ -n "$kill_agent" ]]; then
   [[ "$kill_agent" =~ ^[0-9]+:[0-9.]+(:[0-9.]+)?$ ]] || die "--kill-agent: want ID:AT[:BACK], got $kill_agent"
   [[ " $robots " == *" ${kill_agent%%:*} "* ]] || die "--kill-agent: robot ${kill_agent%%:*} is not in the scenario"
 fi
+[[ -z "$kill_manager" || "$kill_manager" =~ ^[0-9.]+(:[0-9.]+)?$ ]] ||
+  die "--kill-manager: want AT[:BACK], got $kill_manager"
 pids=()
 bridge_pid=""
 namespaces=()
@@ -174,27 +184,33 @@ start_agents() {
     pids+=($!); names+=("react_agent/$id")
   done
 }
-# --kill-agent ID:AT[:BACK]: in the foreground, while the sim_bridge runs.
+# --kill-agent / --kill-manager: NAME AT [BACK] START..., in the foreground while the
+# sim_bridge runs: SIGKILL the process NAME AT seconds on and, with BACK, run START... (which
+# starts it again in the background) BACK seconds later.
 inject_kill() {
-  local id at back k
-  IFS=: read -r id at back <<<"$kill_agent"
+  local name="$1" at="$2" back="$3" k
+  shift 3
   sleep "$at"
   for k in "${!names[@]}"; do
-    [[ "${names[$k]}" == "react_agent/$id" ]] || continue
-    printf 'run_simulation: %s fault injection: SIGKILL to react_agent/%s\n' "$(date +%T.%3N)" "$id" >&2
+    [[ "${names[$k]}" == "$name" ]] || continue
+    printf 'run_simulation: %s fault injection: SIGKILL to %s\n' "$(date +%T.%3N)" "$name" >&2
     kill -KILL "${pids[$k]}" 2>/dev/null || true
     wait "${pids[$k]}" 2>/dev/null || true
     [[ -n "$back" ]] || { unset 'pids[k]' 'names[k]'; return; }
     sleep "$back"
-    printf 'run_simulation: %s fault injection: react_agent/%s started again\n' "$(date +%T.%3N)" \
-      "$id" >&2
-    start_agent "$id"
+    printf 'run_simulation: %s fault injection: %s started again\n' "$(date +%T.%3N)" "$name" >&2
+    "$@"
     pids[$k]=$!
   done
 }
-start_manager() {
+start_manager() {  # its log appended to (a restarted manager's goes on); pid in $!
   on_host manager "$bin/react_manager" "${common[@]}" --scenario "$scenario" \
-    >"$out/logs/manager.log" 2>&1 &
+    --state "$out/manager.state" >>"$out/logs/manager.log" 2>&1 &
+}
+start_first_manager() {  # a new run: no formation to resume
+  rm -f "$out/manager.state"
+  : >"$out/logs/manager.log"
+  start_manager
   pids+=($!); names+=("react_manager")
 }
 bridge=(on_host sim "$bin/react_sim_bridge" "${common[@]}" --scenario "$scenario" --output "$out"
@@ -206,17 +222,24 @@ printf 'run_simulation: %s with robots %s%s (logs in %s/logs)\n' "$scenario" "$r
 
 if [[ -z "$agents_late" ]]; then
   start_agents
-  start_manager
+  start_first_manager
   "${bridge[@]}" 2>"$out/logs/sim_bridge.log" &
   bridge_pid=$!
 else  # the reverse order, the agents last: the manager waits for them
   "${bridge[@]}" 2>"$out/logs/sim_bridge.log" &
   bridge_pid=$!
-  start_manager
+  start_first_manager
   sleep "$agents_late"
   start_agents
 fi
-[[ -z "$kill_agent" ]] || inject_kill
+if [[ -n "$kill_agent" ]]; then
+  IFS=: read -r kill_id kill_at kill_back <<<"$kill_agent"
+  inject_kill "react_agent/$kill_id" "$kill_at" "$kill_back" start_agent "$kill_id"
+fi
+if [[ -n "$kill_manager" ]]; then
+  IFS=: read -r kill_at kill_back <<<"$kill_manager"
+  inject_kill react_manager "$kill_at" "$kill_back" start_manager
+fi
 if [[ -n "$cut_agent" ]]; then
   IFS=: read -r cut_id cut_at cut_for <<<"$cut_agent"
   sleep "$cut_at"

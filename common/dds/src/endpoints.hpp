@@ -22,6 +22,7 @@
 #include <utility>
 
 #include "participant_impl.hpp"
+#include "pubsub_types.hpp"
 #include "react/dds/conversion.hpp"
 #include "react/dds/fastdds_qos.hpp"
 #include "react/dds/publisher.hpp"
@@ -29,10 +30,6 @@
 #include "react/log/logging.hpp"
 
 namespace react::dds {
-
-// The generated TopicDataType of each topic's IDL type.
-template <class Topic>
-struct PubSubTypeOf;
 
 namespace detail {
 

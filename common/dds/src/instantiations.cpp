@@ -1,46 +1,9 @@
 // Instantiates Publisher and Subscriber for every topic of topics.hpp, binding each to the
-// TopicDataType fastddsgen generated for its IDL type.
-
-#include <react/msg/agent_statusPubSubTypes.h>
-#include <react/msg/formationPubSubTypes.h>
-#include <react/msg/mapPubSubTypes.h>
-#include <react/msg/obstaclesPubSubTypes.h>
-#include <react/msg/robot_statePubSubTypes.h>
-#include <react/msg/scanPubSubTypes.h>
-#include <react/msg/trajectoryPubSubTypes.h>
+// TopicDataType fastddsgen generated for its IDL type (pubsub_types.hpp).
 
 #include "endpoints.hpp"
 
 namespace react::dds {
-
-template <>
-struct PubSubTypeOf<FormationTopic> {
-  using type = msg::FormationPubSubType;
-};
-template <>
-struct PubSubTypeOf<TrajectoryTopic> {
-  using type = msg::TrajectoryPubSubType;
-};
-template <>
-struct PubSubTypeOf<RobotStateTopic> {
-  using type = msg::RobotStatePubSubType;
-};
-template <>
-struct PubSubTypeOf<ScanTopic> {
-  using type = msg::LaserScanPubSubType;
-};
-template <>
-struct PubSubTypeOf<ObstaclesTopic> {
-  using type = msg::TrackedObstaclesPubSubType;
-};
-template <>
-struct PubSubTypeOf<MapTopic> {
-  using type = msg::OccupancyGridPubSubType;
-};
-template <>
-struct PubSubTypeOf<AgentStatusTopic> {
-  using type = msg::AgentStatusPubSubType;
-};
 
 #define REACT_DDS_INSTANTIATE(TOPIC) \
   template class Publisher<TOPIC>;   \

@@ -102,6 +102,15 @@ class FormationManager {
   static Result<FormationManager> create(const ManagerOptions& options, RouteReference route,
                                          std::vector<RobotId> robots);
 
+  // The manager a restarted react_manager goes on with: `last` is the formation its previous
+  // life published last (ManagerNodeOptions::state_file), its reference moving as it did, its
+  // robots the members; the next formation is last.id + 1 (formation_manager_test Resume...).
+  // Errors: those of create(), and `last` following another route or speed than `route` at
+  // `speed`, or holding a robot not in `robots`.
+  static Result<FormationManager> resume(const ManagerOptions& options,
+                                         const std::vector<Eigen::Vector2d>& route, double speed,
+                                         std::vector<RobotId> robots, const Formation& last);
+
   // One decision at time `now` from every robot's current world position (exactly the robots of
   // create()). The first call publishes the initial formation; later ones publish when the
   // column count changes or the robots in the formation do. `out`: robots left out (their

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -23,6 +25,13 @@
 // agent is gone or in fault: it forms the formation among the others (Membership), and takes
 // the robot back when its restarted agent reports (which catches up from the transient-local
 // formation).
+//
+// Restarted (a crash, an update), it goes on without a jump in formation id or reference: with
+// `state_file`, every formation it publishes is kept there (dds::save_sample), and a manager
+// that finds agents following the formation the file holds resumes it (FormationManager::
+// resume) and publishes it again, unchanged, for agents that have none; the next formation has
+// the next id. Agents following a formation the manager has no state of are never restarted
+// from the route's start: it says so and publishes nothing (SystemFaults.AKilledManager...).
 namespace react::manager {
 
 struct ManagerNodeOptions {
@@ -38,6 +47,8 @@ struct ManagerNodeOptions {
   // taken back when it reports again (Membership). A robot left out may have a stale state: it
   // stands where it was last seen.
   MembershipOptions membership;
+  // Where the last published formation is kept, to resume it after a restart; default none.
+  std::optional<std::filesystem::path> state_file;
 };
 
 // What one tick did, for the log and tests.
@@ -49,11 +60,13 @@ struct ManagerTick {
   std::uint32_t formation_id = 0;
   int columns = 0;
   std::set<RobotId> left_out;  // robots left out of the formation (Membership)
+  bool resumed = false;        // this tick resumed the state file's formation
 };
 
 class ManagerNode {
  public:
-  // Errors (DdsError, std::invalid_argument): DDS entities cannot be created, bad options.
+  // Errors (DdsError, std::invalid_argument): DDS entities cannot be created, bad options, a
+  // state file that exists but cannot be read or holds no valid formation of this fleet.
   ManagerNode(dds::Participant& participant, const config::ScenarioConfig& scenario,
               const ManagerNodeOptions& options = {});
   ~ManagerNode();
@@ -67,11 +80,20 @@ class ManagerNode {
 
  private:
   struct Io;
+  // The formation the agents follow (the highest id any heard agent reports), 0: none.
+  std::uint32_t followed_formation() const;
+  // A restarted manager's first tick: resume the state file's formation `followed`.
+  void resume(TimeNs now, std::uint32_t followed, ManagerTick& tick);
+  // Publishes `formation` and keeps it in the state file.
+  void publish(const Formation& formation, ManagerTick& tick);
+
   ManagerNodeOptions options_;
   ManagerSetup setup_;
   std::unique_ptr<Io> io_;
   std::optional<FormationManager> manager_;
   Membership membership_;
+  std::optional<Formation> saved_;  // the state file's formation, read at construction
+  std::optional<TimeNs> first_tick_;
 };
 
 }  // namespace react::manager

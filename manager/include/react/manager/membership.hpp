@@ -33,8 +33,10 @@ class Membership {
  public:
   explicit Membership(const MembershipOptions& options = {}) : options_(options) {}
 
-  // The robots left out at `now`, given each robot's latest status (none: never heard).
-  // Robots never heard from are not left out (the manager waits for them at the start).
+  // The robots left out at `now`, given each robot's latest status (none: never heard). A
+  // robot never heard from is left out once agent_timeout_s has passed since the first
+  // update (a manager restarted while that agent was gone; at a fresh start the manager waits
+  // for every agent before the first update).
   const std::set<RobotId>& update(TimeNs now,
                                   const std::map<RobotId, std::optional<AgentStatus>>& statuses);
 
@@ -42,6 +44,7 @@ class Membership {
 
  private:
   MembershipOptions options_;
+  std::optional<TimeNs> first_update_;
   std::map<RobotId, TimeNs> fault_since_;
   std::set<RobotId> out_;
 };
