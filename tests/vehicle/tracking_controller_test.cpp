@@ -367,6 +367,30 @@ TEST(TrackingController, BacksAlongAReferenceThatRunsBehindIt) {
             0.0);
 }
 
+// A replanned start from rest (Monte Carlo field seed 816810478): the reference creeps just above
+// min_speed while its velocity turns from backing up half a turn round to straight ahead, the
+// robot standing, facing ahead. Then it drives off ahead: the robot drives forwards after it. With
+// the direction taken from the held reference heading, that heading had turned round with the
+// creeping velocity, and the reference ahead was taken for one backing up: the command stayed at
+// or below 0 and the robot never moved off.
+TEST(TrackingController, AReferenceTurningAtACrawlDoesNotTurnTheRobotsDirection) {
+  TrackingController tracker = controller();
+  VehicleState state;  // at the origin, facing +x, at rest
+  FlatOutputs reference;
+  constexpr double kCrawl = 0.02;  // just above min_speed (0.01)
+  for (int k = 0; k <= 36; ++k) {  // p' from pointing backwards (-x) round to +x
+    const double angle = std::numbers::pi * (1.0 - k / 36.0);
+    reference.velocity = kCrawl * Eigen::Vector2d(std::cos(angle), -std::sin(angle));
+    tracker.update(state, reference);
+  }
+  reference.position = {0.2, 0.0};
+  reference.velocity = {0.3, 0.0};
+  const TrackingOutput ahead = tracker.update(state, reference);
+  EXPECT_FALSE(ahead.reference.reverse);
+  EXPECT_NEAR(ahead.reference.heading, 0.0, 1e-12);
+  EXPECT_GT(ahead.command.speed, 0.3);
+}
+
 TEST(TrackingController, HoldsTheLastHeadingWhenTheReferenceStops) {
   TrackingController tracker = controller();
   VehicleState state;

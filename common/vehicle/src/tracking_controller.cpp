@@ -78,8 +78,13 @@ TrackingOutput TrackingController::update(const VehicleState& state, const FlatO
   flatness.min_speed = options_.min_speed;
   flatness.max_curvature = vehicle_.max_curvature();
   flatness.allow_reverse = options_.max_reverse_speed > 0.0;
-  const react::Result<FlatState> flat =
-      flat_state(reference, held_heading_.value_or(state.pose.heading), flatness);
+  // Forwards or backwards: as the robot faces, not as the held reference heading (which a
+  // reference turning at a crawl rotates round while the robot stands; tracking_controller.hpp,
+  // "Reversing"). At rest the held heading stands in for the undefined one.
+  const bool moving = reference.velocity.norm() >= options_.min_speed;
+  const react::Result<FlatState> flat = flat_state(
+      reference, moving ? state.pose.heading : held_heading_.value_or(state.pose.heading),
+      flatness);
   if (!flat) return invalid_reference(state, max_delta);
   const FlatState& r = *flat;
   if (r.heading_defined) {

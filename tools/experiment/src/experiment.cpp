@@ -9,6 +9,7 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <random>
 #include <span>
@@ -319,6 +320,17 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
         if (!moving.ok()) return moving.error();
         formation = std::move(moving).value();
         progress.restart();
+        if (spdlog::should_log(spdlog::level::debug)) {
+          std::string slots;
+          for (const FormationSlot& slot : decision->formation.slots) {
+            const Eigen::Vector2d p = positions.at(slot.robot_id);
+            slots += fmt::format(" robot {} at ({:.2f}, {:.2f}) to ({:.2f}, {:.2f});",
+                                 slot.robot_id, p.x(), p.y(), slot.offset.x(), slot.offset.y());
+          }
+          spdlog::debug("t {:.2f} s: formation {} ({} columns), slot offsets:{}",
+                        to_seconds(now - start), decision->formation.id,
+                        decision->formation.columns, slots);
+        }
         std::vector<RobotId> ids;
         for (const FormationSlot& slot : formation->formation().slots) ids.push_back(slot.robot_id);
         if (Result<bool> set = metrics.set_desired_formation(ids, formation->offsets());
@@ -392,9 +404,12 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
         if (out->plan.outcome != planning::PlanOutcome::kOptimized) {
           ++result.safety_fallbacks;
           if (spdlog::should_log(spdlog::level::debug)) {
-            spdlog::debug("t {:.2f} s: robot {} at ({:.2f}, {:.2f}): safety fallback ({})",
-                          to_seconds(now - start), r.id, r.state.pose.position.x(),
-                          r.state.pose.position.y(), planning::describe_fallback(*out, now));
+            spdlog::debug(
+                "t {:.2f} s: robot {} at ({:.2f}, {:.2f}) heading {:.0f} deg, {:.2f} m/s: safety "
+                "fallback ({})",
+                to_seconds(now - start), r.id, r.state.pose.position.x(), r.state.pose.position.y(),
+                r.state.pose.heading * 180.0 / std::numbers::pi, r.state.speed,
+                planning::describe_fallback(*out, now));
           }
         }
         chosen[i] = out->plan.trajectory;
@@ -424,9 +439,12 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
         if (out.aeb.engaged) {
           ++result.aeb_triggers;
           if (spdlog::should_log(spdlog::level::debug)) {
-            spdlog::debug("t {:.2f} s: robot {} at ({:.2f}, {:.2f}): AEB: {}",
-                          to_seconds(now - start), r.id, r.state.pose.position.x(),
-                          r.state.pose.position.y(), agent::describe_aeb(out.aeb, inputs));
+            spdlog::debug(
+                "t {:.2f} s: robot {} at ({:.2f}, {:.2f}), {:.2f} m/s, tracking asked {:.2f} m/s "
+                "steering {:.2f} rad: AEB: {}",
+                to_seconds(now - start), r.id, r.state.pose.position.x(), r.state.pose.position.y(),
+                r.state.speed, out.tracking.command.speed, out.tracking.command.steering,
+                agent::describe_aeb(out.aeb, inputs));
           }
         }
         r.aeb = out.aeb.braking;

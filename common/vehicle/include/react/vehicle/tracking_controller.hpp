@@ -41,13 +41,17 @@
 // them is the planner's job, which replans from the robot's state.
 //
 // Reversing (max_reverse_speed > 0). When the reference's velocity points more than 90 degrees
-// away from the held reference heading (flatness.hpp, "Reversing": e.g. the planner's trajectory
+// away from where the robot faces (flatness.hpp, "Reversing": e.g. the planner's trajectory
 // stops and backs up to a slot behind the robot) the reference is driven backwards: v_r < 0 and
 // theta_r = the heading of -p', the same law with the command clamped to [-max_reverse_speed, 0],
 // and the heading gain's sign flipped, kappa_cmd = w kappa_r + k_y e_y - k_theta sin(e_theta):
 // linearised, e_y'' + sgn(v) k_theta |v| e_y' + k_y v^2 e_y = 0, so with the forward sign the
 // lateral error would grow when v < 0 (the lateral gain keeps its sign). While the reference
-// stands still the direction of its last moving instant is kept.
+// stands still the direction of its last moving instant is kept. The robot's heading decides,
+// not the held reference heading: a reference that creeps just above min_speed while its
+// velocity turns round (a replanned start from rest) would rotate the held heading by half a
+// turn while the robot stands, and a reference then driving off ahead of the robot would be
+// taken for one backing up behind it (TrackingController.AReferenceTurningAtACrawl...).
 //
 // Near-zero reference speed (stops, starts): flatness gives no heading there; the controller holds
 // the last defined reference heading (initially the robot's), with zero feedforward curvature.
