@@ -33,7 +33,10 @@ endfunction()
 # A GoogleTest binary whose tests are discovered into CTest. Tests sharing a RESOURCE_LOCK never
 # run at the same time (e.g. DDS tests: no two see each other's traffic whatever their ids).
 function(react_test name)
-  cmake_parse_arguments(ARG "" "RESOURCE_LOCK" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "RESOURCE_LOCK;TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE react_warnings GTest::gtest GTest::gtest_main ${ARG_DEPS})
   target_compile_definitions(${name} PRIVATE REACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -46,6 +49,6 @@ function(react_test name)
     set(lock RESOURCE_LOCK ${ARG_RESOURCE_LOCK})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${prefix}."
-                       PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 300 ${lock})
+                       PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} ${lock})
 endfunction()
 include(GoogleTest)

@@ -42,6 +42,10 @@ std::optional<Error> validate(const ManagerOptions& o) {
   if (o.grid_margin < 0 || o.max_grid_refinements < 0) {
     return Error{"manager: grid_margin and max_grid_refinements must be >= 0"};
   }
+  if (!positive(o.reassign_distance) || !positive(o.reassign_after_s)) {
+    return Error{"manager: reassign_distance and reassign_after_s must be finite and > 0, got " +
+                 num(o.reassign_distance) + " and " + num(o.reassign_after_s)};
+  }
   if (o.seed_step && !positive(*o.seed_step)) {
     return Error{"manager: seed_step must be finite and > 0, got " + num(*o.seed_step)};
   }
@@ -220,6 +224,37 @@ Result<ManagerDecision> FormationManager::make_formation(
   return decision;
 }
 
+double FormationManager::way_to_slots(const Formation& formation, TimeNs now,
+                                      const std::map<RobotId, Eigen::Vector2d>& positions) const {
+  const Pose2 centre = route_.pose_at(now);
+  const Eigen::Rotation2Dd to_world(centre.heading);
+  double sum = 0.0;
+  for (const FormationSlot& slot : formation.slots) {
+    sum += (centre.position + to_world * slot.offset - positions.at(slot.robot_id)).norm();
+  }
+  return sum;
+}
+
+bool FormationManager::held_off_slots(TimeNs now,
+                                      const std::map<RobotId, Eigen::Vector2d>& positions) {
+  constexpr double kProgress = 0.05;  // [m] closer to its slot: not held
+  const Pose2 centre = route_.pose_at(now);
+  const Eigen::Rotation2Dd to_world(centre.heading);
+  bool held = false;
+  for (const FormationSlot& slot : current_->slots) {
+    const double d =
+        (centre.position + to_world * slot.offset - positions.at(slot.robot_id)).norm();
+    if (d <= options_.reassign_distance) {
+      off_slot_.erase(slot.robot_id);
+      continue;
+    }
+    const auto [it, first] = off_slot_.try_emplace(slot.robot_id, OffSlot{now, d});
+    if (!first && d < it->second.distance - kProgress) it->second = OffSlot{now, d};
+    held = held || now - it->second.since > from_seconds(options_.reassign_after_s);
+  }
+  return held;
+}
+
 Result<ManagerDecision> FormationManager::update(
     TimeNs now, const std::map<RobotId, Eigen::Vector2d>& positions, const OccupancyGrid* grid,
     const TrackedObstacles* obstacles, const std::set<RobotId>& out) {
@@ -278,22 +313,37 @@ Result<ManagerDecision> FormationManager::update(
     if (!decided) return from_formation(decided.error());
     columns = *decided;
   }
-  if (current_ && columns.columns == current_columns && !regroup) {
+  std::optional<ManagerDecision> reassigned;
+  if (current_ && columns.columns == current_columns && !regroup &&
+      held_off_slots(now, positions)) {
+    // Held off their slots: TCF-R2T again from here, kept only if it assigns otherwise.
+    Result<ManagerDecision> again = make_formation(now, positions, columns.columns, members);
+    if (again.ok() && way_to_slots(again->formation, now, positions) <
+                          way_to_slots(*current_, now, positions) - options_.reassign_distance) {
+      reassigned = *again;
+    }
+    off_slot_.clear();  // the next look in reassign_after_s, whatever came of this one
+  }
+  if (current_ && columns.columns == current_columns && !regroup && !reassigned) {
     ManagerDecision keep;
     keep.formation = *current_;
     keep.columns = columns;
     keep.min_width = min_width;
     return keep;
   }
-  Result<ManagerDecision> made = make_formation(now, positions, columns.columns, members);
+  Result<ManagerDecision> made = reassigned
+                                     ? Result<ManagerDecision>(std::move(*reassigned))
+                                     : make_formation(now, positions, columns.columns, members);
   if (!made) return made;
   ManagerDecision decision = std::move(made).value();
   decision.publish = true;
+  decision.reassigned = reassigned.has_value();
   decision.columns = columns;
   decision.min_width = min_width;
   decision.formation.id = next_id_++;
   current_ = decision.formation;
   members_ = std::move(members);
+  off_slot_.clear();
   return decision;
 }
 

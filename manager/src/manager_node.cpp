@@ -226,9 +226,10 @@ ManagerTick ManagerNode::tick(TimeNs now) {
     if (!tick.published) return tick;
     spdlog::info(
         "formation {}: {} robots in {} columns (narrowest width {:.2f} m), makespan {}, {} "
-        "column changes",
+        "column changes{}",
         decision->formation.id, decision->formation.slots.size(), decision->formation.columns,
-        decision->min_width, decision->makespan, decision->column_changes);
+        decision->min_width, decision->makespan, decision->column_changes,
+        decision->reassigned ? " (robots held off their slots: the slots assigned again)" : "");
   }
   return tick;
 }

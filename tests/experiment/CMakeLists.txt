@@ -8,3 +8,12 @@ react_test(react_experiment_tests
   # Not a DDS test, but it keeps a core busy for seconds: sharing the DDS lock keeps it from
   # running beside the real-time multi-process tests (tests/system), which it would slow down.
   RESOURCE_LOCK dds_domain)
+
+# The short Monte Carlo batch (30 generated scenes over every family, seed 1, as README's
+# table): minutes of simulated runs on every core, so a test of its own with a longer timeout.
+react_test(react_montecarlo_batch_tests
+  SOURCES montecarlo_batch_test.cpp
+  DEPS react_experiment_core react_config
+  LABELS "experiment;montecarlo"
+  TIMEOUT 1500
+  RESOURCE_LOCK dds_domain)

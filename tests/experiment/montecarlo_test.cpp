@@ -167,5 +167,22 @@ TEST(MonteCarlo, HeadOnIntoElevenRobotsNobodyIsHit) {
   EXPECT_GT(result->min_moving_obstacle_distance, o.planner.collision.d_thr_obs - 0.1);
 }
 
+// Found by the batch (montecarlo --seed 1): two robots of one column start 0.3 m apart, the
+// front one ahead of its slot. Its plans backed up a little, then drove off ahead; the tracking
+// controller, deciding forwards or backwards from its held reference heading, which the creeping
+// reference had turned round, tracked them backwards into the robot behind, and the AEB held it
+// there for 80 s. Deciding from the robot's heading, the run reaches its goal.
+TEST(MonteCarlo, TwoRobotsCloseBehindEachOtherAtTheStartGetGoing) {
+  const Result<GeneratedRun> run = generate(Family::kField, 816810478, {5, 5});
+  ASSERT_TRUE(run.ok());
+  ExperimentOptions o = shipped_options();
+  o.sensing = run->sensing;
+  const Result<ExperimentResult> result = run_experiment(run->scenario, o);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  EXPECT_EQ(result->collisions, 0);
+  EXPECT_TRUE(result->goal_reached);
+  EXPECT_TRUE(result->stuck_robots.empty());
+}
+
 }  // namespace
 }  // namespace react::experiment

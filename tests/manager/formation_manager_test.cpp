@@ -311,6 +311,53 @@ TEST(FormationManager, ARobotLeftOutIsAnObstacleInTheNavigableWidth) {
   EXPECT_LT(d.formation.columns, 3);
 }
 
+// Robots 1 and 2 each on the other's slot, and staying there (a deadlock): after
+// reassign_after_s the slots are assigned again from where the robots are, each keeping the
+// slot it stands on. Robots that come closer to their slots are left alone.
+TEST(FormationManager, RobotsHeldOffTheirSlotsGetThemAssignedAgain) {
+  FormationManager m = manager();
+  const OccupancyGrid grid = test::corridor_grid(20.0, 5.0, 0.05, {{0.0, 20.0, 1.3, 3.7}});
+  const Formation first = m.update(0, scattered(), &grid, nullptr).value().formation;
+  const auto swapped = [&](TimeNs t) {
+    Positions p = on_slots(first, m.route(), t);
+    std::swap(p[1], p[2]);
+    return p;
+  };
+  ASSERT_GT((swapped(0)[1] - swapped(0)[2]).norm(), m.options().reassign_distance);
+  // Closing in on their slots by 10 cm a second: no new assignment, however long it takes.
+  for (int k = 0; k <= 8; ++k) {
+    const TimeNs t = from_seconds(1.0 + k);
+    Positions p = on_slots(first, m.route(), t);
+    const Eigen::Vector2d slot1 = p[1];
+    p[1] = p[2] + (slot1 - p[2]) * (0.1 * k);
+    EXPECT_FALSE(m.update(t, p, &grid, nullptr).value().publish) << "t " << to_seconds(t);
+  }
+  // Held where they are: nothing until reassign_after_s has passed, then the slots swapped.
+  const TimeNs t0 = from_seconds(10.0);
+  EXPECT_FALSE(m.update(t0, swapped(t0), &grid, nullptr).value().publish);
+  EXPECT_FALSE(m.update(t0 + from_seconds(4.5), swapped(t0 + from_seconds(4.5)), &grid, nullptr)
+                   .value()
+                   .publish);
+  const TimeNs t1 = t0 + from_seconds(5.5);
+  const ManagerDecision again = m.update(t1, swapped(t1), &grid, nullptr).value();
+  ASSERT_TRUE(again.publish);
+  EXPECT_TRUE(again.reassigned);
+  EXPECT_EQ(again.formation.id, first.id + 1);
+  EXPECT_EQ(again.formation.columns, first.columns);
+  const auto slot_of = [](const Formation& f, RobotId id) {
+    for (const FormationSlot& slot : f.slots) {
+      if (slot.robot_id == id) return slot.offset;
+    }
+    return Eigen::Vector2d(std::numeric_limits<double>::quiet_NaN(), 0.0);
+  };
+  EXPECT_EQ(slot_of(again.formation, 1), slot_of(first, 2));
+  EXPECT_EQ(slot_of(again.formation, 2), slot_of(first, 1));
+  // On their new slots: nothing more.
+  const TimeNs t2 = t1 + from_seconds(6.0);
+  EXPECT_FALSE(
+      m.update(t2, on_slots(again.formation, m.route(), t2), &grid, nullptr).value().publish);
+}
+
 // A manager restarted from the formation its previous life published last decides as the one
 // that never stopped: the same reference, and the next formation with the next id.
 TEST(FormationManager, ResumedItDecidesAsTheManagerThatNeverStopped) {

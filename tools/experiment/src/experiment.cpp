@@ -110,7 +110,8 @@ class ProgressMonitor {
   ProgressMonitor(const ProgressOptions& options, double tolerance, TimeNs run_start)
       : options_(options), tolerance_(tolerance), run_start_(run_start) {}
 
-  // A new formation: every robot's count starts again.
+  // A new formation (not one that only assigned the slots again): every robot's count starts
+  // again.
   void restart() { progress_.clear(); }
 
   void add_step(TimeNs now, const formation::MovingFormation& formation,
@@ -319,7 +320,9 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
             formation::MovingFormation::create(decision->formation);
         if (!moving.ok()) return moving.error();
         formation = std::move(moving).value();
-        progress.restart();
+        // Slots assigned again to robots held off them: their counts go on (a robot the new
+        // slot does not bring progress_m closer still counts as stuck).
+        if (!decision->reassigned) progress.restart();
         if (spdlog::should_log(spdlog::level::debug)) {
           std::string slots;
           for (const FormationSlot& slot : decision->formation.slots) {

@@ -70,7 +70,16 @@ struct ManagerOptions {
   int max_grid_refinements = 2;
   // Time per seed waypoint [s], > 0; default none: cell_x / reference speed.
   std::optional<double> seed_step;
-  NavigableWidthOptions width;  // how the width is measured
+  // Deadlocks: while a robot farther than reassign_distance from its slot has not come 5 cm
+  // closer for reassign_after_s, TCF-R2T is solved again from where the robots are (same
+  // columns), and published if it shortens the robots' summed way to their slots by more than
+  // reassign_distance: a robot pushed into the wrong column by an obstacle, or two that block
+  // each other's way, get slots they can reach; robots trailing their slots keep theirs.
+  // Defaults 0.3 m (one interlaced row) and 5 s (half the Monte Carlo's stuck time, 10 s);
+  // formation_manager_test RobotsHeldOffTheirSlots...
+  double reassign_distance = 0.3;  // [m], > 0
+  double reassign_after_s = 5.0;   // [s], > 0
+  NavigableWidthOptions width;     // how the width is measured
   assignment::TcfR2tOptions tcf;
 };
 
@@ -93,6 +102,7 @@ struct ManagerDecision {
   int makespan = 0;
   int column_changes = 0;
   int grid_refinements = 0;
+  bool reassigned = false;  // robots held off their slots got a new assignment (same columns)
 };
 
 class FormationManager {
@@ -155,8 +165,19 @@ class FormationManager {
   formation::InterlacedGenerator generator_;
   formation::ColumnSelector selector_;
   NavigableWidth width_;
+  // The robots' distances to their slots of `formation` at `now`, summed [m].
+  double way_to_slots(const Formation& formation, TimeNs now,
+                      const std::map<RobotId, Eigen::Vector2d>& positions) const;
+  // Whether robots held off their slots need a new assignment (see reassign_after_s).
+  bool held_off_slots(TimeNs now, const std::map<RobotId, Eigen::Vector2d>& positions);
+
   std::optional<Formation> current_;
   std::uint32_t next_id_ = 1;
+  struct OffSlot {
+    TimeNs since = 0;       // last progress (or first seen off its slot)
+    double distance = 0.0;  // from its slot then [m]
+  };
+  std::map<RobotId, OffSlot> off_slot_;  // members farther than reassign_distance
 };
 
 }  // namespace react::manager

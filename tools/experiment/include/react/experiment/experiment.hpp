@@ -43,10 +43,10 @@ Result<bool> validate(const SensingOptions& sensing);
 
 // When a robot counts as stuck: for stuck_time_s it has been off its slot, farther than the goal
 // tolerance plus the distance the slot moves in trail_time_s, and has not come progress_m
-// closer to it (a new formation starts the count again). trail_time_s allows for the tracking
-// lag of a robot following its moving slot: the planner aims at the slot a horizon ahead, and
-// robots trail a slot moving at 0.35 m/s by up to 0.45 m; once the slot stands (at the goal),
-// only the tolerance counts.
+// closer to it (new columns or members start the count again, slots only assigned again do not).
+// trail_time_s allows for the tracking lag of a robot following its moving slot: the planner aims
+// at the slot a horizon ahead, and robots trail a slot moving at 0.35 m/s by up to 0.45 m; once the
+// slot stands (at the goal), only the tolerance counts.
 struct ProgressOptions {
   double stuck_time_s = 10.0;  // [s], > 0; default 10 (a robot may wait that long for a gap)
   double progress_m = 0.05;    // [m], > 0; default 0.05
