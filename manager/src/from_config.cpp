@@ -1,6 +1,7 @@
 #include "react/manager/from_config.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <variant>
 
@@ -9,18 +10,20 @@
 namespace react::manager {
 
 void append_box_discs(const config::BoxObstacle& box, std::vector<DiscObstacle>& discs) {
-  // n squares-ish along the long side, each covered by its circumscribed disc.
-  const bool along_x = box.size.x() >= box.size.y();
-  const double long_side = along_x ? box.size.x() : box.size.y();
-  const double short_side = along_x ? box.size.y() : box.size.x();
-  const auto n = static_cast<int>(std::ceil(long_side / short_side - 1e-9));
-  const double piece = long_side / n;
-  const double radius = 0.5 * std::hypot(piece, short_side);
-  const Eigen::Vector2d axis =
-      Eigen::Rotation2Dd(box.yaw) * (along_x ? Eigen::Vector2d::UnitX() : Eigen::Vector2d::UnitY());
-  for (int k = 0; k < n; ++k) {
-    const double offset = (k + 0.5) * piece - 0.5 * long_side;
-    discs.push_back({box.center + offset * axis, radius});
+  // A grid of pieces no larger than kMaxBoxPiece or the short side, each covered by its
+  // circumscribed disc.
+  const double side = std::min(kMaxBoxPiece, std::min(box.size.x(), box.size.y()));
+  const auto nx = static_cast<int>(std::ceil(box.size.x() / side - 1e-9));
+  const auto ny = static_cast<int>(std::ceil(box.size.y() / side - 1e-9));
+  const Eigen::Vector2d piece(box.size.x() / nx, box.size.y() / ny);
+  const double radius = 0.5 * piece.norm();
+  const Eigen::Rotation2Dd to_world(box.yaw);
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      const Eigen::Vector2d local((i + 0.5) * piece.x() - 0.5 * box.size.x(),
+                                  (j + 0.5) * piece.y() - 0.5 * box.size.y());
+      discs.push_back({box.center + to_world * local, radius});
+    }
   }
 }
 

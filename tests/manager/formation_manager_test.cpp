@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -239,25 +240,37 @@ TEST(FormationManager, SetupFromTheTransitionScenario) {
   EXPECT_EQ(d->makespan, 0);
 }
 
+// Boxes as discs: every point of the box is in a disc, and no disc reaches more than 0.31 of a
+// piece (kMaxBoxPiece, or the short side if shorter) beyond the box's faces. A thin wall, a
+// thick block turned by 30 degrees (one disc per short side stuck out 0.28 m of each of its
+// long faces and closed a 0.9 m passage between two), a small post.
 TEST(FormationManager, BoxesAsDiscs) {
-  // A 10 m x 0.2 m wall along x: 50 discs of radius hypot(0.2, 0.2) / 2 that cover it and
-  // leave the width beside it free (one disc round it would reach 5 m across).
-  std::vector<DiscObstacle> discs;
-  append_box_discs(config::BoxObstacle{{5.0, 2.6}, {10.0, 0.2}, 0.0}, discs);
-  ASSERT_EQ(discs.size(), 50u);
-  for (const DiscObstacle& d : discs) {
-    EXPECT_NEAR(d.radius, 0.5 * std::hypot(0.2, 0.2), 1e-12);
-    EXPECT_NEAR(d.center.y(), 2.6, 1e-12);
+  for (const config::BoxObstacle& box :
+       {config::BoxObstacle{{5.0, 2.6}, {10.0, 0.2}, 0.0},
+        config::BoxObstacle{{1.0, -2.0}, {1.2, 1.0}, std::numbers::pi / 6.0},
+        config::BoxObstacle{{0.0, 0.0}, {0.05, 0.08}, 1.0}}) {
+    std::vector<DiscObstacle> discs;
+    append_box_discs(box, discs);
+    const double piece = std::min(kMaxBoxPiece, std::min(box.size.x(), box.size.y()));
+    const Eigen::Rotation2Dd to_box(-box.yaw);
+    const Eigen::Vector2d half = 0.5 * box.size;
+    for (const DiscObstacle& d : discs) {
+      const Eigen::Vector2d c = to_box * (d.center - box.center);
+      EXPECT_LE(std::abs(c.x()) + d.radius, half.x() + 0.31 * piece + 1e-12);
+      EXPECT_LE(std::abs(c.y()) + d.radius, half.y() + 0.31 * piece + 1e-12);
+    }
+    for (double u = -1.0; u <= 1.0; u += 0.05) {
+      for (double v = -1.0; v <= 1.0; v += 0.05) {
+        const Eigen::Vector2d p =
+            box.center + Eigen::Rotation2Dd(box.yaw) * Eigen::Vector2d(u * half.x(), v * half.y());
+        const bool covered = std::any_of(discs.begin(), discs.end(), [&](const DiscObstacle& d) {
+          return (p - d.center).norm() <= d.radius + 1e-12;
+        });
+        EXPECT_TRUE(covered) << "(" << p.transpose() << ") of the box at "
+                             << box.center.transpose();
+      }
+    }
   }
-  EXPECT_NEAR(discs.front().center.x(), 0.1, 1e-12);
-  EXPECT_NEAR(discs.back().center.x(), 9.9, 1e-12);
-  // Turned by 90 degrees, a box taller than wide splits along its own long side.
-  discs.clear();
-  append_box_discs(config::BoxObstacle{{0.0, 0.0}, {0.5, 1.0}, std::numbers::pi / 2.0}, discs);
-  ASSERT_EQ(discs.size(), 2u);
-  EXPECT_NEAR(discs[0].center.x(), 0.25, 1e-12);
-  EXPECT_NEAR(discs[1].center.x(), -0.25, 1e-12);
-  EXPECT_NEAR(discs[0].center.y(), 0.0, 1e-12);
 }
 
 // A robot left out (its agent gone): the next update forms the formation among the six others

@@ -310,10 +310,18 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
     if (now % manager_period == 0) {
       Result<manager::ManagerDecision> decision =
           formation_manager.update(now, positions, &grid, &obstacles);
-      if (!decision.ok())
+      // A refused update leaves the formation as it is, as in react_manager (a moving obstacle
+      // that narrows the width below one column for a moment); before the first, nothing runs.
+      if (!decision.ok() && !formation) {
         return Error{"manager at t = " + std::to_string(to_seconds(now)) +
                      " s: " + decision.error().message};
-      if (decision->publish) {
+      }
+      if (!decision.ok()) {
+        if (result.manager_refusals++ == 0) {
+          spdlog::debug("t {:.2f} s: manager: {} (the formation stays)", to_seconds(now - start),
+                        decision.error().message);
+        }
+      } else if (decision->publish) {
         if (formation) ++result.formation_changes;
         result.assignment_conflicts += formation::seed_path_conflicts(decision->formation).total();
         Result<formation::MovingFormation> moving =

@@ -86,6 +86,9 @@ struct StuckRobot {
 // ExperimentOptions::record, the run for render::render_run.
 struct ExperimentResult : sim::RunSummary {
   std::vector<StuckRobot> stuck_robots;
+  // Manager updates that refused their input (the formation stayed as it was, as in
+  // react_manager; the first is in the debug log).
+  int manager_refusals = 0;
   // min_obstacle_clearance split (body to obstacle [m], MetricsSummary): to the map and the
   // static obstacles, to the moving ones; +inf where there is none.
   double min_static_clearance = std::numeric_limits<double>::infinity();
