@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -112,6 +113,7 @@ Result<FormationManager> FormationManager::resume(const ManagerOptions& options,
     members.push_back(slot.robot_id);
   }
   if (members.empty()) return Error{name + " has no robots"};
+  if (last.id == std::numeric_limits<std::uint32_t>::max()) return Error{name + ": no id left"};
   std::sort(members.begin(), members.end());
   manager.members_ = std::move(members);
   manager.current_ = last;

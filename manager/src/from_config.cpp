@@ -12,7 +12,9 @@ namespace react::manager {
 void append_box_discs(const config::BoxObstacle& box, std::vector<DiscObstacle>& discs) {
   // A grid of pieces no larger than kMaxBoxPiece or the short side, each covered by its
   // circumscribed disc.
-  const double side = std::min(kMaxBoxPiece, std::min(box.size.x(), box.size.y()));
+  // At most about kMaxBoxDiscs discs: a huge box gets larger pieces.
+  const double side = std::max(std::min(kMaxBoxPiece, std::min(box.size.x(), box.size.y())),
+                               std::sqrt(box.size.x() * box.size.y() / kMaxBoxDiscs));
   const auto nx = static_cast<int>(std::ceil(box.size.x() / side - 1e-9));
   const auto ny = static_cast<int>(std::ceil(box.size.y() / side - 1e-9));
   const Eigen::Vector2d piece(box.size.x() / nx, box.size.y() / ny);

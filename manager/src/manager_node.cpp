@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <map>
 #include <stdexcept>
 
@@ -67,7 +68,8 @@ std::uint32_t ManagerNode::followed_formation() const {
 }
 
 void ManagerNode::resume(TimeNs now, std::uint32_t followed, ManagerTick& tick) {
-  if (!saved_ || saved_->id != followed) {
+  // The file may be one ahead (saved before it went out), never behind.
+  if (!saved_ || saved_->id < followed) {
     tick.error = Error{
         "the agents follow formation " + std::to_string(followed) + ", and this manager has " +
         (saved_ ? "formation " + std::to_string(saved_->id) + " in its state file"
@@ -84,6 +86,13 @@ void ManagerNode::resume(TimeNs now, std::uint32_t followed, ManagerTick& tick) 
     return;
   }
   manager_.emplace(std::move(resumed).value());
+  // Who the previous life had left out stays out until its agent reports.
+  for (RobotId id : setup_.robots) {
+    if (std::none_of(saved_->slots.begin(), saved_->slots.end(),
+                     [id](const FormationSlot& slot) { return slot.robot_id == id; })) {
+      membership_.leave_out(id);
+    }
+  }
   tick.started = true;
   tick.resumed = true;
   tick.formation_id = saved_->id;
@@ -97,18 +106,20 @@ void ManagerNode::resume(TimeNs now, std::uint32_t followed, ManagerTick& tick) 
 }
 
 void ManagerNode::publish(const Formation& formation, ManagerTick& tick) {
+  // Kept first: a crash between the two leaves the file one ahead of the agents, not behind.
+  if (options_.state_file) {
+    if (Result<bool> kept = dds::save_sample<dds::FormationTopic>(*options_.state_file, formation);
+        !kept.ok()) {
+      spdlog::error("formation {} not kept, a restarted manager cannot resume it: {}", formation.id,
+                    kept.error().message);
+    }
+  }
   if (const auto refused = io_->formation.publish(formation)) {
     tick.error = Error{"formation " + std::to_string(formation.id) +
                        " refused by the publisher: " + refused->detail};
     return;
   }
   tick.published = true;
-  if (!options_.state_file) return;
-  if (Result<bool> kept = dds::save_sample<dds::FormationTopic>(*options_.state_file, formation);
-      !kept.ok()) {
-    spdlog::error("formation {} not kept, a restarted manager cannot resume it: {}", formation.id,
-                  kept.error().message);
-  }
 }
 
 ManagerNode::~ManagerNode() = default;

@@ -15,10 +15,10 @@ namespace {
 using test::shipped_options;
 
 // Runs that do not reach the goal, or leave a robot standing off its slot (ProgressOptions),
-// are not yet removed (issue: robustness): robots cornered by a static obstacle whose every
-// candidate misses the clearance by millimetres, and jams of large fleets in cluttered fields.
-// Such a batch still has 0 collisions and no robot too close to a moving obstacle asserted,
-// and is then reported and skipped with this reason and its failing runs, not passed.
+// are not yet removed (issue: robustness): robots that stand for more than 10 s before they get
+// round an obstacle or through a jam of a large fleet in a cluttered field. Such a batch still
+// has 0 collisions and no robot too close to a moving obstacle asserted, and is then reported
+// and skipped with this reason and its failing runs, not passed.
 constexpr const char* kNotYetLive =
     "known problem: runs that miss the goal or leave a robot stuck (see README, Monte Carlo)";
 

@@ -389,6 +389,13 @@ TEST(TrackingController, AReferenceTurningAtACrawlDoesNotTurnTheRobotsDirection)
   EXPECT_FALSE(ahead.reference.reverse);
   EXPECT_NEAR(ahead.reference.heading, 0.0, 1e-12);
   EXPECT_GT(ahead.command.speed, 0.3);
+  // Just past 90 degrees off the robot's heading the direction stays (no flip every period);
+  // well past, it backs up.
+  const double near = std::numbers::pi / 2 + 0.1;
+  reference.velocity = 0.3 * Eigen::Vector2d(std::cos(near), std::sin(near));
+  EXPECT_FALSE(tracker.update(state, reference).reference.reverse);
+  reference.velocity = {-0.3, 0.05};
+  EXPECT_TRUE(tracker.update(state, reference).reference.reverse);
 }
 
 TEST(TrackingController, HoldsTheLastHeadingWhenTheReferenceStops) {

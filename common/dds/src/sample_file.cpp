@@ -38,8 +38,11 @@ Result<bool> write_synced(const std::filesystem::path& file, const std::string& 
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    return file_error(file, std::string("cannot flush: ") + std::strerror(errno));
+  const bool synced = ::fsync(fd) == 0;
+  const std::string reason = synced ? "" : std::strerror(errno);
+  if (::close(fd) != 0 || !synced) {
+    return file_error(file,
+                      "cannot flush: " + (synced ? std::string(std::strerror(errno)) : reason));
   }
   return true;
 }
@@ -62,10 +65,17 @@ Result<bool> save_sample(const std::filesystem::path& file, const typename Topic
 
   std::filesystem::path partial = file;
   partial += ".partial";
-  if (Result<bool> written = write_synced(partial, bytes); !written.ok()) return written;
   std::error_code error;
+  if (Result<bool> written = write_synced(partial, bytes); !written.ok()) {
+    std::filesystem::remove(partial, error);
+    return written;
+  }
   std::filesystem::rename(partial, file, error);
-  if (error) return file_error(file, "cannot replace: " + error.message());
+  if (error) {
+    const std::string reason = error.message();
+    std::filesystem::remove(partial, error);
+    return file_error(file, "cannot replace: " + reason);
+  }
   return true;
 }
 

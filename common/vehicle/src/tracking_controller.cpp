@@ -7,6 +7,9 @@
 #include "errors.hpp"
 
 namespace react::vehicle {
+
+// cos(90 - 20 degrees): the band round 90 degrees within which the direction is kept.
+constexpr double kDirectionBand = 0.3420201433256687;
 namespace {
 
 bool finite(const VehicleState& state) {
@@ -80,11 +83,18 @@ TrackingOutput TrackingController::update(const VehicleState& state, const FlatO
   flatness.allow_reverse = options_.max_reverse_speed > 0.0;
   // Forwards or backwards: as the robot faces, not as the held reference heading (which a
   // reference turning at a crawl rotates round while the robot stands; tracking_controller.hpp,
-  // "Reversing"). At rest the held heading stands in for the undefined one.
-  const bool moving = reference.velocity.norm() >= options_.min_speed;
-  const react::Result<FlatState> flat = flat_state(
-      reference, moving ? state.pose.heading : held_heading_.value_or(state.pose.heading),
-      flatness);
+  // "Reversing"), switching only beyond 90 +- kDirectionBand degrees from the robot's heading,
+  // so that a reference near 90 degrees off does not flip the direction every period. The
+  // fallback heading handed to flat_state makes it take that direction; at rest the held
+  // heading stands in for the undefined one.
+  double fallback = held_heading_.value_or(state.pose.heading);
+  if (reference.velocity.norm() >= options_.min_speed && flatness.allow_reverse) {
+    const double along = std::atan2(reference.velocity.y(), reference.velocity.x());
+    const double c = std::cos(along - state.pose.heading);
+    const bool reverse = c < -kDirectionBand || (c <= kDirectionBand && held_reverse_);
+    fallback = reverse ? along + std::numbers::pi : along;
+  }
+  const react::Result<FlatState> flat = flat_state(reference, fallback, flatness);
   if (!flat) return invalid_reference(state, max_delta);
   const FlatState& r = *flat;
   if (r.heading_defined) {

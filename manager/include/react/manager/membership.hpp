@@ -41,6 +41,8 @@ class Membership {
                                   const std::map<RobotId, std::optional<AgentStatus>>& statuses);
 
   const std::set<RobotId>& out() const { return out_; }
+  // Leaves `id` out until its agent reports, not in fault (a resumed formation without it).
+  void leave_out(RobotId id) { out_.insert(id); }
 
  private:
   MembershipOptions options_;

@@ -47,7 +47,8 @@
 // and the heading gain's sign flipped, kappa_cmd = w kappa_r + k_y e_y - k_theta sin(e_theta):
 // linearised, e_y'' + sgn(v) k_theta |v| e_y' + k_y v^2 e_y = 0, so with the forward sign the
 // lateral error would grow when v < 0 (the lateral gain keeps its sign). While the reference
-// stands still the direction of its last moving instant is kept. The robot's heading decides,
+// stands still the direction of its last moving instant is kept, and within 20 degrees of 90
+// the direction does not change (no flipping every period). The robot's heading decides,
 // not the held reference heading: a reference that creeps just above min_speed while its
 // velocity turns round (a replanned start from rest) would rotate the held heading by half a
 // turn while the robot stands, and a reference then driving off ahead of the robot would be
