@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
   std::string state_file;
   app.add_option("--state", state_file,
                  "keep the last formation in FILE and resume it after a restart (default: "
-                 "$STATE_DIRECTORY/formation.state when systemd sets STATE_DIRECTORY, else none)");
+                 "$STATE_DIRECTORY/formation.state when systemd sets STATE_DIRECTORY, else none)")
+      ->type_name("FILE");
   bool no_wait = false;
   app.add_flag("--no-wait-for-agents", no_wait,
                "start the formation without waiting for every agent to be ready");
