@@ -22,6 +22,14 @@ Error from_formation(const formation::Error& e) {
   return Error{"manager: " + std::string(formation::to_string(e.code)) + ": " + e.message};
 }
 
+// How far the robot of `slot` is from it, the virtual centre at `centre`.
+double to_slot(const Pose2& centre, const FormationSlot& slot,
+               const std::map<RobotId, Eigen::Vector2d>& positions) {
+  return (centre.position + Eigen::Rotation2Dd(centre.heading) * slot.offset -
+          positions.at(slot.robot_id))
+      .norm();
+}
+
 }  // namespace
 
 std::optional<Error> validate(const ManagerOptions& o) {
@@ -229,11 +237,8 @@ Result<ManagerDecision> FormationManager::make_formation(
 double FormationManager::way_to_slots(const Formation& formation, TimeNs now,
                                       const std::map<RobotId, Eigen::Vector2d>& positions) const {
   const Pose2 centre = route_.pose_at(now);
-  const Eigen::Rotation2Dd to_world(centre.heading);
   double sum = 0.0;
-  for (const FormationSlot& slot : formation.slots) {
-    sum += (centre.position + to_world * slot.offset - positions.at(slot.robot_id)).norm();
-  }
+  for (const FormationSlot& slot : formation.slots) sum += to_slot(centre, slot, positions);
   return sum;
 }
 
@@ -241,11 +246,9 @@ bool FormationManager::held_off_slots(TimeNs now,
                                       const std::map<RobotId, Eigen::Vector2d>& positions) {
   constexpr double kProgress = 0.05;  // [m] closer to its slot: not held
   const Pose2 centre = route_.pose_at(now);
-  const Eigen::Rotation2Dd to_world(centre.heading);
   bool held = false;
   for (const FormationSlot& slot : current_->slots) {
-    const double d =
-        (centre.position + to_world * slot.offset - positions.at(slot.robot_id)).norm();
+    const double d = to_slot(centre, slot, positions);
     if (d <= options_.reassign_distance) {
       off_slot_.erase(slot.robot_id);
       continue;

@@ -87,11 +87,9 @@ void ManagerNode::resume(TimeNs now, std::uint32_t followed, ManagerTick& tick) 
   }
   manager_.emplace(std::move(resumed).value());
   // Who the previous life had left out stays out until its agent reports.
-  for (RobotId id : setup_.robots) {
-    if (std::none_of(saved_->slots.begin(), saved_->slots.end(),
-                     [id](const FormationSlot& slot) { return slot.robot_id == id; })) {
-      membership_.leave_out(id);
-    }
+  const std::vector<RobotId>& members = manager_->members();
+  for (RobotId id : manager_->robots()) {
+    if (!std::binary_search(members.begin(), members.end(), id)) membership_.leave_out(id);
   }
   tick.started = true;
   tick.resumed = true;

@@ -151,16 +151,22 @@ TEST(MonteCarlo, ABatchRunsItsScenesAndPrintsReplayCommands) {
   EXPECT_FALSE(run_montecarlo(o).ok());
 }
 
+// One generated scene of `robots` robots, as `react_experiment run --generated` runs it.
+Result<ExperimentResult> run_generated(Family family, std::uint64_t seed, int robots) {
+  const Result<GeneratedRun> run = generate(family, seed, {robots, robots});
+  if (!run.ok()) return run.error();
+  ExperimentOptions o = shipped_options();
+  o.sensing = run->sensing;
+  return run_experiment(run->scenario, o);
+}
+
 // Found by the batch (montecarlo --seed 1): a robot-sized obstacle head-on into the middle of
 // eleven robots. Every candidate missed the clearance by millimetres or the curvature limit by
 // a few per cent, the robots stood on their kept plans in its way, and it drove into two of
 // them. Ranked by one measure over the obstacle horizon they step aside.
 TEST(MonteCarlo, HeadOnIntoElevenRobotsNobodyIsHit) {
-  const Result<GeneratedRun> run = generate(Family::kHeadOn, 3506550201, {11, 11});
-  ASSERT_TRUE(run.ok());
-  ExperimentOptions o = shipped_options();
-  o.sensing = run->sensing;
-  const Result<ExperimentResult> result = run_experiment(run->scenario, o);
+  const ExperimentOptions o = shipped_options();
+  const Result<ExperimentResult> result = run_generated(Family::kHeadOn, 3506550201, 11);
   ASSERT_TRUE(result.ok()) << result.error().message;
   EXPECT_EQ(result->collisions, 0);
   EXPECT_TRUE(result->goal_reached);
@@ -173,11 +179,7 @@ TEST(MonteCarlo, HeadOnIntoElevenRobotsNobodyIsHit) {
 // reference had turned round, tracked them backwards into the robot behind, and the AEB held it
 // there for 80 s. Deciding from the robot's heading, the run reaches its goal.
 TEST(MonteCarlo, TwoRobotsCloseBehindEachOtherAtTheStartGetGoing) {
-  const Result<GeneratedRun> run = generate(Family::kField, 816810478, {5, 5});
-  ASSERT_TRUE(run.ok());
-  ExperimentOptions o = shipped_options();
-  o.sensing = run->sensing;
-  const Result<ExperimentResult> result = run_experiment(run->scenario, o);
+  const Result<ExperimentResult> result = run_generated(Family::kField, 816810478, 5);
   ASSERT_TRUE(result.ok()) << result.error().message;
   EXPECT_EQ(result->collisions, 0);
   EXPECT_TRUE(result->goal_reached);

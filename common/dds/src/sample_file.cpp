@@ -38,11 +38,11 @@ Result<bool> write_synced(const std::filesystem::path& file, const std::string& 
     }
     done += static_cast<std::size_t>(n);
   }
-  const bool synced = ::fsync(fd) == 0;
-  const std::string reason = synced ? "" : std::strerror(errno);
-  if (::close(fd) != 0 || !synced) {
+  const int synced = ::fsync(fd) == 0 ? 0 : errno;
+  const int closed = ::close(fd) == 0 ? 0 : errno;
+  if (synced != 0 || closed != 0) {
     return file_error(file,
-                      "cannot flush: " + (synced ? std::string(std::strerror(errno)) : reason));
+                      std::string("cannot flush: ") + std::strerror(synced ? synced : closed));
   }
   return true;
 }

@@ -83,8 +83,8 @@ TrackingOutput TrackingController::update(const VehicleState& state, const FlatO
   flatness.allow_reverse = options_.max_reverse_speed > 0.0;
   // Forwards or backwards: as the robot faces, not as the held reference heading (which a
   // reference turning at a crawl rotates round while the robot stands; tracking_controller.hpp,
-  // "Reversing"), switching only beyond 90 +- kDirectionBand degrees from the robot's heading,
-  // so that a reference near 90 degrees off does not flip the direction every period. The
+  // "Reversing"), switching only beyond 90 +- 20 degrees from the robot's heading
+  // (kDirectionBand), so that a reference near 90 degrees off does not flip it every period. The
   // fallback heading handed to flat_state makes it take that direction; at rest the held
   // heading stands in for the undefined one.
   double fallback = held_heading_.value_or(state.pose.heading);
