@@ -234,12 +234,17 @@ Result<ManagerDecision> FormationManager::make_formation(
   return decision;
 }
 
-double FormationManager::way_to_slots(const Formation& formation, TimeNs now,
-                                      const std::map<RobotId, Eigen::Vector2d>& positions) const {
+FormationManager::WayToSlots FormationManager::way_to_slots(
+    const Formation& formation, TimeNs now,
+    const std::map<RobotId, Eigen::Vector2d>& positions) const {
   const Pose2 centre = route_.pose_at(now);
-  double sum = 0.0;
-  for (const FormationSlot& slot : formation.slots) sum += to_slot(centre, slot, positions);
-  return sum;
+  WayToSlots way;
+  for (const FormationSlot& slot : formation.slots) {
+    const double d = to_slot(centre, slot, positions);
+    way.sum += d;
+    way.longest = std::max(way.longest, d);
+  }
+  return way;
 }
 
 bool FormationManager::held_off_slots(TimeNs now,
@@ -323,9 +328,13 @@ Result<ManagerDecision> FormationManager::update(
       held_off_slots(now, positions)) {
     // Held off their slots: TCF-R2T again from here, kept only if it assigns otherwise.
     Result<ManagerDecision> again = make_formation(now, positions, columns.columns, members);
-    if (again.ok() && way_to_slots(again->formation, now, positions) <
-                          way_to_slots(*current_, now, positions) - options_.reassign_distance) {
-      reassigned = *again;
+    if (again.ok()) {
+      const WayToSlots before = way_to_slots(*current_, now, positions);
+      const WayToSlots after = way_to_slots(again->formation, now, positions);
+      if (after.sum < before.sum - options_.reassign_distance ||
+          after.longest < before.longest - options_.reassign_distance) {
+        reassigned = *again;
+      }
     }
     off_slot_.clear();  // the next look in reassign_after_s, whatever came of this one
   }

@@ -66,6 +66,7 @@ Result<planning::PlannerOutput> FormationPlanner::plan(const PlanningInputs& in)
   planning::PlannerInput input;
   input.now = in.now;
   input.position = in.state.pose.position;
+  input.heading = in.state.pose.heading;
   flat_derivatives(in.state, wheelbase_, input.velocity, input.acceleration);
   input.goal_position = f.slot_position(slot, goal_time);
   input.goal_velocity = f.slot_velocity(goal_time);

@@ -508,5 +508,96 @@ TEST(RobotPlanner, ARefusedCandidateIsContinuedUntilOnePasses) {
   EXPECT_GT((p - start).norm(), 0.02);  // it got going
 }
 
+// yield_point: head-on (the obstacle coming down the robot's line, the robot facing it), the
+// robot moves `reach` to the chosen side of the track and back along it by the S-bend's length
+// sqrt(4 r s - s^2); crossing (the obstacle's track across the robot's heading), straight along
+// its heading, no bend.
+TEST(YieldPoint, SidewaysOutOfTheTrackAndOnAlongItForTheBend) {
+  const double reach = 0.5, r = 0.3;
+  const Eigen::Vector2d p(1.0, 2.0);
+  const Eigen::Vector2d head_on_left =
+      yield_point(p, 0.0, p + Eigen::Vector2d(2.0, 0.0), {-0.2, 0.0}, reach, 1, r);
+  // The obstacle drives -x: its left is -y, and on along its track is -x.
+  const double bend = std::sqrt(4.0 * r * reach - reach * reach);
+  EXPECT_NEAR((head_on_left - p).x(), -bend, 1e-12);
+  EXPECT_NEAR((head_on_left - p).y(), -reach, 1e-12);
+  const Eigen::Vector2d head_on_right =
+      yield_point(p, 0.0, p + Eigen::Vector2d(2.0, 0.0), {-0.2, 0.0}, reach, -1, r);
+  EXPECT_NEAR((head_on_right - p).y(), reach, 1e-12);
+  // Already 0.2 m to one side: the rest of the way on that side, the whole way plus 0.2 on the
+  // other; never towards the track.
+  const Eigen::Vector2d beside(1.0, 1.8);  // 0.2 m to the obstacle's left
+  EXPECT_NEAR(yield_point(beside, 0.0, p + Eigen::Vector2d(2.0, 0.0), {-0.2, 0.0}, reach, 1, r).y(),
+              p.y() - reach, 1e-12);
+  EXPECT_NEAR(
+      yield_point(beside, 0.0, p + Eigen::Vector2d(2.0, 0.0), {-0.2, 0.0}, reach, -1, r).y(),
+      p.y() + reach, 1e-12);
+  const Eigen::Vector2d far(1.0, 1.0);  // beyond reach on the left
+  EXPECT_EQ(yield_point(far, 0.0, p + Eigen::Vector2d(2.0, 0.0), {-0.2, 0.0}, reach, 1, r), far);
+  // Crossing: the obstacle drives +y across a robot heading +x.
+  const Eigen::Vector2d crossing =
+      yield_point(p, 0.0, p + Eigen::Vector2d(0.0, -1.0), {0.0, 0.3}, reach, 1, r);
+  EXPECT_NEAR((crossing - p).x(), -reach, 1e-12);  // the obstacle's left is -x
+  EXPECT_NEAR((crossing - p).y(), 0.0, 1e-12);
+  // A heading unknown: the bend for the whole sideways move.
+  const Eigen::Vector2d unknown =
+      yield_point(p, std::nan(""), p + Eigen::Vector2d(0.0, -1.0), {0.0, 0.3}, reach, 1, r);
+  EXPECT_NEAR((unknown - p).y(), bend, 1e-12);
+}
+
+// A robot standing in its column, its slot moving on ahead, and an obstacle of 0.15 m coming
+// down the column at a walking robot's pace (Monte Carlo head_on 1147065948: the robots kept
+// standing plans, every candidate to the slot running into the obstacle, until it hit them).
+// Followed exactly, the planner's plans take the robot out of its way and past it: it never
+// comes closer than d_thr_obs less the batch's tolerance (0.1 m) and ends ahead of the
+// obstacle, near its slot. Without yielding the obstacle drives into it.
+TEST(RobotPlanner, AHeadOnObstacleIsYieldedToAndPassed) {
+  const auto run = [](bool yield) {
+    RobotPlannerOptions options = test_options();
+    options.yield_to_obstacles = yield;
+    RobotPlanner planner(options);
+    const double speed = 0.25;
+    TrackedObstacle obstacle{1, {2.5, 0.0}, {-0.15, 0.0}, 0.15};
+    Eigen::Vector2d p(0.0, 0.0), v(0.0, 0.0), a(0.0, 0.0);
+    double heading = 0.0;
+    double closest = 1e9;
+    for (int cycle = 0; cycle < 400; ++cycle) {
+      PlannerInput input;
+      input.now = cycle * kCycle;
+      input.position = p;
+      input.velocity = v;
+      input.acceleration = a;
+      input.heading = heading;
+      // The slot: 0.6 m ahead of the robot's start, moving on at `speed` after 8 s.
+      const double t_goal = to_seconds(input.now) + options.horizon_s;
+      input.goal_position = Eigen::Vector2d(0.6 + speed * std::max(0.0, t_goal - 8.0), 0.0);
+      input.goal_velocity = Eigen::Vector2d(t_goal > 8.0 ? speed : 0.0, 0.0);
+      const std::vector<TrackedObstacle> obstacles = {obstacle};
+      input.obstacles = &obstacles;
+      input.obstacles_stamp = input.now;
+      const Result<PlannerOutput> out = planner.plan(input);
+      if (!out.ok()) return std::pair(-1.0, -1.0);
+      const PlannedTrajectory& t = *planner.previous();
+      const TimeNs next = input.now + kCycle;
+      for (TimeNs s = input.now; s <= next; s += 5'000'000) {
+        const Eigen::Vector2d q = obstacle.position + obstacle.velocity * to_seconds(s - input.now);
+        closest = std::min(closest, (t.position_at(s) - q).norm() - obstacle.radius);
+      }
+      p = t.position_at(next);
+      v = t.velocity_at(next);
+      a = t.acceleration_at(next);
+      if (v.norm() > 0.01) heading = std::atan2(v.y(), v.x());
+      obstacle.position += obstacle.velocity * to_seconds(kCycle);
+    }
+    const double past = p.x() - obstacle.position.x();  // > 0: the robot is beyond it
+    return std::pair(closest, past);
+  };
+  const auto [closest, past] = run(true);
+  EXPECT_GE(closest, 0.30 - 0.1) << "past " << past;
+  EXPECT_GT(past, 1.0);
+  const auto [closest_standing, past_standing] = run(false);
+  EXPECT_LT(closest_standing, 0.30 - 0.1) << "past " << past_standing;
+}
+
 }  // namespace
 }  // namespace react::planning

@@ -149,6 +149,8 @@ constexpr double kMinContinuedPieceS = 0.02;
 constexpr int kContinueAfterRefusals = 3;
 constexpr double kSameRefusal = 1e-3;       // of the violated limit
 constexpr double kSameRefusalTimeS = 0.03;  // [s], where ahead it is first violated
+// A tracked obstacle slower than this [m/s] is not yielded to (it does not come at the robot).
+constexpr double kMinYieldObstacleSpeed = 0.02;
 
 // Linear interpolation of a polyline whose vertex k is at time k * step.
 Eigen::Vector2d interpolate(const std::vector<Eigen::Vector2d>& path, double step, double t) {
@@ -178,6 +180,9 @@ std::string describe_fallback(const PlannerOutput& output, TimeNs now) {
     case PlanOutcome::kLeastUnsafe:
       used = "nothing safe, the least unsafe";
       break;
+    case PlanOutcome::kYield:
+      used = "out of a moving obstacle's way";
+      break;
   }
   if (!output.solver_ok) return std::string(used) + ": failed to solve: " + output.solver_error;
   const SafetyReport& why = safe.candidate_report;
@@ -185,6 +190,24 @@ std::string describe_fallback(const PlannerOutput& output, TimeNs now) {
   std::snprintf(numbers, sizeof numbers, ": %.3f against %.3f at +%.2f s", why.value, why.limit,
                 to_seconds(why.time - now));
   return std::string(used) + ": the candidate " + std::string(to_string(why.violation)) + numbers;
+}
+
+Eigen::Vector2d yield_point(const Eigen::Vector2d& position, double heading,
+                            const Eigen::Vector2d& centre, const Eigen::Vector2d& velocity,
+                            double reach, int side, double turn_radius) {
+  const Eigen::Vector2d u = velocity.normalized();
+  const Eigen::Vector2d n(-u.y(), u.x());
+  // Sideways to `reach` on that side of the track, never towards it.
+  const double sideways = side * std::max(0.0, reach - side * (position - centre).dot(n));
+  double across = std::abs(sideways);
+  if (std::isfinite(heading)) {
+    across *= std::abs(n.dot(Eigen::Vector2d(-std::sin(heading), std::cos(heading))));
+  }
+  // Two arcs of radius r turned by theta each move a car s = 2 r (1 - cos theta) across its
+  // heading over 2 r sin theta = sqrt(4 r s - s^2) along it; beyond s = 2 r, 2 r.
+  const double r = turn_radius;
+  const double along = across < 2.0 * r ? std::sqrt(across * (4.0 * r - across)) : 2.0 * r;
+  return position + sideways * n + along * u;
 }
 
 SafetyLimits default_planner_safety_limits() {
@@ -553,6 +576,103 @@ void RobotPlanner::add_swept_disc(const TrackedObstacle& obstacle, double t_obs)
   }
 }
 
+const TrackedObstacle* RobotPlanner::obstacle_coming_at(const PlannerInput& input) const {
+  if (input.obstacles == nullptr) return nullptr;
+  const double horizon =
+      std::max(options_.safety.obstacle_horizon_s, options_.safety.check_horizon_s);
+  const double t_obs = to_seconds(input.now) - to_seconds(input.obstacles_stamp);
+  const TrackedObstacle* soonest = nullptr;
+  double soonest_t = std::numeric_limits<double>::infinity();
+  for (const TrackedObstacle& o : *input.obstacles) {
+    if (!o.position.allFinite() || !o.velocity.allFinite() || !std::isfinite(o.radius)) continue;
+    // |r0 + w t| = R, the first t >= 0 at which the obstacle comes within the clearance of the
+    // robot standing at p, where it is approaching (r0 . w < 0).
+    const Eigen::Vector2d r0 = o.position + o.velocity * t_obs - input.position;
+    const Eigen::Vector2d& w = o.velocity;
+    const double R = o.radius + options_.safety.min_obstacle_clearance;
+    const double a = w.squaredNorm();
+    const double b = r0.dot(w);
+    const double c = r0.squaredNorm() - R * R;
+    if (a < kMinYieldObstacleSpeed * kMinYieldObstacleSpeed || b >= 0.0) continue;
+    const double disc = b * b - a * c;
+    if (c > 0.0 && disc < 0.0) continue;
+    const double t = c <= 0.0 ? 0.0 : (-b - std::sqrt(disc)) / a;
+    if (t <= horizon && t < soonest_t) {
+      soonest = &o;
+      soonest_t = t;
+    }
+  }
+  return soonest;
+}
+
+void RobotPlanner::try_yield(const PlannerInput& input, const TrackedObstacle& obstacle,
+                             const SafetyEnvironment& environment, PlannerOutput& output) {
+  const double t_obs = to_seconds(input.now) - to_seconds(input.obstacles_stamp);
+  const Eigen::Vector2d centre = obstacle.position + obstacle.velocity * t_obs;
+  const Eigen::Vector2d u = obstacle.velocity.normalized();
+  const Eigen::Vector2d n(-u.y(), u.x());
+  const double reach = obstacle.radius + options_.d_thr_obs + options_.penalty_margin;
+  const double turn_radius = 1.0 / ((1.0 - options_.dynamics_margin) * options_.max_curvature);
+  double heading = input.heading;
+  if (!std::isfinite(heading) && input.velocity.norm() >= options_.safety.curvature_min_speed) {
+    heading = std::atan2(input.velocity.y(), input.velocity.x());
+  }
+  const int m = options_.pieces;
+  // Solves from the robot's state to rest or on at (p, v), the initial guess through `via` at
+  // half the horizon, and takes the result where it is less unsafe than the plan so far.
+  const auto solve_to = [&](const Eigen::Vector2d& p, const Eigen::Vector2d& v,
+                            const Eigen::Vector2d& via) {
+    problem_.tail.col(0) = p;
+    problem_.tail.col(1) = v;
+    problem_.tail.col(2).setZero();
+    problem_.initial_durations.setConstant(options_.horizon_s / m);
+    guess_path_.assign({input.position, via});
+    guess_along_path(options_.horizon_s / 2.0, options_.horizon_s);
+    Result<JstpResult> solved = solver_.solve(problem_);
+    if (!solved.ok() || !minco_.reset(problem_.head, problem_.tail, m).ok() ||
+        !minco_.generate(solved->points, solved->durations).ok()) {
+      return;
+    }
+    PlannedTrajectory yield;
+    minco_.to_pieces(yield.pieces);
+    yield.robot_id = options_.robot_id;
+    yield.formation_id = options_.formation_id;
+    yield.seq = output.candidate.seq;
+    yield.stamp = input.now;
+    yield.start_time = input.now;
+    const Unsafety unsafe = unsafety(yield, input.now, environment, options_.safety);
+    if (unsafe.less_than(output.plan.unsafety)) {
+      output.plan.trajectory = std::move(yield);
+      output.plan.outcome = PlanOutcome::kYield;
+      output.plan.unsafety = unsafe;
+    }
+  };
+  for (const int side : {1, -1}) {
+    const Eigen::Vector2d aside =
+        yield_point(input.position, heading, centre, obstacle.velocity, reach, side, turn_radius);
+    // Not into a wall: beyond the check horizon the static points are not checked.
+    if (input.static_points != nullptr) {
+      bool blocked = false;
+      for (const Eigen::Vector2d& q : *input.static_points) {
+        blocked = blocked || (q - aside).norm() < options_.d_thr_obs;
+      }
+      if (blocked) continue;
+    }
+    // On to the goal past the obstacle on this side (the guess beside where the obstacle will be
+    // at half the horizon), the goal moved out of its track where it lies on the track ahead of
+    // it; then to rest beside the track, to let it pass.
+    Eigen::Vector2d goal = output.goal;
+    const double lateral = (goal - centre).dot(n);
+    if ((goal - centre).dot(u) > -reach && side * lateral < reach) {
+      goal += (side * reach - lateral) * n;
+    }
+    const Eigen::Vector2d abreast =
+        centre + obstacle.velocity * (options_.horizon_s / 2.0) + side * reach * n;
+    solve_to(goal, input.goal_velocity, abreast);
+    solve_to(aside, Eigen::Vector2d::Zero(), aside);
+  }
+}
+
 Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
   if (!input.position.allFinite() || !input.velocity.allFinite() ||
       !input.acceleration.allFinite()) {
@@ -641,6 +761,11 @@ Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
   if (output.plan.outcome == PlanOutcome::kBraking) {
     output.plan.trajectory.seq = output.candidate.seq;
     output.plan.trajectory.stamp = input.now;
+  }
+  if (options_.yield_to_obstacles && output.plan.outcome != PlanOutcome::kOptimized) {
+    if (const TrackedObstacle* obstacle = obstacle_coming_at(input)) {
+      try_yield(input, *obstacle, environment, output);
+    }
   }
   previous_ = output.plan.trajectory;
   // A refusal is counted while it repeats: the same violation, its value and time ahead within

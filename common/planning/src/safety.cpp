@@ -350,6 +350,7 @@ SafePlan choose_safe_trajectory(const PlannedTrajectory& candidate,
                       : Unsafety{kInf, kInf};
   plan.trajectory = candidate;
   plan.outcome = plan.candidate_report.ok() ? PlanOutcome::kOptimized : PlanOutcome::kLeastUnsafe;
+  plan.unsafety = best;
   if (best.zero()) return plan;
   const bool has_previous = previous && !previous->pieces.empty() && previous->end_time() > now;
   if (has_previous) {
@@ -358,6 +359,7 @@ SafePlan choose_safe_trajectory(const PlannedTrajectory& candidate,
       best = kept;
       plan.trajectory = *previous;
       plan.outcome = PlanOutcome::kKeptPrevious;
+      plan.unsafety = best;
       if (best.zero()) return plan;
     }
   }
@@ -379,6 +381,7 @@ SafePlan choose_safe_trajectory(const PlannedTrajectory& candidate,
   if (braking_unsafety.less_than(best) || !std::isfinite(best.clearance)) {
     plan.trajectory = std::move(braking);
     plan.outcome = PlanOutcome::kBraking;
+    plan.unsafety = braking_unsafety;
   }
   return plan;
 }

@@ -72,9 +72,10 @@ struct ManagerOptions {
   std::optional<double> seed_step;
   // Deadlocks: while a robot farther than reassign_distance from its slot has not come 5 cm
   // closer for reassign_after_s, TCF-R2T is solved again from where the robots are (same
-  // columns), and published if it shortens the robots' summed way to their slots by more than
-  // reassign_distance: a robot pushed into the wrong column by an obstacle, or two that block
-  // each other's way, get slots they can reach; robots trailing their slots keep theirs.
+  // columns), and published if it shortens the robots' summed way to their slots, or the longest
+  // one, by more than reassign_distance: a robot pushed into the wrong column by an obstacle,
+  // two that block each other's way, or one left behind the others of its column, get slots
+  // they can reach; robots trailing their slots keep theirs.
   // Defaults 0.3 m (one interlaced row) and 5 s (half the Monte Carlo's stuck time, 10 s);
   // formation_manager_test RobotsHeldOffTheirSlots...
   double reassign_distance = 0.3;  // [m], > 0
@@ -165,9 +166,13 @@ class FormationManager {
   formation::InterlacedGenerator generator_;
   formation::ColumnSelector selector_;
   NavigableWidth width_;
-  // The robots' distances to their slots of `formation` at `now`, summed [m].
-  double way_to_slots(const Formation& formation, TimeNs now,
-                      const std::map<RobotId, Eigen::Vector2d>& positions) const;
+  // The robots' distances to their slots of `formation` at `now`, summed and the longest [m].
+  struct WayToSlots {
+    double sum = 0.0;
+    double longest = 0.0;
+  };
+  WayToSlots way_to_slots(const Formation& formation, TimeNs now,
+                          const std::map<RobotId, Eigen::Vector2d>& positions) const;
   // Whether robots held off their slots need a new assignment (see reassign_after_s).
   bool held_off_slots(TimeNs now, const std::map<RobotId, Eigen::Vector2d>& positions);
 

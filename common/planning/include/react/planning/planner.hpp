@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -106,6 +107,12 @@ struct RobotPlannerOptions {
   // extends beyond the robot and the goal [m], >= 0.
   double guide_cell = 0.1;
   double guide_margin = 1.0;
+  // Yielding: when the candidate is not safe and a tracked obstacle would break the clearance of
+  // the robot standing where it is within safety.obstacle_horizon_s, two more plans are solved,
+  // each to rest at a yield_point beside the obstacle's track, one on either side, and the least
+  // unsafe of all (SafePlan::unsafety) is used: a robot in a moving obstacle's way plans out of
+  // it, braking is the last resort (planner_test.cpp: AHeadOnObstacleIsYieldedTo...).
+  bool yield_to_obstacles = true;
   // Solver caps (max_iterations, time_cap_s, tolerances, first_step, lbfgs_memory).
   // samples_per_piece, weight_ctrl, weight_time and optimize_durations are taken from the
   // fields above.
@@ -118,8 +125,10 @@ struct RobotPlannerOptions {
 // One cycle's input. Pointers are not owned and may be null (= none).
 struct PlannerInput {
   TimeNs now = 0;
-  // Own state at `now` (world frame).
+  // Own state at `now` (world frame); heading [rad], NaN when unknown (yield_point then takes
+  // the velocity's direction).
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  double heading = std::numeric_limits<double>::quiet_NaN();
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
   Eigen::Vector2d acceleration = Eigen::Vector2d::Zero();
   // The robot's formation slot at now + horizon and its velocity there (the caller computes it).
@@ -193,6 +202,15 @@ bool penalty_covers_curvature_check(const RobotPlannerOptions& options);
 // formation_neighbours).
 std::vector<int> formation_neighbourhood(const Eigen::Matrix2Xd& offsets, int ego, int neighbours);
 
+// Where a robot at `position` yields to an obstacle centred at `centre` and moving with
+// `velocity` (non-zero): at `reach` from the obstacle's track on `side` (+1: left of it, -1:
+// right), and, so that a car-like robot can get there, moved on along the track (away from the
+// obstacle) by the length an S-bend of radius `turn_radius` takes for the part of the sideways
+// move across the robot's heading (NaN: unknown, taken as all of it).
+Eigen::Vector2d yield_point(const Eigen::Vector2d& position, double heading,
+                            const Eigen::Vector2d& centre, const Eigen::Vector2d& velocity,
+                            double reach, int side, double turn_radius);
+
 class RobotPlanner {
  public:
   // Throws std::invalid_argument on bad options (also those the terms reject).
@@ -258,6 +276,13 @@ class RobotPlanner {
   // check in its first instants.
   Eigen::Vector2d feasible_start_acceleration(const Eigen::Vector2d& a) const;
   PlannerTermValues term_values(const JstpResult& result);
+  // The tracked obstacle that would break the clearance of the robot standing at `input`'s
+  // position soonest within safety.obstacle_horizon_s, if any.
+  const TrackedObstacle* obstacle_coming_at(const PlannerInput& input) const;
+  // yield_to_obstacles: solves the plans to rest beside `obstacle` and takes the least unsafe
+  // into output.plan where it is less unsafe than output.plan.
+  void try_yield(const PlannerInput& input, const TrackedObstacle& obstacle,
+                 const SafetyEnvironment& environment, PlannerOutput& output);
 
   RobotPlannerOptions options_;
   JstpSolver solver_;

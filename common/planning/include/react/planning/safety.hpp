@@ -146,12 +146,16 @@ enum class PlanOutcome {
   // against the tracked obstacles (other robots plan round a standing robot, obstacles do not).
   kBraking,
   kLeastUnsafe,  // the candidate, which failed the check but was the least unsafe
+  // A plan out of a tracked obstacle's way, less unsafe than all three (RobotPlanner: the robot
+  // stands in the way of an obstacle coming at it).
+  kYield,
 };
 
 struct SafePlan {
   PlannedTrajectory trajectory;
   PlanOutcome outcome = PlanOutcome::kOptimized;
   SafetyReport candidate_report;  // why the candidate was rejected, if it was
+  Unsafety unsafety;              // the chosen trajectory's
 };
 
 // The safety decision of one planning cycle.
