@@ -330,5 +330,33 @@ TEST(Unsafety, LimitsRankOnlyBetweenEqualClearances) {
   EXPECT_FALSE((Unsafety{0.0, 0.1}).less_than(Unsafety{0.0, 0.1}));
 }
 
+// An obstacle already inside the robot's clearance and still coming at it (a slow one driving
+// into a formation parked at its goal, Monte Carlo mixed 2902430985): standing breaks the
+// clearance as it comes closer, unlike standing beside another robot, which plans round it; a
+// plan that moves away from it ranks as less unsafe than standing, and standing is refused.
+TEST(Unsafety, StandingWhileATrackedObstacleComesCloserIsUnsafe) {
+  const std::vector<TrackedObstacle> obstacles = {
+      TrackedObstacle{1, {-0.4, 0.0}, {0.15, 0.0}, 0.15}};
+  SafetyEnvironment environment;
+  environment.obstacles = &obstacles;
+  SafetyLimits limits;
+  limits.min_obstacle_clearance = 0.30;
+  limits.check_horizon_s = 1.5;
+  limits.obstacle_horizon_s = 4.0;
+  const PlannedTrajectory standing = line({0, 0}, {0, 0}, 4.0);
+  const PlannedTrajectory away = line({0, 0}, {0, 0.8}, 2.0);
+  EXPECT_EQ(check_trajectory(standing, 0, environment, limits).violation,
+            Violation::kObstacleClearance);
+  const Unsafety stand = unsafety(standing, 0, environment, limits);
+  EXPECT_GT(stand.clearance, 0.0);
+  EXPECT_TRUE(unsafety(away, 0, environment, limits).less_than(stand));
+  // Another robot's plan doing the same: standing is no worse than where it starts.
+  const std::vector<PlannedTrajectory> others = {line({-0.3, 0.0}, {0.3, 0.0}, 4.0)};
+  SafetyEnvironment robots;
+  robots.others = &others;
+  limits.min_robot_distance = 0.35;
+  EXPECT_TRUE(check_trajectory(standing, 0, robots, limits).ok());
+}
+
 }  // namespace
 }  // namespace react::planning

@@ -163,6 +163,18 @@ Eigen::Vector2d interpolate(const std::vector<Eigen::Vector2d>& path, double ste
   return (1.0 - f) * path[k] + f * path[k + 1];
 }
 
+// Whether scan point q lies on a tracked obstacle of `input` (within kGuideObstacleMargin of
+// its disc where it is predicted now): the obstacle's own returns, not a static obstacle.
+bool on_tracked_obstacle(const Eigen::Vector2d& q, const PlannerInput& input) {
+  if (input.obstacles == nullptr) return false;
+  const double t_obs = to_seconds(input.now) - to_seconds(input.obstacles_stamp);
+  for (const TrackedObstacle& o : *input.obstacles) {
+    const Eigen::Vector2d centre = o.position + o.velocity * t_obs;
+    if ((q - centre).norm() <= o.radius + kGuideObstacleMargin) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 std::string describe_fallback(const PlannerOutput& output, TimeNs now) {
@@ -452,14 +464,7 @@ void RobotPlanner::try_guide_path(const PlannerInput& input, PlannerOutput& outp
   const double t_obs = to_seconds(input.now) - to_seconds(input.obstacles_stamp);
   if (input.static_points != nullptr) {
     for (const Eigen::Vector2d& q : *input.static_points) {
-      bool moving = false;
-      if (input.obstacles != nullptr) {
-        for (const TrackedObstacle& o : *input.obstacles) {
-          const Eigen::Vector2d centre = o.position + o.velocity * t_obs;
-          if ((q - centre).norm() <= o.radius + kGuideObstacleMargin) moving = true;
-        }
-      }
-      if (!moving) guide_points_.push_back(q);
+      if (!on_tracked_obstacle(q, input)) guide_points_.push_back(q);
     }
   }
   if (input.obstacles != nullptr) {
@@ -650,11 +655,13 @@ void RobotPlanner::try_yield(const PlannerInput& input, const TrackedObstacle& o
   for (const int side : {1, -1}) {
     const Eigen::Vector2d aside =
         yield_point(input.position, heading, centre, obstacle.velocity, reach, side, turn_radius);
-    // Not into a wall: beyond the check horizon the static points are not checked.
+    // Not into a wall (beyond the check horizon the static points are not checked); the scan's
+    // returns on the obstacle itself are not one.
     if (input.static_points != nullptr) {
       bool blocked = false;
       for (const Eigen::Vector2d& q : *input.static_points) {
-        blocked = blocked || (q - aside).norm() < options_.d_thr_obs;
+        blocked =
+            blocked || ((q - aside).norm() < options_.d_thr_obs && !on_tracked_obstacle(q, input));
       }
       if (blocked) continue;
     }

@@ -74,11 +74,13 @@ bool visit_clearances(TimeNs t, const Eigen::Vector2d& p, TimeNs begin,
                       const Eigen::Vector2d& p_begin, double static_begin,
                       const SafetyEnvironment& environment, const SafetyLimits& limits,
                       Visit visit) {
-  // A robot that starts inside a moving thing's clearance is measured against what standing
-  // where it starts would give as well: it cannot do better than that by not moving, so a plan
-  // no closer than standing is not refused for the other's approach (two robots that started
-  // 0.31 m apart each refused every plan for the other's plan coming closer, and stood there:
-  // Monte Carlo field seed 816810478).
+  // A robot that starts inside another robot's clearance is measured against what standing
+  // where it starts would give as well: the other plans round it too, so a plan no closer than
+  // standing is not refused for the other's approach (two robots that started 0.31 m apart each
+  // refused every plan for the other's plan coming closer, and stood there: Monte Carlo field
+  // seed 816810478). A tracked obstacle does not plan round the robot: standing while it comes
+  // closer breaks the clearance like any plan, so that a plan out of its way ranks as safer
+  // (safety_test.cpp: StandingWhileATrackedObstacleComesCloserIsUnsafe).
   const auto reference = [&](double d_begin, double limit, double d_standing) {
     return d_begin < limit ? std::min(d_begin, d_standing) : d_begin;
   };
@@ -112,9 +114,8 @@ bool visit_clearances(TimeNs t, const Eigen::Vector2d& p, TimeNs begin,
       const double d = (q - p).norm() - obstacle.radius;
       if (d < limits.min_obstacle_clearance &&
           visit(Violation::kObstacleClearance, d, limits.min_obstacle_clearance,
-                reference((obstacle.position + obstacle.velocity * dt_begin - p_begin).norm() -
-                              obstacle.radius,
-                          limits.min_obstacle_clearance, (q - p_begin).norm() - obstacle.radius))) {
+                (obstacle.position + obstacle.velocity * dt_begin - p_begin).norm() -
+                    obstacle.radius)) {
         return true;
       }
     }
