@@ -371,6 +371,56 @@ TEST(FormationManager, RobotsHeldOffTheirSlotsGetThemAssignedAgain) {
       m.update(t2, on_slots(again.formation, m.route(), t2), &grid, nullptr).value().publish);
 }
 
+// One robot left behind the others of its column (it yielded to an obstacle, and the robot of the
+// next slot went on past it: Monte Carlo head_on 3506550201): swapping the two shortens their
+// summed way by less than reassign_distance but the longest by more, and the slots are swapped.
+TEST(FormationManager, ARobotLeftBehindInItsColumnGetsTheSlotItCanReach) {
+  FormationManager m = manager();
+  const OccupancyGrid grid = test::corridor_grid(20.0, 5.0, 0.05, {{0.0, 20.0, 1.3, 3.7}});
+  const Formation first = m.update(0, scattered(), &grid, nullptr).value().formation;
+  // The front two slots of one column: the same lateral offset, the largest forward ones.
+  const FormationSlot* front = nullptr;
+  const FormationSlot* next = nullptr;
+  for (const FormationSlot& a : first.slots) {
+    for (const FormationSlot& b : first.slots) {
+      if (a.robot_id == b.robot_id || std::abs(a.offset.y() - b.offset.y()) > 1e-9 ||
+          a.offset.x() <= b.offset.x()) {
+        continue;
+      }
+      if (front == nullptr || a.offset.x() + b.offset.x() > front->offset.x() + next->offset.x()) {
+        front = &a;
+        next = &b;
+      }
+    }
+  }
+  ASSERT_NE(front, nullptr);
+  const double spacing = front->offset.x() - next->offset.x();
+  ASSERT_GT(spacing, 0.45);
+  // The front robot 0.4 m behind the next slot, the next one 0.1 m ahead of its slot: their sum
+  // 0.2 m longer than swapped, the longest spacing - 0.1 m shorter.
+  const auto held = [&](TimeNs t) {
+    Positions p = on_slots(first, m.route(), t);
+    const Eigen::Vector2d next_slot = p[next->robot_id];
+    p[front->robot_id] = next_slot - Eigen::Vector2d(0.4, 0.0);
+    p[next->robot_id] = next_slot + Eigen::Vector2d(0.1, 0.0);
+    return p;
+  };
+  EXPECT_FALSE(
+      m.update(from_seconds(1.0), held(from_seconds(1.0)), &grid, nullptr).value().publish);
+  const TimeNs t = from_seconds(7.0);
+  const ManagerDecision again = m.update(t, held(t), &grid, nullptr).value();
+  ASSERT_TRUE(again.publish);
+  EXPECT_TRUE(again.reassigned);
+  const auto slot_of = [](const Formation& f, RobotId id) {
+    for (const FormationSlot& slot : f.slots) {
+      if (slot.robot_id == id) return slot.offset;
+    }
+    return Eigen::Vector2d(std::numeric_limits<double>::quiet_NaN(), 0.0);
+  };
+  EXPECT_EQ(slot_of(again.formation, front->robot_id), next->offset);
+  EXPECT_EQ(slot_of(again.formation, next->robot_id), front->offset);
+}
+
 // A manager restarted from the formation its previous life published last decides as the one
 // that never stopped: the same reference, and the next formation with the next id.
 TEST(FormationManager, ResumedItDecidesAsTheManagerThatNeverStopped) {

@@ -77,7 +77,7 @@ struct ManagerOptions {
   // two that block each other's way, or one left behind the others of its column, get slots
   // they can reach; robots trailing their slots keep theirs.
   // Defaults 0.3 m (one interlaced row) and 5 s (half the Monte Carlo's stuck time, 10 s);
-  // formation_manager_test RobotsHeldOffTheirSlots...
+  // formation_manager_test RobotsHeldOffTheirSlots..., ARobotLeftBehindInItsColumn...
   double reassign_distance = 0.3;  // [m], > 0
   double reassign_after_s = 5.0;   // [s], > 0
   NavigableWidthOptions width;     // how the width is measured
