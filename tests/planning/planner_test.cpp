@@ -549,8 +549,9 @@ TEST(YieldPoint, SidewaysOutOfTheTrackAndOnAlongItForTheBend) {
 // down the column at a walking robot's pace (Monte Carlo head_on 1147065948: the robots kept
 // standing plans, every candidate to the slot running into the obstacle, until it hit them).
 // Followed exactly, the planner's plans take the robot out of its way and past it: it never
-// comes closer than d_thr_obs less the batch's tolerance (0.1 m) and ends ahead of the
-// obstacle, near its slot. Without yielding the obstacle drives into it.
+// comes closer than d_thr_obs less the batch's tolerance (0.1 m) and ends beyond the obstacle,
+// near its slot. Without yielding it never gets past the obstacle (it backs away in front of
+// it, or is hit).
 TEST(RobotPlanner, AHeadOnObstacleIsYieldedToAndPassed) {
   const auto run = [](bool yield) {
     RobotPlannerOptions options = test_options();
@@ -596,7 +597,7 @@ TEST(RobotPlanner, AHeadOnObstacleIsYieldedToAndPassed) {
   EXPECT_GE(closest, 0.30 - 0.1) << "past " << past;
   EXPECT_GT(past, 1.0);
   const auto [closest_standing, past_standing] = run(false);
-  EXPECT_LT(closest_standing, 0.30 - 0.1) << "past " << past_standing;
+  EXPECT_LT(past_standing, 0.0) << "closest " << closest_standing;
 }
 
 }  // namespace
