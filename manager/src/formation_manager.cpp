@@ -322,14 +322,6 @@ Result<ManagerDecision> FormationManager::update(
         selector_.decide(current_columns, n, *profile);
     if (!decided) return from_formation(decided.error());
     columns = *decided;
-  } else {
-    // The first formation: initial_columns, or fewer where the width round the start holds
-    // fewer; one where not even one fits (the robots stand there: they start in one column).
-    const formation::Result<int> fit = generator_.fit_columns(n, min_width);
-    if (!fit && fit.error().code != formation::ErrorCode::kTooNarrow) {
-      return from_formation(fit.error());
-    }
-    columns.columns = std::min(current_columns, fit ? *fit : 1);
   }
   std::optional<ManagerDecision> reassigned;
   if (current_ && columns.columns == current_columns && !regroup &&

@@ -421,24 +421,6 @@ TEST(FormationManager, ARobotLeftBehindInItsColumnGetsTheSlotItCanReach) {
   EXPECT_EQ(slot_of(again.formation, next->robot_id), front->offset);
 }
 
-// The first formation is checked against the width round the start as every later one: in a
-// corridor 1.6 m wide from the start on (transition's narrowing), two columns, not the three of
-// initial_columns, which would put slots into the walls.
-TEST(FormationManager, TheFirstFormationFitsTheWidthRoundTheStart) {
-  FormationManager m = manager();
-  const OccupancyGrid narrow = test::corridor_grid(20.0, 5.0, 0.05, {{0.0, 20.0, 1.7, 3.3}});
-  Positions starts;
-  for (RobotId id = 1; id <= 7; ++id) {
-    starts[id] = Eigen::Vector2d(0.4 * id, id % 2 == 0 ? 2.3 : 2.7);
-  }
-  const ManagerDecision d = m.update(0, starts, &narrow, nullptr).value();
-  ASSERT_TRUE(d.publish);
-  EXPECT_EQ(d.formation.columns, 2);
-  const OccupancyGrid wide = test::corridor_grid(20.0, 5.0, 0.05, {{0.0, 20.0, 1.3, 3.7}});
-  FormationManager in_wide = manager();
-  EXPECT_EQ(in_wide.update(0, starts, &wide, nullptr).value().formation.columns, 3);
-}
-
 // A manager restarted from the formation its previous life published last decides as the one
 // that never stopped: the same reference, and the next formation with the next id.
 TEST(FormationManager, ResumedItDecidesAsTheManagerThatNeverStopped) {

@@ -46,6 +46,13 @@ JstpOptions solver_options(const RobotPlannerOptions& o) {
   return out;
 }
 
+// Each of try_yield's four solves: a quarter of the time cap.
+JstpOptions yield_solver_options(const RobotPlannerOptions& o) {
+  JstpOptions out = solver_options(o);
+  out.time_cap_s = o.solver.time_cap_s / 4.0;
+  return out;
+}
+
 }  // namespace
 
 std::vector<int> formation_neighbourhood(const Eigen::Matrix2Xd& offsets, int ego, int neighbours) {
@@ -147,9 +154,8 @@ constexpr double kMinContinuedPieceS = 0.02;
 // starts: obstacle_rich up to 38.8 s against 33.7 s, transition 24.6 to 28.2 s against 23.2 to
 // 26.4 s, 2026-12-18); from the first refusal, convergence took 25.7 s instead of 19.3 s.
 // The same refusal: within 2 % of the violated limit (6 mm of d_thr_obs) and 0.1 s of where it is
-// first violated, what the LiDAR's noise and dropouts move it by from cycle to cycle (a robot
-// whose candidates missed a static clearance by 0-6 mm stood for 10 s; within 1e-3 of the
-// limit they never counted as the same: montecarlo --runs 30 --seed 1, 9 stuck robots, 5 now).
+// first violated, what LiDAR noise and dropouts move it by from cycle to cycle, so that a robot
+// whose candidates miss a clearance by millimetres on noisy scans continues them too.
 constexpr int kContinueAfterRefusals = 3;
 constexpr double kSameRefusal = 0.02;      // of the violated limit
 constexpr double kSameRefusalTimeS = 0.1;  // [s], where ahead it is first violated
@@ -238,6 +244,7 @@ SafetyLimits default_planner_safety_limits() {
 RobotPlanner::RobotPlanner(const RobotPlannerOptions& options)
     : options_(validated(options)),
       solver_(solver_options(options_)),
+      yield_solver_(yield_solver_options(options_)),
       obstacle_term_(obstacle_options(options_)),
       inter_term_(inter_options(options_)),
       dynamics_term_(dynamics_options(options_)) {
@@ -637,7 +644,7 @@ void RobotPlanner::try_yield(const PlannerInput& input, const TrackedObstacle& o
     problem_.initial_durations.setConstant(options_.horizon_s / m);
     guess_path_.assign({input.position, via});
     guess_along_path(options_.horizon_s / 2.0, options_.horizon_s);
-    Result<JstpResult> solved = solver_.solve(problem_);
+    Result<JstpResult> solved = yield_solver_.solve(problem_);
     if (!solved.ok() || !minco_.reset(problem_.head, problem_.tail, m).ok() ||
         !minco_.generate(solved->points, solved->durations).ok()) {
       return;

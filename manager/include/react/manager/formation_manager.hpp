@@ -55,8 +55,7 @@ struct ManagerOptions {
   // and widens back but never grows beyond what it started with (paper Fig. exp-transition:
   // three, two, three; a 2.4 m corridor would otherwise hold four columns).
   std::optional<int> max_columns;
-  int initial_columns = 3;      // the first formation's columns, clamped to [1, min(N, max)]
-                                //   and to what the width round the start holds; 3
+  int initial_columns = 3;      // the first formation's columns, clamped to [1, min(N, max)]; 3
   double lookahead = 2.5;       // profile length ahead of the front [m]; default 2.5 (at least
                                 //   the widening window: longest formation + 0.5 m)
   double sampling_step = 0.1;   // profile sample spacing [m], > 0; default 0.1

@@ -108,10 +108,13 @@ struct RobotPlannerOptions {
   double guide_cell = 0.1;
   double guide_margin = 1.0;
   // Yielding: when the candidate is not safe and a tracked obstacle would break the clearance of
-  // the robot standing where it is within safety.obstacle_horizon_s, two more plans are solved,
-  // each to rest at a yield_point beside the obstacle's track, one on either side, and the least
-  // unsafe of all (SafePlan::unsafety) is used: a robot in a moving obstacle's way plans out of
-  // it, braking is the last resort (planner_test.cpp: AHeadOnObstacleIsYieldedTo...).
+  // the robot standing where it is within safety.obstacle_horizon_s, four more plans are solved,
+  // on either side of the obstacle's track: on to the goal past the obstacle (the goal moved out
+  // of its track where it lies on it), and to rest at a yield_point beside the track; the least
+  // unsafe of all (SafePlan::unsafety) is used. A robot in a moving obstacle's way plans out of
+  // it, braking is the last resort (planner_test.cpp: AHeadOnObstacleIsYieldedToAndPassed). Each
+  // of the four solves is capped at a quarter of solver.time_cap_s, so that a cycle takes at most
+  // twice the cap.
   bool yield_to_obstacles = true;
   // Solver caps (max_iterations, time_cap_s, tolerances, first_step, lbfgs_memory).
   // samples_per_piece, weight_ctrl, weight_time and optimize_durations are taken from the
@@ -286,6 +289,7 @@ class RobotPlanner {
 
   RobotPlannerOptions options_;
   JstpSolver solver_;
+  JstpSolver yield_solver_;  // solver_'s options with a quarter of its time cap (try_yield)
   ObstacleTerm obstacle_term_;
   InterRobotTerm inter_term_;
   DynamicsTerm dynamics_term_;
