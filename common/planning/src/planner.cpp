@@ -153,12 +153,9 @@ constexpr double kMinContinuedPieceS = 0.02;
 // after any three refusals in a row, the harness got slower (in-process Monte Carlo, 10 perturbed
 // starts: obstacle_rich up to 38.8 s against 33.7 s, transition 24.6 to 28.2 s against 23.2 to
 // 26.4 s, 2026-12-18); from the first refusal, convergence took 25.7 s instead of 19.3 s.
-// The same refusal: within 2 % of the violated limit (6 mm of d_thr_obs) and 0.1 s of where it is
-// first violated, what LiDAR noise and dropouts move it by from cycle to cycle, so that a robot
-// whose candidates miss a clearance by millimetres on noisy scans continues them too.
 constexpr int kContinueAfterRefusals = 3;
-constexpr double kSameRefusal = 0.02;      // of the violated limit
-constexpr double kSameRefusalTimeS = 0.1;  // [s], where ahead it is first violated
+constexpr double kSameRefusal = 1e-3;       // of the violated limit
+constexpr double kSameRefusalTimeS = 0.03;  // [s], where ahead it is first violated
 // A tracked obstacle slower than this [m/s] is not yielded to (it does not come at the robot).
 constexpr double kMinYieldObstacleSpeed = 0.02;
 
