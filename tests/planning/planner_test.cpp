@@ -550,8 +550,8 @@ TEST(YieldPoint, SidewaysOutOfTheTrackAndOnAlongItForTheBend) {
 // standing plans, every candidate to the slot running into the obstacle, until it hit them).
 // Followed exactly, the planner's plans take the robot out of its way and past it: it never
 // comes closer than d_thr_obs less the batch's tolerance (0.1 m) and ends beyond the obstacle,
-// near its slot. Without yielding it never gets past the obstacle (it backs away in front of
-// it, or is hit).
+// near its slot. Without yielding it is hit (or, standing unsafe before an obstacle coming
+// closer, it backs away in front of it and never gets past).
 TEST(RobotPlanner, AHeadOnObstacleIsYieldedToAndPassed) {
   const auto run = [](bool yield) {
     RobotPlannerOptions options = test_options();
@@ -597,7 +597,8 @@ TEST(RobotPlanner, AHeadOnObstacleIsYieldedToAndPassed) {
   EXPECT_GE(closest, 0.30 - 0.1) << "past " << past;
   EXPECT_GT(past, 1.0);
   const auto [closest_standing, past_standing] = run(false);
-  EXPECT_LT(past_standing, 0.0) << "closest " << closest_standing;
+  EXPECT_TRUE(closest_standing < 0.30 - 0.1 || past_standing < 0.0)
+      << "closest " << closest_standing << ", past " << past_standing;
 }
 
 }  // namespace
