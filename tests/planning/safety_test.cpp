@@ -19,6 +19,16 @@ PlannedTrajectory line(Eigen::Vector2d from, Eigen::Vector2d to, double seconds,
   return t;
 }
 
+// The planner's obstacle clearance and horizons (default_planner_safety_limits without the robot
+// distance): a 0.30 m clearance, everything checked 1.5 s ahead, tracked obstacles 4 s.
+SafetyLimits tracked_obstacle_limits() {
+  SafetyLimits limits;
+  limits.min_obstacle_clearance = 0.30;
+  limits.check_horizon_s = 1.5;
+  limits.obstacle_horizon_s = 4.0;
+  return limits;
+}
+
 TEST(SafetyCheck, AcceptsAClearTrajectory) {
   const std::vector<Eigen::Vector2d> points = {{5.0, 5.0}};
   SafetyEnvironment environment;
@@ -289,10 +299,7 @@ TEST(ChooseSafeTrajectory, HeadOnObstacleTheRobotStepsAsideRatherThanStandInItsW
   SafetyEnvironment environment;
   environment.obstacles = &obstacles;
   environment.static_points = &wall;
-  SafetyLimits limits;
-  limits.min_obstacle_clearance = 0.30;
-  limits.check_horizon_s = 1.5;
-  limits.obstacle_horizon_s = 4.0;
+  SafetyLimits limits = tracked_obstacle_limits();
   const PlannedTrajectory standing = line({0, 0}, {0, 0}, 4.0);
   const PlannedTrajectory aside = line({0, 0}, {0, 0.6}, 1.0);
   ASSERT_TRUE(check_trajectory(standing, 0, environment, limits).ok());
@@ -339,10 +346,7 @@ TEST(Unsafety, StandingWhileATrackedObstacleComesCloserIsUnsafe) {
       TrackedObstacle{1, {-0.4, 0.0}, {0.15, 0.0}, 0.15}};
   SafetyEnvironment environment;
   environment.obstacles = &obstacles;
-  SafetyLimits limits;
-  limits.min_obstacle_clearance = 0.30;
-  limits.check_horizon_s = 1.5;
-  limits.obstacle_horizon_s = 4.0;
+  SafetyLimits limits = tracked_obstacle_limits();
   const PlannedTrajectory standing = line({0, 0}, {0, 0}, 4.0);
   const PlannedTrajectory away = line({0, 0}, {0, 0.8}, 2.0);
   EXPECT_EQ(check_trajectory(standing, 0, environment, limits).violation,

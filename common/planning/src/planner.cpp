@@ -646,13 +646,8 @@ void RobotPlanner::try_yield(const PlannerInput& input, const TrackedObstacle& o
         !minco_.generate(solved->points, solved->durations).ok()) {
       return;
     }
-    PlannedTrajectory yield;
+    PlannedTrajectory yield = output.candidate;  // its ids, number and times
     minco_.to_pieces(yield.pieces);
-    yield.robot_id = options_.robot_id;
-    yield.formation_id = options_.formation_id;
-    yield.seq = output.candidate.seq;
-    yield.stamp = input.now;
-    yield.start_time = input.now;
     const Unsafety unsafe = unsafety(yield, input.now, environment, options_.safety);
     if (unsafe.less_than(output.plan.unsafety)) {
       output.plan.trajectory = std::move(yield);
@@ -665,13 +660,13 @@ void RobotPlanner::try_yield(const PlannerInput& input, const TrackedObstacle& o
         yield_point(input.position, heading, centre, obstacle.velocity, reach, side, turn_radius);
     // Not into a wall (beyond the check horizon the static points are not checked); the scan's
     // returns on the obstacle itself are not one.
-    if (input.static_points != nullptr) {
-      bool blocked = false;
-      for (const Eigen::Vector2d& q : *input.static_points) {
-        blocked =
-            blocked || ((q - aside).norm() < options_.d_thr_obs && !on_tracked_obstacle(q, input));
-      }
-      if (blocked) continue;
+    if (input.static_points != nullptr &&
+        std::any_of(input.static_points->begin(), input.static_points->end(),
+                    [&](const Eigen::Vector2d& q) {
+                      return (q - aside).norm() < options_.d_thr_obs &&
+                             !on_tracked_obstacle(q, input);
+                    })) {
+      continue;
     }
     // On to the goal past the obstacle on this side (the guess beside where the obstacle will be
     // at half the horizon), the goal moved out of its track where it lies on the track ahead of

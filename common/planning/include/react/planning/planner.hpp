@@ -23,7 +23,8 @@
 // One robot's planning step (paper Sec. IV, the 20 Hz loop of formation maintenance): build the
 // JSTP problem from the robot's state, its formation slot at the horizon, the other robots'
 // latest trajectories and the obstacles; warm-start from the previous trajectory; solve; verify
-// the result (Sec. IV-D (4)) and fall back to the previous or a braking trajectory if needed.
+// the result (Sec. IV-D (4)) and fall back to the previous or a braking trajectory if needed, or
+// to a plan out of a moving obstacle's way (yield_to_obstacles).
 //
 // Pure with respect to time: the caller gives `now` (no clock is read). Not thread-safe (one
 // planner per robot). Members are reused from cycle to cycle; the per-cycle allocations left are
