@@ -61,6 +61,7 @@ std::string to_json(const RunSummary& r) {
       {"robots_off_slot", off},
       {"time_to_goal_s", r.time_to_goal_s},
       {"formation_changes", r.formation_changes},
+      {"column_changes", r.column_changes},
       {"assignment_conflicts", r.assignment_conflicts},
       {"aeb_triggers", r.aeb_triggers},
       {"plan_ms", {{"median", r.plan_ms.median}, {"p99", r.plan_ms.p99}}},
@@ -94,8 +95,8 @@ std::string to_text(const RunSummary& r, std::string_view scenario) {
         << o.slot.y() << ")\n"
         << std::setprecision(3);
   }
-  out << "  formation changes      " << r.formation_changes << " (assignment conflicts "
-      << r.assignment_conflicts << ")\n"
+  out << "  formation changes      " << r.formation_changes << " (" << r.column_changes
+      << " of the columns, assignment conflicts " << r.assignment_conflicts << ")\n"
       << "  AEB triggers           " << r.aeb_triggers << "\n"
       << "  safety fallbacks       ";
   if (r.fallbacks_observed) {

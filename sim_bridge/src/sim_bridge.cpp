@@ -384,6 +384,7 @@ void SimBridge::Impl::take_formation(TimeNs now) {
                  to_seconds(run_start - now));
   } else {
     ++summary.formation_changes;
+    if (latest->columns != formation->formation().columns) ++summary.column_changes;
     spdlog::info("formation {}: {} columns", latest->id, latest->columns);
   }
   const int conflicts =

@@ -65,6 +65,7 @@ TEST(Experiment, TransitionChangesColumnsTwiceAndReachesTheGoalWithoutCollisions
   ASSERT_TRUE(result.ok()) << result.error().message;
   expect_clean_run(*result);
   EXPECT_EQ(result->formation_changes, 2);
+  EXPECT_EQ(result->column_changes, 2);
 }
 
 // Sec. V-C 2: five robots through the dense obstacle field, seen only by their LiDARs. Robots

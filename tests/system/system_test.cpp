@@ -78,7 +78,7 @@ struct Expectation {
   // shows it (a collision with a dynamic obstacle, the goal missed, or no agreement with the
   // harness on the time to goal and the formation error) still has what it reliably does
   // asserted (a clean run, conflict-free formations, no robot touching another robot, a wall or
-  // a static obstacle, the harness's formation changes), and is then reported and skipped with
+  // a static obstacle, the harness's column changes), and is then reported and skipped with
   // this reason, not passed; a run that does not is held to everything.
   const char* known_problem = nullptr;
 };
@@ -124,7 +124,7 @@ TEST_P(SystemTest, RunsAsSeparateProcessesOverDdsLikeTheHarness) {
     EXPECT_EQ(collisions_without_dynamic_obstacles(m), 0);
     EXPECT_EQ(metric(m, "assignment_conflicts"), 0.0);
     EXPECT_GE(metric(m, "min_robot_distance"), kMinRobotDistance);
-    EXPECT_EQ(metric(m, "formation_changes"), static_cast<double>(harness.formation_changes));
+    EXPECT_EQ(metric(m, "column_changes"), static_cast<double>(harness.column_changes));
     EXPECT_EQ(harness.collisions, 0);
     EXPECT_TRUE(harness.goal_reached);
     if (!HasFailure()) {
@@ -141,7 +141,9 @@ TEST_P(SystemTest, RunsAsSeparateProcessesOverDdsLikeTheHarness) {
 
   // Against the in-process harness on the same scenario.
   EXPECT_EQ(harness.collisions, 0);
-  EXPECT_EQ(metric(m, "formation_changes"), static_cast<double>(harness.formation_changes));
+  // The columns change where the environment narrows; slots are assigned again where robots
+  // are held off them, which depends on how the processes run (not compared).
+  EXPECT_EQ(metric(m, "column_changes"), static_cast<double>(harness.column_changes));
   EXPECT_EQ(metric(m, "goal_reached"), harness.goal_reached ? 1.0 : 0.0);
   EXPECT_NEAR(metric(m, "mean_formation_error"), harness.mean_formation_error,
               formation_error_slack);

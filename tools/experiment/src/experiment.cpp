@@ -322,7 +322,12 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
                         decision.error().message);
         }
       } else if (decision->publish) {
-        if (formation) ++result.formation_changes;
+        if (formation) {
+          ++result.formation_changes;
+          if (decision->formation.columns != formation->formation().columns) {
+            ++result.column_changes;
+          }
+        }
         result.assignment_conflicts += formation::seed_path_conflicts(decision->formation).total();
         Result<formation::MovingFormation> moving =
             formation::MovingFormation::create(decision->formation);

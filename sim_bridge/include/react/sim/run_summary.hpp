@@ -45,6 +45,7 @@ struct RunSummary {
   std::vector<RobotOffSlot> robots_off_slot;  // at the end, if the goal was not reached
   double time_to_goal_s = 0.0;   // since the run's start; the run's length if not reached
   int formation_changes = 0;     // formations published after the first
+  int column_changes = 0;        // of them, those with another number of columns than the last
   int assignment_conflicts = 0;  // seed-path conflicts over every formation (seed_path_conflicts)
   int aeb_triggers = 0;          // AEB engagements, all robots
   PlanTimes plan_ms;
