@@ -601,5 +601,22 @@ TEST(RobotPlanner, AHeadOnObstacleIsYieldedToAndPassed) {
       << "closest " << closest_standing << ", past " << past_standing;
 }
 
+// The log line names what was used and why the candidate was not: its violation with the numbers,
+// or, for a candidate that passes the check, the tracked obstacle over the obstacle horizon.
+TEST(DescribeFallback, NamesThePlanUsedAndWhyNotTheCandidate) {
+  PlannerOutput output;
+  output.solver_ok = true;
+  EXPECT_EQ(describe_fallback(output, 0), "");
+  output.plan.outcome = PlanOutcome::kKeptPrevious;
+  EXPECT_EQ(describe_fallback(output, 0),
+            "kept the previous plan: the candidate passes the check, but a tracked obstacle breaks "
+            "its clearance within the obstacle horizon");
+  output.plan.outcome = PlanOutcome::kBraking;
+  output.plan.candidate_report =
+      SafetyReport{Violation::kObstacleClearance, from_seconds(1.42), 0.291, 0.3};
+  EXPECT_EQ(describe_fallback(output, 0),
+            "braking: the candidate too close to an obstacle: 0.291 against 0.300 at +1.42 s");
+}
+
 }  // namespace
 }  // namespace react::planning

@@ -205,6 +205,11 @@ std::string describe_fallback(const PlannerOutput& output, TimeNs now) {
   }
   if (!output.solver_ok) return std::string(used) + ": failed to solve: " + output.solver_error;
   const SafetyReport& why = safe.candidate_report;
+  if (why.ok()) {
+    return std::string(used) +
+           ": the candidate passes the check, but a tracked obstacle breaks its clearance within "
+           "the obstacle horizon";
+  }
   char numbers[96];
   std::snprintf(numbers, sizeof numbers, ": %.3f against %.3f at +%.2f s", why.value, why.limit,
                 to_seconds(why.time - now));
