@@ -206,5 +206,20 @@ TEST(MonteCarlo, HeadOnDownAColumnOfFourteenTheyYieldAndNobodyIsHit) {
   EXPECT_GT(result->min_moving_obstacle_distance, limit);
 }
 
+// Found by the batch (montecarlo --runs 60 --seed 2): an obstacle head-on down the middle of a
+// diamond of four. The front robot's plan out of its way drove it towards another robot; its
+// AEB stopped it, and the planner kept that plan, ranked safe for where it said the robot would
+// be, while the robot stood in the obstacle's way for 3 s until it was hit. A plan the robot
+// does not follow is not kept: braking there ranks as unsafe, and the robot gets out of the way.
+TEST(MonteCarlo, ARobotItsAebStoppedInAnObstaclesWayGetsOutOfIt) {
+  const ExperimentOptions o = shipped_options();
+  const Result<ExperimentResult> result = run_generated(Family::kHeadOn, 3975797959, 4);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  EXPECT_EQ(result->collisions, 0);
+  EXPECT_TRUE(result->goal_reached);
+  EXPECT_TRUE(result->stuck_robots.empty());
+  EXPECT_GT(result->min_moving_obstacle_distance, o.planner.collision.d_thr_obs - 0.1);
+}
+
 }  // namespace
 }  // namespace react::experiment

@@ -377,6 +377,24 @@ TEST(RobotPlanner, AReplanGoesOnFromThePreviousPlansStateWhileTheRobotFollowsIt)
   EXPECT_THROW(RobotPlanner{bad}, std::invalid_argument);
 }
 
+// The previous plan is kept only while the robot follows it: a robot its AEB stopped in a moving
+// obstacle's way kept a plan that drove it out of the way, ranked safe, while it stood there
+// until the obstacle hit it (Monte Carlo head_on 3975797959). Here the robot is measured at
+// 1.5 m/s against its plan's 0.05 m/s: every plan from its state starts over the speed limit,
+// and the previous plan, safe but not followed, is not kept.
+TEST(RobotPlanner, APlanTheRobotDoesNotFollowIsNotKept) {
+  RobotPlanner planner(test_options());
+  const Eigen::Vector2d here(0.0, 0.0), rest(0.0, 0.0);
+  ASSERT_TRUE(planner.plan(road_input(0, here, rest, rest, 4.0)).ok());
+  const PlannedTrajectory first = *planner.previous();
+  const Result<PlannerOutput> pushed = planner.plan(
+      road_input(kCycle, first.position_at(kCycle), Eigen::Vector2d(1.5, 0.0), rest, 4.0));
+  ASSERT_TRUE(pushed.ok());
+  EXPECT_FALSE(pushed->continued_previous);
+  EXPECT_EQ(pushed->plan.candidate_report.violation, Violation::kSpeed);
+  EXPECT_NE(pushed->plan.outcome, PlanOutcome::kKeptPrevious);
+}
+
 TEST(RobotPlanner, AStopPlanBrakesFromTheMeasuredStateAndStandsPastTheCheckHorizon) {
   RobotPlanner planner(test_options());
   const Eigen::Vector2d v(kSpeed, 0.0), rest(0.0, 0.0);

@@ -771,7 +771,14 @@ Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
   environment.static_points = input.static_points;
   environment.obstacles = input.obstacles;
   environment.obstacles_stamp = input.obstacles_stamp;
-  output.plan = choose_safe_trajectory(output.candidate, previous_, input.position, start_velocity,
+  // The previous trajectory may be kept only while the robot follows it (continued_previous):
+  // one it does not follow (stopped by its AEB, held by a drive) would be ranked by where it
+  // says the robot goes, not where the robot is (planner_test.cpp:
+  // RobotPlanner.APlanTheRobotDoesNotFollowIsNotKept).
+  static const std::optional<PlannedTrajectory> kNotFollowed;
+  const std::optional<PlannedTrajectory>& followed =
+      output.continued_previous ? previous_ : kNotFollowed;
+  output.plan = choose_safe_trajectory(output.candidate, followed, input.position, start_velocity,
                                        start_acceleration, input.now, environment, options_.safety);
   if (output.plan.outcome == PlanOutcome::kBraking) {
     output.plan.trajectory.seq = output.candidate.seq;
