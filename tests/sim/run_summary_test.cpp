@@ -20,9 +20,10 @@ TEST(RunSummaryTest, JsonHasTheIssueKeysAndTheCollisionEvents) {
   r.collision_events.push_back(report(event, 2'000'000'000LL));
 
   const nlohmann::json j = nlohmann::json::parse(to_json(r));
-  for (const char* key : {"max_formation_error", "mean_formation_error", "min_robot_distance",
-                          "min_obstacle_clearance", "collisions", "goal_reached", "time_to_goal_s",
-                          "formation_changes", "column_changes", "assignment_conflicts", "aeb_triggers", "plan_ms"}) {
+  for (const char* key :
+       {"max_formation_error", "mean_formation_error", "min_robot_distance",
+        "min_obstacle_clearance", "collisions", "goal_reached", "time_to_goal_s",
+        "formation_changes", "column_changes", "assignment_conflicts", "aeb_triggers", "plan_ms"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_TRUE(j["min_robot_distance"].is_null());

@@ -90,7 +90,8 @@ struct RobotPlannerOptions {
   // acceleration: the controller tracks the first 50 ms of each, which barely move, and the
   // robot never gets going (robot 6 of dynamic_obstacle after an AEB stop, 2026-12-18). From the
   // previous trajectory's state the plan goes on where the last one was; a robot that does not
-  // follow it (held by the AEB, or blocked) is planned from its measured state again. Default
+  // follow it (held by the AEB, or blocked) is planned from its measured state again, and the
+  // previous trajectory is then not kept as the safety fallback either. Default
   // 0.3: above the drive's lag behind a reference accelerating at a_max (2 m/s^2 x its 0.1 s
   // speed time constant).
   double continuity_tolerance = 0.3;
