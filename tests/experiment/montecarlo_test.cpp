@@ -160,6 +160,13 @@ Result<ExperimentResult> run_generated(Family family, std::uint64_t seed, int ro
   return run_experiment(run->scenario, o);
 }
 
+// A run that ends well: no collision, the goal reached, no robot stuck on the way.
+void expect_collision_free_and_live(const ExperimentResult& result) {
+  EXPECT_EQ(result.collisions, 0);
+  EXPECT_TRUE(result.goal_reached);
+  EXPECT_TRUE(result.stuck_robots.empty());
+}
+
 // Found by the batch (montecarlo --seed 1): a robot-sized obstacle head-on into the middle of
 // eleven robots. Every candidate missed the clearance by millimetres or the curvature limit by
 // a few per cent, the robots stood on their kept plans in its way, and it drove into two of
@@ -181,9 +188,7 @@ TEST(MonteCarlo, HeadOnIntoElevenRobotsNobodyIsHit) {
 TEST(MonteCarlo, TwoRobotsCloseBehindEachOtherAtTheStartGetGoing) {
   const Result<ExperimentResult> result = run_generated(Family::kField, 816810478, 5);
   ASSERT_TRUE(result.ok()) << result.error().message;
-  EXPECT_EQ(result->collisions, 0);
-  EXPECT_TRUE(result->goal_reached);
-  EXPECT_TRUE(result->stuck_robots.empty());
+  expect_collision_free_and_live(*result);
 }
 
 // Found by the long batch: a slow obstacle (0.1-0.3 m/s) coming head-on down the right column of
@@ -195,9 +200,7 @@ TEST(MonteCarlo, HeadOnDownAColumnOfFourteenTheyYieldAndNobodyIsHit) {
   const ExperimentOptions o = shipped_options();
   const Result<ExperimentResult> result = run_generated(Family::kHeadOn, 1147065948, 14);
   ASSERT_TRUE(result.ok()) << result.error().message;
-  EXPECT_EQ(result->collisions, 0);
-  EXPECT_TRUE(result->goal_reached);
-  EXPECT_TRUE(result->stuck_robots.empty());
+  expect_collision_free_and_live(*result);
   const double limit = o.planner.collision.d_thr_obs - 0.1;
   if (!HasFailure() && result->min_moving_obstacle_distance <= limit) {
     GTEST_SKIP() << "known problem: a robot " << result->min_moving_obstacle_distance
@@ -215,9 +218,7 @@ TEST(MonteCarlo, ARobotItsAebStoppedInAnObstaclesWayGetsOutOfIt) {
   const ExperimentOptions o = shipped_options();
   const Result<ExperimentResult> result = run_generated(Family::kHeadOn, 3975797959, 4);
   ASSERT_TRUE(result.ok()) << result.error().message;
-  EXPECT_EQ(result->collisions, 0);
-  EXPECT_TRUE(result->goal_reached);
-  EXPECT_TRUE(result->stuck_robots.empty());
+  expect_collision_free_and_live(*result);
   EXPECT_GT(result->min_moving_obstacle_distance, o.planner.collision.d_thr_obs - 0.1);
 }
 
