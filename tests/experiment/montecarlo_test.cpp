@@ -101,14 +101,48 @@ TEST(MonteCarlo, FailuresNameWhatWentWrong) {
   bad.collisions = 1;
   bad.collision_events.push_back({3.0, "robot 5 and dynamic obstacle 1", 1.0, 2.0});
   bad.goal_reached = false;
-  bad.stuck_robots.push_back({4, 12.0, {1.0, 1.0}, 2.5});
+  StuckRobot& stuck = bad.stuck_robots.emplace_back();
+  stuck.robot = 4;
+  stuck.t_s = 12.0;
+  stuck.distance = 2.5;
+  stuck.plans = 200;
+  stuck.refused = 186;
+  stuck.held_by = "too close to another robot";
   bad.min_moving_obstacle_distance = 0.1;
   const std::vector<std::string> why = failures_of(bad, 0.2);
   ASSERT_EQ(why.size(), 4u);
   EXPECT_NE(why[0].find("robot 5 and dynamic obstacle 1"), std::string::npos);
   EXPECT_NE(why[1].find("goal not reached"), std::string::npos);
   EXPECT_NE(why[2].find("robot 4 stuck"), std::string::npos);
+  EXPECT_NE(why[2].find("(186 of 200 plans refused, mostly too close to another robot)"),
+            std::string::npos);
   EXPECT_NE(why[3].find("moving obstacle"), std::string::npos);
+}
+
+// What held a stuck robot: its cycles over the stall window, the most frequent reason (ties:
+// the first seen); cycles outside the window do not count.
+TEST(MonteCarlo, AStuckRobotNamesWhatHeldIt) {
+  StuckRobot stuck;
+  stuck.t_s = 20.0;
+  const std::vector<PlanCycle> cycles = {
+      {5.0, true, "speed limit"},  // before the window
+      {10.0, true, "curvature limit"},
+      {11.0, true, "too close to an obstacle"},
+      {12.0, false, {}},
+      {13.0, true, "too close to an obstacle"},
+      {14.0, true, "curvature limit"},
+      {20.0, true, "too close to an obstacle"},
+      {21.0, true, "speed limit"},  // after it
+  };
+  describe_stall(stuck, cycles, 10.0);
+  EXPECT_EQ(stuck.plans, 6);
+  EXPECT_EQ(stuck.refused, 5);
+  EXPECT_EQ(stuck.held_by, "too close to an obstacle");
+  EXPECT_EQ(stall_summary(stuck), "5 of 6 plans refused, mostly too close to an obstacle");
+  describe_stall(stuck, std::span(cycles).first(4), 10.0);  // a tie: the first seen
+  EXPECT_EQ(stuck.held_by, "curvature limit");
+  describe_stall(stuck, {}, 10.0);
+  EXPECT_EQ(stall_summary(stuck), "0 of 0 plans refused");
 }
 
 // A short batch end to end, as `react_experiment montecarlo --runs 2 --json` runs it: each

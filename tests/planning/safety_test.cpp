@@ -140,7 +140,7 @@ TEST(SafetyCheck, RejectsAMovingObstacleOnTheWay) {
   SafetyEnvironment environment;
   environment.obstacles = &obstacles;
   EXPECT_EQ(check_trajectory(line({0, 0}, {2, 0}, 4.0), 0, environment, {}).violation,
-            Violation::kObstacleClearance);
+            Violation::kMovingObstacleClearance);
 }
 
 TEST(SafetyCheck, RejectsCrossingRobots) {
@@ -350,7 +350,7 @@ TEST(Unsafety, StandingWhileATrackedObstacleComesCloserIsUnsafe) {
   const PlannedTrajectory standing = line({0, 0}, {0, 0}, 4.0);
   const PlannedTrajectory away = line({0, 0}, {0, 0.8}, 2.0);
   EXPECT_EQ(check_trajectory(standing, 0, environment, limits).violation,
-            Violation::kObstacleClearance);
+            Violation::kMovingObstacleClearance);
   const Unsafety stand = unsafety(standing, 0, environment, limits);
   EXPECT_GT(stand.clearance, 0.0);
   EXPECT_TRUE(unsafety(away, 0, environment, limits).less_than(stand));

@@ -54,7 +54,8 @@ int print_run(const react::experiment::ExperimentResult& result, const std::stri
   std::cout << (json ? react::sim::to_json(result) + "\n" : react::sim::to_text(result, name));
   for (const auto& stuck : result.stuck_robots) {
     std::cerr << "react_experiment: robot " << stuck.robot << " stuck " << stuck.distance
-              << " m from its slot at " << stuck.t_s << " s\n";
+              << " m from its slot at " << stuck.t_s << " s ("
+              << react::experiment::stall_summary(stuck) << ")\n";
   }
   return 0;
 }

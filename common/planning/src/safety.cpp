@@ -16,6 +16,8 @@ std::string_view to_string(Violation violation) {
       return "too close to another robot";
     case Violation::kObstacleClearance:
       return "too close to an obstacle";
+    case Violation::kMovingObstacleClearance:
+      return "too close to a moving obstacle";
     case Violation::kSpeed:
       return "speed limit";
     case Violation::kAcceleration:
@@ -113,7 +115,7 @@ bool visit_clearances(TimeNs t, const Eigen::Vector2d& p, TimeNs begin,
       const Eigen::Vector2d q = obstacle.position + obstacle.velocity * dt;
       const double d = (q - p).norm() - obstacle.radius;
       if (d < limits.min_obstacle_clearance &&
-          visit(Violation::kObstacleClearance, d, limits.min_obstacle_clearance,
+          visit(Violation::kMovingObstacleClearance, d, limits.min_obstacle_clearance,
                 (obstacle.position + obstacle.velocity * dt_begin - p_begin).norm() -
                     obstacle.radius)) {
         return true;
@@ -126,6 +128,12 @@ bool visit_clearances(TimeNs t, const Eigen::Vector2d& p, TimeNs begin,
 // The next sample time after t in `span` (end + 1 past the end).
 TimeNs next_sample(TimeNs t, const CheckSpan& span) {
   return t == span.end ? span.end + 1 : std::min(span.end, t + span.step);
+}
+
+// |v x a| / |v|^3.
+double curvature(const Eigen::Vector2d& v, const Eigen::Vector2d& a) {
+  const double speed = v.norm();
+  return std::abs(v.x() * a.y() - v.y() * a.x()) / (speed * speed * speed);
 }
 
 }  // namespace
@@ -169,7 +177,7 @@ SafetyReport check_trajectory(const PlannedTrajectory& trajectory, TimeNs from,
       return report;
     }
     if (speed >= limits.curvature_min_speed) {
-      const double kappa = std::abs(v.x() * a.y() - v.y() * a.x()) / (speed * speed * speed);
+      const double kappa = curvature(v, a);
       if (kappa > limits.max_curvature * slack) {
         fail(Violation::kCurvature, t, kappa, limits.max_curvature);
         return report;
@@ -243,8 +251,7 @@ Unsafety measure_check_span(const PlannedTrajectory& trajectory, TimeNs from,
     excess(speed, limits.max_speed);
     excess(a.norm(), limits.max_acceleration);
     if (speed >= limits.curvature_min_speed) {
-      excess(std::abs(v.x() * a.y() - v.y() * a.x()) / (speed * speed * speed),
-             limits.max_curvature);
+      excess(curvature(v, a), limits.max_curvature);
     }
   }
   return worst;

@@ -49,8 +49,16 @@ struct Robot {
   std::optional<planning::PlanPublication> publication;
   vehicle::VehicleCommand command;
   std::vector<Eigen::Vector2d> scan_points;
-  bool aeb = false;  // the AEB is braking
+  bool aeb = false;               // the AEB is braking
+  std::vector<PlanCycle> cycles;  // every planning cycle (describe_stall)
 };
+
+// Why a cycle did not use its candidate (PlanCycle::why).
+std::string_view refusal_reason(const planning::PlannerOutput& out) {
+  if (!out.solver_ok) return "the solver failed";
+  if (out.plan.candidate_report.ok()) return "a tracked obstacle over the obstacle horizon";
+  return planning::to_string(out.plan.candidate_report.violation);
+}
 
 // The robots' sensed states (SensingOptions): each robot's true state kept for state_delay_s,
 // then read with noise.
@@ -126,7 +134,11 @@ class ProgressMonitor {
       if (d <= off_slot || d < p.best - options_.progress_m) {
         p = Progress{d, now};
       } else if (now - p.since > from_seconds(options_.stuck_time_s) && !reported(robot.robot_id)) {
-        stuck_.push_back({robot.robot_id, to_seconds(now - run_start_), robot.pose.position, d});
+        StuckRobot& stuck = stuck_.emplace_back();
+        stuck.robot = robot.robot_id;
+        stuck.t_s = to_seconds(now - run_start_);
+        stuck.position = robot.pose.position;
+        stuck.distance = d;
       }
     }
   }
@@ -187,6 +199,36 @@ Result<config::ScenarioConfig> perturb_starts(const config::ScenarioConfig& scen
     robot.pose.heading += perturbation.heading_sigma_rad * dheading;
   }
   return perturbed;
+}
+
+void describe_stall(StuckRobot& stuck, std::span<const PlanCycle> cycles, double window_s) {
+  stuck.plans = 0;
+  stuck.refused = 0;
+  std::vector<std::pair<std::string_view, int>> reasons;  // in the order first seen
+  for (const PlanCycle& cycle : cycles) {
+    if (cycle.t_s < stuck.t_s - window_s || cycle.t_s > stuck.t_s) continue;
+    ++stuck.plans;
+    if (!cycle.refused) continue;
+    ++stuck.refused;
+    const auto seen = std::find_if(reasons.begin(), reasons.end(),
+                                   [&](const auto& reason) { return reason.first == cycle.why; });
+    if (seen == reasons.end()) {
+      reasons.emplace_back(cycle.why, 1);
+    } else {
+      ++seen->second;
+    }
+  }
+  const auto most =
+      std::max_element(reasons.begin(), reasons.end(),
+                       [](const auto& a, const auto& b) { return a.second < b.second; });
+  stuck.held_by = most == reasons.end() ? "" : std::string(most->first);
+}
+
+std::string stall_summary(const StuckRobot& stuck) {
+  std::string text =
+      std::to_string(stuck.refused) + " of " + std::to_string(stuck.plans) + " plans refused";
+  if (!stuck.held_by.empty()) text += ", mostly " + stuck.held_by;
+  return text;
 }
 
 Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
@@ -417,7 +459,20 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
                        " at t = " + std::to_string(to_seconds(now)) + " s: " + out.error().message};
         }
         ++result.planning_cycles;
-        if (out->plan.outcome != planning::PlanOutcome::kOptimized) {
+        const bool refused = out->plan.outcome != planning::PlanOutcome::kOptimized;
+        r.cycles.push_back({to_seconds(now - start), refused,
+                            refused ? refusal_reason(*out) : std::string_view{}});
+        if (spdlog::should_log(spdlog::level::trace)) {
+          const PlannedTrajectory& plan = out->plan.trajectory;
+          const Eigen::Vector2d plan_end = plan.position_at(plan.end_time());
+          spdlog::trace(
+              "t {:.2f} s: robot {} at ({:.2f}, {:.2f}) heading {:.0f} deg, {:.2f} m/s: goal "
+              "({:.2f}, {:.2f}), plan to ({:.2f}, {:.2f}) in {:.2f} s",
+              to_seconds(now - start), r.id, r.state.pose.position.x(), r.state.pose.position.y(),
+              r.state.pose.heading * 180.0 / std::numbers::pi, r.state.speed, out->goal.x(),
+              out->goal.y(), plan_end.x(), plan_end.y(), plan.total_duration());
+        }
+        if (refused) {
           ++result.safety_fallbacks;
           if (spdlog::should_log(spdlog::level::debug)) {
             spdlog::debug(
@@ -502,6 +557,11 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
   result.min_moving_clearance = metrics.summary().min_moving_clearance;
   result.min_moving_obstacle_distance = metrics.summary().min_moving_obstacle_distance;
   result.stuck_robots = progress.stuck();
+  for (StuckRobot& stuck : result.stuck_robots) {
+    const auto robot = std::find_if(robots.begin(), robots.end(),
+                                    [&](const Robot& r) { return r.id == stuck.robot; });
+    if (robot != robots.end()) describe_stall(stuck, robot->cycles, options.progress.stuck_time_s);
+  }
   result.goal_reached = goal_time.has_value();
   if (!result.goal_reached && formation) {
     result.robots_off_slot =

@@ -150,7 +150,7 @@ std::vector<std::string> failures_of(const ExperimentResult& r, double moving_li
   if (!r.goal_reached) why.push_back("goal not reached in " + fixed(r.simulated_s, 1) + " s");
   for (const StuckRobot& s : r.stuck_robots) {
     why.push_back("robot " + std::to_string(s.robot) + " stuck " + fixed(s.distance, 2) +
-                  " m from its slot at " + fixed(s.t_s, 1) + " s");
+                  " m from its slot at " + fixed(s.t_s, 1) + " s (" + stall_summary(s) + ")");
   }
   if (r.min_moving_obstacle_distance < moving_limit_m) {
     why.push_back("a robot " + fixed(r.min_moving_obstacle_distance, 3) +

@@ -66,7 +66,8 @@ enum class Violation {
   kNone,
   kNonFinite,
   kRobotDistance,
-  kObstacleClearance,
+  kObstacleClearance,        // a static point
+  kMovingObstacleClearance,  // a tracked obstacle
   kSpeed,
   kAcceleration,
   kCurvature,

@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "react/config/planner.hpp"
@@ -74,13 +76,34 @@ struct ExperimentOptions {
   ProgressOptions progress;
 };
 
-// A robot that stood off its slot (ProgressOptions), when it was first found stuck.
+// A robot that stood off its slot (ProgressOptions), when it was first found stuck, and what
+// held it: its plans over the stuck_time_s before t_s.
 struct StuckRobot {
   RobotId robot = 0;
   double t_s = 0.0;                                    // since the run's start [s]
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  // where it stood [m]
   double distance = 0.0;                               // from its slot [m]
+  int plans = 0;                                       // its planning cycles then
+  int refused = 0;  // of them, cycles whose candidate failed (PlanCycle::refused)
+  // The most frequent reason among them (planning::to_string of the candidate's violation,
+  // "the solver failed", or "a tracked obstacle over the obstacle horizon"); "" if none.
+  std::string held_by;
 };
+
+// One planning cycle of a robot: when [s since the run's start], whether its candidate failed
+// (PlanOutcome other than kOptimized), and why (as StuckRobot::held_by; empty if not).
+struct PlanCycle {
+  double t_s = 0.0;
+  bool refused = false;
+  std::string_view why;
+};
+
+// Fills stuck.plans, stuck.refused and stuck.held_by from the robot's `cycles` in
+// [stuck.t_s - window_s, stuck.t_s] (ties between reasons: the one first seen).
+void describe_stall(StuckRobot& stuck, std::span<const PlanCycle> cycles, double window_s);
+
+// "186 of 200 plans refused, mostly too close to another robot" (StuckRobot over its stall).
+std::string stall_summary(const StuckRobot& stuck);
 
 // The metrics (sim::RunSummary, JSON keys in sim::to_json) and, with
 // ExperimentOptions::record, the run for render::render_run.
