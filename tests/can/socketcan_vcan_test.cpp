@@ -527,13 +527,23 @@ TEST_F(Vcan, FullReceiveQueueReportsDroppedFrames) {
     if (r.frame() != nullptr) ++frames;
     if (r.event() != nullptr) events.push_back(*r.event());
   }
-  ASSERT_TRUE(a->send(marker()).ok());
-  while (true) {
-    auto got = next_frame(*b, kGenerous, &events);
-    ASSERT_TRUE(got.has_value());
-    if (*got == marker()) break;
-    ++frames;
+  // The flood may still be draining from the kernel's backlog into the tiny buffer, which then
+  // drops the marker like any frame: it is sent again every 200 ms until one arrives.
+  std::uint64_t markers = 0;
+  bool arrived = false;
+  const auto deadline = std::chrono::steady_clock::now() + kGenerous;
+  while (!arrived && std::chrono::steady_clock::now() < deadline) {
+    ASSERT_TRUE(a->send(marker()).ok());
+    ++markers;
+    for (auto got = next_frame(*b, 200ms, &events); got; got = next_frame(*b, 200ms, &events)) {
+      if (*got == marker()) {
+        arrived = true;
+        break;
+      }
+      ++frames;
+    }
   }
+  ASSERT_TRUE(arrived);
   std::uint64_t dropped = 0;
   for (const BusEvent& event : events) {
     EXPECT_EQ(event.kind, EventKind::kFramesDropped);
@@ -541,8 +551,9 @@ TEST_F(Vcan, FullReceiveQueueReportsDroppedFrames) {
   }
   EXPECT_GT(dropped, 0U);
   EXPECT_EQ(b->stats().dropped, dropped);
-  // <=: on a loaded machine the backlog may still lose a few, which only the kernel counts.
-  EXPECT_LE(frames + dropped, sent_ok);
+  // <=: on a loaded machine the backlog may still lose a few, which only the kernel counts; the
+  // drops may include markers but the one that arrived.
+  EXPECT_LE(frames + dropped, sent_ok + markers - 1);
   EXPECT_GT(frames, 0U);
 }
 
