@@ -125,14 +125,14 @@ TEST(MonteCarlo, AStuckRobotNamesWhatHeldIt) {
   StuckRobot stuck;
   stuck.t_s = 20.0;
   const std::vector<PlanCycle> cycles = {
-      {5.0, true, "speed limit"},  // before the window
-      {10.0, true, "curvature limit"},
-      {11.0, true, "too close to an obstacle"},
-      {12.0, false, {}},
-      {13.0, true, "too close to an obstacle"},
-      {14.0, true, "curvature limit"},
-      {20.0, true, "too close to an obstacle"},
-      {21.0, true, "speed limit"},  // after it
+      {5.0, "speed limit"},  // before the window
+      {10.0, "curvature limit"},
+      {11.0, "too close to an obstacle"},
+      {12.0, ""},
+      {13.0, "too close to an obstacle"},
+      {14.0, "curvature limit"},
+      {20.0, "too close to an obstacle"},
+      {21.0, "speed limit"},  // after it
   };
   describe_stall(stuck, cycles, 10.0);
   EXPECT_EQ(stuck.plans, 6);

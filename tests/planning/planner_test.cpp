@@ -636,5 +636,19 @@ TEST(DescribeFallback, NamesThePlanUsedAndWhyNotTheCandidate) {
             "braking: the candidate too close to an obstacle: 0.291 against 0.300 at +1.42 s");
 }
 
+// The same reasons in a few words (the Monte Carlo's stuck robots count them).
+TEST(DescribeFallback, RefusalReasonIsTheShortForm) {
+  PlannerOutput output;
+  output.solver_ok = true;
+  EXPECT_EQ(refusal_reason(output), "");
+  output.plan.outcome = PlanOutcome::kKeptPrevious;
+  EXPECT_EQ(refusal_reason(output), "a tracked obstacle over the obstacle horizon");
+  output.plan.candidate_report =
+      SafetyReport{Violation::kMovingObstacleClearance, from_seconds(1.0), 0.25, 0.3};
+  EXPECT_EQ(refusal_reason(output), "too close to a moving obstacle");
+  output.solver_ok = false;
+  EXPECT_EQ(refusal_reason(output), "the solver failed");
+}
+
 }  // namespace
 }  // namespace react::planning

@@ -216,6 +216,13 @@ std::string describe_fallback(const PlannerOutput& output, TimeNs now) {
   return std::string(used) + ": the candidate " + std::string(to_string(why.violation)) + numbers;
 }
 
+std::string_view refusal_reason(const PlannerOutput& output) {
+  if (output.plan.outcome == PlanOutcome::kOptimized) return "";
+  if (!output.solver_ok) return "the solver failed";
+  if (output.plan.candidate_report.ok()) return "a tracked obstacle over the obstacle horizon";
+  return to_string(output.plan.candidate_report.violation);
+}
+
 Eigen::Vector2d yield_point(const Eigen::Vector2d& position, double heading,
                             const Eigen::Vector2d& centre, const Eigen::Vector2d& velocity,
                             double reach, int side, double turn_radius) {

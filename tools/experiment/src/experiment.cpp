@@ -53,13 +53,6 @@ struct Robot {
   std::vector<PlanCycle> cycles;  // every planning cycle (describe_stall)
 };
 
-// Why a cycle did not use its candidate (PlanCycle::why).
-std::string_view refusal_reason(const planning::PlannerOutput& out) {
-  if (!out.solver_ok) return "the solver failed";
-  if (out.plan.candidate_report.ok()) return "a tracked obstacle over the obstacle horizon";
-  return planning::to_string(out.plan.candidate_report.violation);
-}
-
 // The robots' sensed states (SensingOptions): each robot's true state kept for state_delay_s,
 // then read with noise.
 class SensedStates {
@@ -208,7 +201,7 @@ void describe_stall(StuckRobot& stuck, std::span<const PlanCycle> cycles, double
   for (const PlanCycle& cycle : cycles) {
     if (cycle.t_s < stuck.t_s - window_s || cycle.t_s > stuck.t_s) continue;
     ++stuck.plans;
-    if (!cycle.refused) continue;
+    if (!cycle.refused()) continue;
     ++stuck.refused;
     const auto seen = std::find_if(reasons.begin(), reasons.end(),
                                    [&](const auto& reason) { return reason.first == cycle.why; });
@@ -459,9 +452,8 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
                        " at t = " + std::to_string(to_seconds(now)) + " s: " + out.error().message};
         }
         ++result.planning_cycles;
-        const bool refused = out->plan.outcome != planning::PlanOutcome::kOptimized;
-        r.cycles.push_back({to_seconds(now - start), refused,
-                            refused ? refusal_reason(*out) : std::string_view{}});
+        r.cycles.push_back({to_seconds(now - start), planning::refusal_reason(*out)});
+        const PlanCycle& cycle = r.cycles.back();
         if (spdlog::should_log(spdlog::level::trace)) {
           const PlannedTrajectory& plan = out->plan.trajectory;
           const Eigen::Vector2d plan_end = plan.position_at(plan.end_time());
@@ -472,7 +464,7 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
               r.state.pose.heading * 180.0 / std::numbers::pi, r.state.speed, out->goal.x(),
               out->goal.y(), plan_end.x(), plan_end.y(), plan.total_duration());
         }
-        if (refused) {
+        if (cycle.refused()) {
           ++result.safety_fallbacks;
           if (spdlog::should_log(spdlog::level::debug)) {
             spdlog::debug(

@@ -6,6 +6,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "react/core/ids.hpp"
@@ -195,6 +196,11 @@ struct PlannerOutput {
 // horizon for a candidate that passes the check); "" when the candidate was used
 // (planner_test.cpp: DescribeFallback.*).
 std::string describe_fallback(const PlannerOutput& output, TimeNs now);
+
+// Why a cycle did not take its candidate, in a few words: "the solver failed", "a tracked
+// obstacle over the obstacle horizon" (the candidate passes the check) or the check's violation
+// (to_string); "" when the candidate was taken (outcome kOptimized).
+std::string_view refusal_reason(const PlannerOutput& output);
 
 // Whether P_dyn's curvature penalty starts no later than the safety check rejects: at every
 // speed the check looks at (>= safety.curvature_min_speed), a curvature above

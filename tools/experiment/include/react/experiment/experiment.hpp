@@ -84,18 +84,17 @@ struct StuckRobot {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  // where it stood [m]
   double distance = 0.0;                               // from its slot [m]
   int plans = 0;                                       // its planning cycles then
-  int refused = 0;  // of them, cycles whose candidate failed (PlanCycle::refused)
-  // The most frequent reason among them (planning::to_string of the candidate's violation,
-  // "the solver failed", or "a tracked obstacle over the obstacle horizon"); "" if none.
+  int refused = 0;  // of them, cycles whose candidate was not taken (PlanCycle::refused)
+  // The most frequent reason among them (planning::refusal_reason); "" if none.
   std::string held_by;
 };
 
-// One planning cycle of a robot: when [s since the run's start], whether its candidate failed
-// (PlanOutcome other than kOptimized), and why (as StuckRobot::held_by; empty if not).
+// One planning cycle of a robot: when [s since the run's start], and why its candidate was not
+// taken (planning::refusal_reason; empty if it was).
 struct PlanCycle {
   double t_s = 0.0;
-  bool refused = false;
   std::string_view why;
+  bool refused() const { return !why.empty(); }
 };
 
 // Fills stuck.plans, stuck.refused and stuck.held_by from the robot's `cycles` in
