@@ -650,5 +650,14 @@ TEST(DescribeFallback, RefusalReasonIsTheShortForm) {
   EXPECT_EQ(refusal_reason(output), "the solver failed");
 }
 
+// The names the trace log gives to where a cycle's optimisation started.
+TEST(InitialGuess, HasAName) {
+  EXPECT_EQ(to_string(InitialGuess::kWarmStart), "the warm start");
+  EXPECT_EQ(to_string(InitialGuess::kSeedPath), "the seed path");
+  EXPECT_EQ(to_string(InitialGuess::kStraightLine), "the straight line");
+  EXPECT_EQ(to_string(InitialGuess::kGuidePath), "the guide path");
+  EXPECT_EQ(to_string(InitialGuess::kRefusedCandidate), "the refused candidate");
+}
+
 }  // namespace
 }  // namespace react::planning

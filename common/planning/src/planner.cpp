@@ -184,6 +184,22 @@ bool on_tracked_obstacle(const Eigen::Vector2d& q, const PlannerInput& input) {
 
 }  // namespace
 
+std::string_view to_string(InitialGuess guess) {
+  switch (guess) {
+    case InitialGuess::kWarmStart:
+      return "the warm start";
+    case InitialGuess::kSeedPath:
+      return "the seed path";
+    case InitialGuess::kStraightLine:
+      return "the straight line";
+    case InitialGuess::kGuidePath:
+      return "the guide path";
+    case InitialGuess::kRefusedCandidate:
+      return "the refused candidate";
+  }
+  return "unknown";
+}
+
 std::string describe_fallback(const PlannerOutput& output, TimeNs now) {
   const SafePlan& safe = output.plan;
   const char* used = nullptr;

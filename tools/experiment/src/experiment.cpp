@@ -457,12 +457,18 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
         if (spdlog::should_log(spdlog::level::trace)) {
           const PlannedTrajectory& plan = out->plan.trajectory;
           const Eigen::Vector2d plan_end = plan.position_at(plan.end_time());
+          const PlannedTrajectory& candidate = out->candidate;
+          const Eigen::Vector2d ahead = candidate.pieces.empty()
+                                            ? r.state.pose.position
+                                            : candidate.position_at(now + from_seconds(0.5));
           spdlog::trace(
               "t {:.2f} s: robot {} at ({:.2f}, {:.2f}) heading {:.0f} deg, {:.2f} m/s: goal "
-              "({:.2f}, {:.2f}), plan to ({:.2f}, {:.2f}) in {:.2f} s",
+              "({:.2f}, {:.2f}), plan to ({:.2f}, {:.2f}) in {:.2f} s; the candidate from {} at "
+              "({:.2f}, {:.2f}) at +0.5 s",
               to_seconds(now - start), r.id, r.state.pose.position.x(), r.state.pose.position.y(),
               r.state.pose.heading * 180.0 / std::numbers::pi, r.state.speed, out->goal.x(),
-              out->goal.y(), plan_end.x(), plan_end.y(), plan.total_duration());
+              out->goal.y(), plan_end.x(), plan_end.y(), plan.total_duration(),
+              planning::to_string(out->initial_guess), ahead.x(), ahead.y());
         }
         if (cycle.refused()) {
           ++result.safety_fallbacks;

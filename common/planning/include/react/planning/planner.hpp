@@ -176,6 +176,10 @@ struct PlannerTermValues {
 // safety check refused (RobotPlanner::initial_guess).
 enum class InitialGuess { kWarmStart, kSeedPath, kStraightLine, kGuidePath, kRefusedCandidate };
 
+// "the warm start", "the seed path", "the straight line", "the guide path", "the refused
+// candidate" (planner_test.cpp: InitialGuess.HasAName).
+std::string_view to_string(InitialGuess guess);
+
 struct PlannerOutput {
   SafePlan plan;  // what the robot executes (start_time = now for kOptimized)
   InitialGuess initial_guess = InitialGuess::kStraightLine;
