@@ -29,6 +29,9 @@ find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
 find_package(LEMON REQUIRED NAMES lemon)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(PkgConfig REQUIRED)
+# libsystemd's sd_notify: READY=1 and the watchdog of the systemd services (deploy/systemd).
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 # Eclipse Cyclone DDS: the second DDS implementation of the interoperability tests (tests/interop).
 find_package(CycloneDDS 0.10 REQUIRED)

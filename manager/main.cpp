@@ -12,6 +12,7 @@
 #include <iostream>
 
 #include "react/app/process.hpp"
+#include "react/app/service.hpp"
 #include "react/config/error.hpp"
 #include "react/config/scenario.hpp"
 #include "react/log/logging.hpp"
@@ -70,9 +71,15 @@ int main(int argc, char** argv) {
     auto next = std::chrono::steady_clock::now();
     react::log::RateLimiter waiting_log(2 * react::kNanosecondsPerSecond);
     react::log::RateLimiter error_log(react::kNanosecondsPerSecond);
+    // systemd (Type=notify): READY=1 after the first cycle, WATCHDOG=1 while the cycles go on.
+    react::app::ServiceNotifier notifier;
+    react::app::LoopWatchdog watchdog(notifier, {"formation"}, "scenario " + scenario.name);
+    std::uint64_t cycles = 0;
     for (;;) {
       const react::TimeNs now = react::app::system_now();
       const react::manager::ManagerTick tick = node.tick(now);
+      const std::uint64_t counts[] = {++cycles};
+      watchdog.update(counts, std::chrono::steady_clock::now());
       if (!tick.waiting_for.empty() && waiting_log.allow(now)) {
         spdlog::info("waiting for {}", tick.waiting_for);
       }
@@ -83,6 +90,7 @@ int main(int argc, char** argv) {
       if (shutdown.wait(std::max(left, std::chrono::milliseconds(0)))) break;
     }
     spdlog::info("signal {}: shutting down", shutdown.signal());
+    notifier.stopping();
   } catch (const std::exception& e) {
     std::cerr << "react_manager: " << e.what() << "\n";
     return 1;

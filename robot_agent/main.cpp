@@ -10,10 +10,12 @@
 
 #include "react/agent/agent_node.hpp"
 #include "react/app/process.hpp"
+#include "react/app/service.hpp"
 #include "react/can/config.hpp"
 #include "react/canopen/fleet_options.hpp"
 #include "react/config/planner_options.hpp"
 #include "react/config/vehicle_options.hpp"
+#include "react/log/logging.hpp"
 
 int main(int argc, char** argv) {
   react::app::ShutdownSignal shutdown;  // first: every thread inherits the blocked signals
@@ -57,9 +59,21 @@ int main(int argc, char** argv) {
     node.start();
     spdlog::info("{} on {} bus {}, domain {}", robot->name, to_string(options.bus.kind),
                  options.bus.interface, participant.domain_id());
-    while (!shutdown.wait(std::chrono::milliseconds(500))) {
+    // systemd (Type=notify): READY=1 once both loops run, WATCHDOG=1 while both keep running.
+    react::app::ServiceNotifier notifier;
+    react::app::LoopWatchdog watchdog(notifier, {"planning", "control"},
+                                      robot->name + " on bus " + options.bus.interface);
+    react::log::RateLimiter stall_log(react::kNanosecondsPerSecond);
+    while (!shutdown.wait(watchdog.period(std::chrono::milliseconds(500)))) {
+      const react::agent::AgentCounters c = node.counters();
+      const std::uint64_t cycles[] = {c.planning_wakeups, c.control_cycles};
+      const std::string_view stalled = watchdog.update(cycles, std::chrono::steady_clock::now());
+      if (!stalled.empty() && stall_log.allow(react::app::system_now())) {
+        spdlog::error("the {} loop has stalled: no watchdog ping", stalled);
+      }
     }
     spdlog::info("signal {}: stopping", shutdown.signal());
+    notifier.stopping();
     node.stop();
     const react::agent::AgentCounters c = node.counters();
     spdlog::info(

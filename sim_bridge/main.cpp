@@ -12,6 +12,7 @@
 #include <iostream>
 
 #include "react/app/process.hpp"
+#include "react/app/service.hpp"
 #include "react/config/error.hpp"
 #include "react/config/scenario.hpp"
 #include "react/config/vehicle_options.hpp"
@@ -103,7 +104,13 @@ int main(int argc, char** argv) {
         std::chrono::nanoseconds(react::from_seconds(1.0 / options.physics_rate_hz));
     auto next = std::chrono::steady_clock::now();
     bool interrupted = false;
+    // systemd (Type=notify): READY=1 after the first step, WATCHDOG=1 while the steps go on.
+    react::app::ServiceNotifier notifier;
+    react::app::LoopWatchdog watchdog(notifier, {"physics"}, "scenario " + scenario.name);
+    std::uint64_t steps = 0;
     while (bridge.step(react::app::system_now()) != react::sim::RunPhase::kFinished) {
+      const std::uint64_t counts[] = {++steps};
+      watchdog.update(counts, std::chrono::steady_clock::now());
       next += period;
       const auto now = std::chrono::steady_clock::now();
       if (now > next + 10 * period) next = now;  // far behind (a stall): do not race to catch up
@@ -114,6 +121,7 @@ int main(int argc, char** argv) {
         break;
       }
     }
+    notifier.stopping();  // the summary and the outputs (a video) may take longer than WatchdogSec
     const react::sim::RunSummary summary = bridge.summary();
     if (json) {
       std::cout << react::sim::to_json(summary) << std::endl;

@@ -1,5 +1,6 @@
 add_subdirectory(support)
 add_subdirectory(core)
+add_subdirectory(app)
 add_subdirectory(config)
 add_subdirectory(dds)
 add_subdirectory(assignment)

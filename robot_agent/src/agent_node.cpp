@@ -345,6 +345,8 @@ void AgentNode::Impl::planner_loop() {
       ++counters.planning_deadline_misses;
     }
     plan_once(canopen::system_now());
+    std::lock_guard lock(shared_mutex);
+    ++counters.planning_wakeups;
   }
 }
 

@@ -1,5 +1,5 @@
-#Test support : deterministic sample messages and child processes.
-add_library(react_test_support STATIC samples.cpp child_process.cpp)
+# Test support: deterministic sample messages, child processes, a systemd notify socket.
+add_library(react_test_support STATIC samples.cpp child_process.cpp notify_socket.cpp)
     target_include_directories(react_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
         target_link_libraries(react_test_support PUBLIC react_core PRIVATE react_warnings)
 

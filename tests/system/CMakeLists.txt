@@ -19,6 +19,13 @@ react_test(react_system_tests
   LABELS system
   RESOURCE_LOCK dds_domain)
 
+# react_service_tests: each process as a systemd Type=notify service (READY=1, the watchdog,
+# STOPPING=1) on a notify socket of the test's own.
+react_test(react_service_tests
+  SOURCES service_test.cpp
+  DEPS react_system_run react_test_support
+  LABELS system)
+
 # react_cli_tests: every executable's --help, --version, --config and --log-level, and bad
 # command-line input refused with exit code 2 and a message naming it.
 react_test(react_cli_tests

@@ -63,20 +63,27 @@ std::string tail_of(const std::filesystem::path& file, std::size_t lines) {
 
 }  // namespace
 
+std::filesystem::path write_test_config(const std::filesystem::path& dir, const std::string& stem,
+                                        const std::filesystem::path& dds_profile,
+                                        const std::string& can_udp_address) {
+  write(dir / "fleet.yaml", fleet_yaml(stem, can_udp_address));
+  const std::filesystem::path profile =
+      dds_profile.empty() ? kSource / "config/dds/udp_only.xml" : dds_profile;
+  write(dir / "planner.yaml", planner_yaml());
+  const std::filesystem::path config_file = dir / "react.yaml";
+  write(config_file,
+        "fleet_file: fleet.yaml\nvehicle_file: " + (kSource / "config/vehicle.yaml").string() +
+            "\nplanner_file: planner.yaml\ndds:\n  profiles_file: " + profile.string() + "\n");
+  return config_file;
+}
+
 SystemRun::SystemRun(const SystemRunOptions& options) {
   const std::string stem = "systest-" + std::to_string(getpid());
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / (stem + "-" + options.scenario.stem().string());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  write(dir / "fleet.yaml", fleet_yaml(stem, options.can_udp_address));
-  const std::filesystem::path profile =
-      options.dds_profile.empty() ? kSource / "config/dds/udp_only.xml" : options.dds_profile;
-  write(dir / "planner.yaml", planner_yaml());
-  config_file_ = dir / "react.yaml";
-  write(config_file_,
-        "fleet_file: fleet.yaml\nvehicle_file: " + (kSource / "config/vehicle.yaml").string() +
-            "\nplanner_file: planner.yaml\ndds:\n  profiles_file: " + profile.string() + "\n");
+  config_file_ = write_test_config(dir, stem, options.dds_profile, options.can_udp_address);
 
   out_ = dir / "out";
   const std::filesystem::path launcher =

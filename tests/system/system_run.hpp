@@ -68,6 +68,14 @@ class SystemRun {
 // all have its react.yaml. With `signal` (e.g. SIGKILL) each of them gets it.
 int processes_using(const std::filesystem::path& file, int signal = 0);
 
+// Writes the configuration SystemRun runs with into `dir` (which must exist): react.yaml, the
+// seven robots' fleet.yaml on user-space buses named `stem`-canN (to `can_udp_address`, empty:
+// loopback), planner.yaml, the DDS profile `dds_profile` (empty: config/dds/udp_only.xml).
+// Returns the path of react.yaml.
+std::filesystem::path write_test_config(const std::filesystem::path& dir, const std::string& stem,
+                                        const std::filesystem::path& dds_profile = {},
+                                        const std::string& can_udp_address = {});
+
 // A whole run: SystemRun, waiting at most the scenario's duration plus two minutes.
 SystemRunResult run_system(const SystemRunOptions& options);
 

@@ -60,6 +60,7 @@ struct AgentNodeOptions {
 // Counters since start, for the log at shutdown and for benchmarks.
 struct AgentCounters {
   std::uint64_t planning_cycles = 0;
+  std::uint64_t planning_wakeups = 0;  // planning loop cycles, idle ones too (the watchdog's)
   std::uint64_t planning_deadline_misses = 0;  // cycles that started a period or more late
   std::uint64_t safety_fallbacks = 0;          // plans that were not the optimised candidate
   std::uint64_t plans_sent = 0;                // new plans beyond the publication tolerance

@@ -1,0 +1,2 @@
+# react_app_tests: the systemd notifications (a notify socket the test owns).
+react_test(react_app_tests SOURCES service_test.cpp DEPS react_app react_test_support LABELS app)
