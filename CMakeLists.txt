@@ -10,6 +10,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# `cmake --install` and cpack package what is built and do not build first (deploy/: the
+# package test runs cpack while the other tests run).
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 
 option(REACT_WERROR "Treat warnings in project code as errors" ON)
 
@@ -46,3 +49,4 @@ add_subdirectory(manager)
 add_subdirectory(sim_bridge)
 add_subdirectory(tools)
 add_subdirectory(tests)
+add_subdirectory(deploy)

@@ -19,10 +19,10 @@ react_test(react_system_tests
   LABELS system
   RESOURCE_LOCK dds_domain)
 
-# react_service_tests: each process as a systemd Type=notify service (READY=1, the watchdog,
-# STOPPING=1) on a notify socket of the test's own.
+# react_service_tests: deploy/systemd: the units (systemd-analyze verify) and each process as a
+# Type=notify service (READY=1, the watchdog, STOPPING=1) on a notify socket of the test's own.
 react_test(react_service_tests
-  SOURCES service_test.cpp
+  SOURCES service_test.cpp units_test.cpp
   DEPS react_system_run react_test_support
   LABELS system)
 
