@@ -19,11 +19,12 @@ react_test(react_system_tests
   LABELS system
   RESOURCE_LOCK dds_domain)
 
-# react_service_tests: deploy/systemd: the units (systemd-analyze verify) and each process as a
-# Type=notify service (READY=1, the watchdog, STOPPING=1) on a notify socket of the test's own.
+# react_service_tests: deploy/: the systemd units (systemd-analyze verify), each process as a
+# Type=notify service (READY=1, the watchdog, STOPPING=1) on a notify socket of the test's own,
+# the Debian package, and the compose files against tools/launch/run_simulation.sh.
 react_test(react_service_tests
-  SOURCES service_test.cpp units_test.cpp
-  DEPS react_system_run react_test_support
+  SOURCES service_test.cpp units_test.cpp compose_test.cpp
+  DEPS react_system_run react_test_support react_config yaml-cpp
   LABELS system)
 
 # react_cli_tests: every executable's --help, --version, --config and --log-level, and bad

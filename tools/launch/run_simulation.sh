@@ -29,6 +29,10 @@
 #   --cut-agent ID:AT:FOR
 #                      fault injection (with --netns): robot ID's agent's link down AT seconds
 #                      after the start, up again FOR seconds later (its DDS and its CAN bus)
+#   --print-commands   print each process's host name and command line, one per line
+#                      ("agent3 /path/react_agent --config ... --robot-id 3"), and exit
+#                      without starting anything (tests/system/compose_test.cpp compares
+#                      them with deploy/docker)
 #   --netns PREFIX     run every process in its own network namespace (needs root and `ip`),
 #                      joined by veth pairs to one bridge on PREFIX.0/24 (e.g. 10.77.0), with
 #                      UDP only between them: the topology of docker's bridge network, as
@@ -60,6 +64,7 @@ kill_agent=""
 kill_manager=""
 pause_bridge=""
 cut_agent=""
+print_commands=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     -h|--help) usage; exit 0 ;;
@@ -76,6 +81,7 @@ while [[ $# -gt 0 ]]; do
     --kill-agent) kill_agent="${2:?--kill-agent needs ID:AT[:BACK]}"; shift 2 ;;
     --kill-manager) kill_manager="${2:?--kill-manager needs AT[:BACK]}"; shift 2 ;;
     --netns) netns="${2:?--netns needs a subnet prefix like 10.77.0}"; shift 2 ;;
+    --print-commands) print_commands=1; shift ;;
     -*) die "unknown option $1 (see --help)" ;;
     *) [[ -z "$scenario" ]] || die "one scenario only (got '$scenario' and '$1')"; scenario="$1"; shift ;;
   esac
@@ -93,8 +99,25 @@ if [[ -n "$netns" ]]; then
   command -v ip >/dev/null || die "--netns needs ip (iproute2)"
 fi
 
-mkdir -p "$out/logs"
 robots="$("$bin/react_sim_bridge" --scenario "$scenario" --print-robots)"
+
+# Each process's command line: agent_command ID and manager_command set `argv`.
+common=(--config "$config" --log-level "$log_level")
+agent_command() { argv=("$bin/react_agent" "${common[@]}" --robot-id "$1"); }
+manager_command() {
+  argv=("$bin/react_manager" "${common[@]}" --scenario "$scenario" --state "$out/manager.state")
+}
+bridge_command=("$bin/react_sim_bridge" "${common[@]}" --scenario "$scenario" --output "$out"
+                --max-duration "$max_duration")
+[[ $render -eq 1 ]] && bridge_command+=(--render "$out")
+[[ $json -eq 1 ]] && bridge_command+=(--json)
+if [[ $print_commands -eq 1 ]]; then
+  echo "sim ${bridge_command[*]}"
+  manager_command; echo "manager ${argv[*]}"
+  for id in $robots; do agent_command "$id"; echo "agent$id ${argv[*]}"; done
+  exit 0
+fi
+mkdir -p "$out/logs"
 [[ -z "$pause_bridge" || "$pause_bridge" =~ ^[0-9.]+:[0-9.]+$ ]] ||
   die "--pause-bridge: want AT:FOR, got $pause_bridge"
 faults=0
@@ -170,11 +193,10 @@ trap cleanup EXIT
 trap 'exit 130' INT TERM
 [[ -z "$netns" ]] || setup_network
 
-common=(--config "$config" --log-level "$log_level")
 names=()  # names[k] is the process of pids[k]
 start_agent() {  # ID: one agent, its log appended to (a restarted agent's goes on); pid in $!
-  on_host "agent$1" "$bin/react_agent" "${common[@]}" --robot-id "$1" \
-    >>"$out/logs/agent_$1.log" 2>&1 &
+  agent_command "$1"
+  on_host "agent$1" "${argv[@]}" >>"$out/logs/agent_$1.log" 2>&1 &
 }
 start_agents() {
   local id
@@ -204,8 +226,8 @@ inject_kill() {
   done
 }
 start_manager() {  # its log appended to (a restarted manager's goes on); pid in $!
-  on_host manager "$bin/react_manager" "${common[@]}" --scenario "$scenario" \
-    --state "$out/manager.state" >>"$out/logs/manager.log" 2>&1 &
+  manager_command
+  on_host manager "${argv[@]}" >>"$out/logs/manager.log" 2>&1 &
 }
 start_first_manager() {  # a new run: no formation to resume
   rm -f "$out/manager.state"
@@ -213,10 +235,7 @@ start_first_manager() {  # a new run: no formation to resume
   start_manager
   pids+=($!); names+=("react_manager")
 }
-bridge=(on_host sim "$bin/react_sim_bridge" "${common[@]}" --scenario "$scenario" --output "$out"
-        --max-duration "$max_duration")
-[[ $render -eq 1 ]] && bridge+=(--render "$out")
-[[ $json -eq 1 ]] && bridge+=(--json)
+bridge=(on_host sim "${bridge_command[@]}")
 printf 'run_simulation: %s with robots %s%s (logs in %s/logs)\n' "$scenario" "$robots" \
   "${netns:+, one network namespace each on $netns.0/24}" "$out" >&2
 
