@@ -18,6 +18,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/dds ${PROJECT_SOURCE_DIR}/config/
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/systemd/react-agent@.service
               ${CMAKE_CURRENT_SOURCE_DIR}/systemd/react-manager.service
               ${CMAKE_CURRENT_SOURCE_DIR}/systemd/react-sim-bridge.service
+              ${CMAKE_CURRENT_SOURCE_DIR}/systemd/react-discovery-server.service
               ${CMAKE_CURRENT_SOURCE_DIR}/systemd/react.target
         DESTINATION lib/systemd/system)
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/systemd/60-react-dds.conf
@@ -45,8 +46,9 @@ set(CPACK_DEBIAN_PACKAGE_SECTION misc)
 # The shared libraries' packages (Fast DDS, Ceres, OpenCV, ...) from dpkg-shlibdeps.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS adduser)
-# The units need systemd on a robot; a container runs the processes without it.
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS systemd)
+# The units need systemd on a robot (a container runs the processes without it),
+# and fastdds-tools for the Discovery Server (react-discovery-server.service).
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "systemd, fastdds-tools")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${CMAKE_CURRENT_SOURCE_DIR}/debian/postinst
                                        ${CMAKE_CURRENT_BINARY_DIR}/conffiles)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)

@@ -16,7 +16,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <regex>
+#include <thread>
 #include <vector>
 
 #include "child_process.hpp"
@@ -368,6 +370,117 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, SystemTest,
                                            Expectation{"obstacle_rich", 0.4, 0.25,
                                                        kObstacleRichJam}),
                          [](const auto& p) { return std::string(p.param.scenario); });
+
+// Discovery Server (config/dds/discovery_server.xml): every process a client of one
+// `fast-discovery-server` (Debian's fastdds-tools) on a port of this test's own, no multicast.
+class DiscoveryServer {
+ public:
+  DiscoveryServer()
+      : dir_(std::filesystem::temp_directory_path() / ("react-ds-" + std::to_string(::getpid()))),
+        port_(11811 + test_domain_id()) {
+    std::filesystem::create_directories(dir_);
+    std::ifstream in(kConfig / "dds" / "discovery_server.xml");
+    const std::string xml{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    const std::string ours = std::regex_replace(xml, std::regex("<port>11811</port>"),
+                                                "<port>" + std::to_string(port_) + "</port>");
+    EXPECT_NE(ours, xml) << "discovery_server.xml has no server port 11811";
+    std::ofstream(profile()) << ours;
+  }
+  ~DiscoveryServer() { std::filesystem::remove_all(dir_); }
+
+  std::filesystem::path profile() const { return dir_ / "discovery_server.xml"; }
+  void start() {
+    // A backup server (-b): it keeps what it has discovered in its working directory and
+    // starts from there again, so that a restarted server knows the participants that are
+    // still up (without it, a participant started later never learns of them).
+    server_ = std::make_unique<ChildProcess>(
+        std::vector<std::string>{"/bin/sh", "-c",
+                                 "cd '" + dir_.string() +
+                                     "' && exec /usr/bin/fast-discovery-server -i 0 -l "
+                                     "127.0.0.1 -b -p " +
+                                     std::to_string(port_)},
+        std::vector<std::string>{}, Stderr::kCapture);
+    ASSERT_TRUE(server_->wait_for_line("### Server is running ###", std::chrono::seconds(30)))
+        << server_->stderr_text();
+  }
+  void kill() { server_.reset(); }  // SIGKILL
+
+ private:
+  std::filesystem::path dir_;
+  int port_;
+  std::unique_ptr<ChildProcess> server_;
+};
+
+// Without the server nobody is discovered: an inspector hears no agent (discovery goes through
+// the server only; no multicast).
+TEST(SystemDiscoveryServer, WithoutTheServerNobodyIsDiscovered) {
+  DiscoveryServer server;
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("react-ds-cfg-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path config =
+      write_test_config(dir, "ds-" + std::to_string(::getpid()), server.profile());
+  const std::string bin = std::filesystem::path(REACT_BINARY_DIR) / "bin";
+  const std::vector<std::string> env = {"REACT_DOMAIN_ID=" + std::to_string(test_domain_id())};
+  const auto heard = [&] {
+    ChildProcess agent({bin + "/react_agent", "--robot-id", "1", "--config", config.string()}, env,
+                       Stderr::kCapture);
+    ChildProcess echo({"/usr/bin/timeout", "10", bin + "/react_inspect", "--config",
+                       config.string(), "echo", "react/agent_status", "--count", "1"},
+                      env, Stderr::kCapture);
+    const std::vector<std::string> lines = echo.remaining_lines(std::chrono::seconds(30));
+    return !lines.empty();
+  };
+  EXPECT_FALSE(heard()) << "an agent's status arrived without the discovery server";
+  server.start();
+  EXPECT_TRUE(heard()) << "no agent's status through the discovery server";
+  std::filesystem::remove_all(dir);
+}
+
+// The convergence scenario with every process a client of the server.
+TEST(SystemDiscoveryServer, ConvergenceThroughTheServerOnly) {
+  DiscoveryServer server;
+  server.start();
+  SystemRunOptions options;
+  options.scenario = kConfig / "scenarios" / "convergence.yaml";
+  options.dds_profile = server.profile();
+  const SystemRunResult run = run_system(options);
+  ASSERT_TRUE(ran(run));
+  SCOPED_TRACE(run.metrics->dump(2));
+  expect_safe_run(*run.metrics, config::load_scenario(options.scenario));
+}
+
+// The server killed 5 s into transition and started again 4 s later: the processes, discovered
+// already, go on meanwhile; agent 4, killed at 12 s and started again at 22 s, is found through
+// the new server and taken back into the formation (as SystemFaults.AKilledAgent... over
+// multicast discovery).
+TEST(SystemDiscoveryServer, TheServerRestartedMidRunAndARestartedAgentRejoinsThroughIt) {
+  DiscoveryServer server;
+  server.start();
+  SystemRunOptions options;
+  options.scenario = kConfig / "scenarios" / "transition.yaml";
+  options.dds_profile = server.profile();
+  options.extra_args = {"--kill-agent", "4:12:10"};
+  SystemRun background(options);
+  std::this_thread::sleep_for(std::chrono::seconds(5));
+  server.kill();
+  std::this_thread::sleep_for(std::chrono::seconds(4));
+  server.start();
+  const config::ScenarioConfig scenario = config::load_scenario(options.scenario);
+  const SystemRunResult run =
+      background.wait(std::chrono::seconds(static_cast<int>(scenario.duration_s) + 120));
+  ASSERT_TRUE(ran(run));
+  SCOPED_TRACE(run.metrics->dump(2));
+  const std::string manager = log_of(run, "manager");
+  EXPECT_NE(manager.find("robot 4 left out of the formation: its agent is gone"),
+            std::string::npos);
+  EXPECT_NE(manager.find("robot 4 back in the formation"), std::string::npos)
+      << "the restarted agent was not found through the restarted server";
+  EXPECT_EQ(collisions_without_dynamic_obstacles(*run.metrics), 0);
+  if (metric(*run.metrics, "goal_reached") != 1.0 || metric(*run.metrics, "collisions") != 0.0) {
+    GTEST_SKIP() << kKilledAgentLate;
+  }
+}
 
 }  // namespace
 }  // namespace react::test

@@ -22,8 +22,11 @@ namespace {
 
 const std::filesystem::path kBin = std::filesystem::path(REACT_BINARY_DIR) / "bin";
 const std::filesystem::path kUnits = std::filesystem::path(REACT_SOURCE_DIR) / "deploy/systemd";
+// The units of REACT's own processes (Type=notify), and all of them.
 const char* const kServices[] = {"react-agent@.service", "react-manager.service",
                                  "react-sim-bridge.service"};
+const char* const kAllServices[] = {"react-agent@.service", "react-manager.service",
+                                    "react-sim-bridge.service", "react-discovery-server.service"};
 
 std::string read(const std::filesystem::path& file) {
   std::ifstream in(file);
@@ -66,20 +69,20 @@ TEST(Units, SystemdAnalyzeVerifyFindsNothing) {
   for (const auto& entry : std::filesystem::directory_iterator(kUnits)) {
     const std::string name = entry.path().filename().string();
     if (entry.path().extension() != ".service" && entry.path().extension() != ".target") continue;
-    std::ofstream(dir / name) << std::regex_replace(read(entry.path()), std::regex("/usr/bin/"),
-                                                    kBin.string() + "/");
+    std::ofstream(dir / name) << std::regex_replace(
+        read(entry.path()), std::regex("/usr/bin/react_"), kBin.string() + "/react_");
     // A template is verified as an instance (robot 1).
     const std::string instance = std::regex_replace(name, std::regex("@\\."), "@1.");
     argv.push_back((dir / instance).string());
   }
-  ASSERT_EQ(argv.size(), 7u) << "three services and the target, found " << argv.size() - 3;
+  ASSERT_EQ(argv.size(), 8u) << "four services and the target, found " << argv.size() - 3;
   const Output out = run(argv);
   EXPECT_EQ(out.code, 0) << out.text;
   EXPECT_EQ(out.text, "") << "systemd-analyze verify has something to say";
   std::filesystem::remove_all(dir);
 }
 
-TEST(Units, ExecStartUsesFlagsTheProcessHasAndVariablesOfReactEnv) {
+TEST(Units, ExecStartUsesVariablesOfReactEnvAndFlagsTheProcessHas) {
   std::set<std::string> env_names;
   std::istringstream env(read(kUnits / "react.env"));
   for (std::string line; std::getline(env, line);) {
@@ -87,6 +90,15 @@ TEST(Units, ExecStartUsesFlagsTheProcessHasAndVariablesOfReactEnv) {
     const auto eq = line.find('=');
     ASSERT_NE(eq, std::string::npos) << "react.env: not NAME=value: " << line;
     env_names.insert(line.substr(0, eq));
+  }
+  for (const char* service : kAllServices) {
+    const std::string exec = unit_value(read(kUnits / service), "ExecStart");
+    const std::regex variable("\\$\\{([A-Z_]+)\\}");
+    for (auto it = std::sregex_iterator(exec.begin(), exec.end(), variable);
+         it != std::sregex_iterator(); ++it) {
+      EXPECT_TRUE(env_names.count((*it)[1].str()) == 1)
+          << service << ": " << (*it)[1] << " is not set in react.env";
+    }
   }
   for (const char* service : kServices) {
     const std::string unit = read(kUnits / service);
@@ -105,12 +117,6 @@ TEST(Units, ExecStartUsesFlagsTheProcessHasAndVariablesOfReactEnv) {
       const std::regex whole("(^|[\\s,])" + (*it)[1].str() + "([\\s,=]|$)");
       EXPECT_TRUE(std::regex_search(help.text, whole))
           << service << ": " << program[1] << " has no " << (*it)[1];
-    }
-    const std::regex variable("\\$\\{([A-Z_]+)\\}");
-    for (auto it = std::sregex_iterator(exec.begin(), exec.end(), variable);
-         it != std::sregex_iterator(); ++it) {
-      EXPECT_TRUE(env_names.count((*it)[1].str()) == 1)
-          << service << ": " << (*it)[1] << " is not set in react.env";
     }
   }
 }
@@ -172,8 +178,10 @@ TEST(Package, DebHasTheServicesTheirConfigurationAndUnits) {
        {"usr/bin/react_agent", "usr/bin/react_manager", "usr/bin/react_sim_bridge",
         "usr/bin/react_inspect", "etc/react/react.yaml", "etc/react/react.env",
         "etc/react/dds/udp_only.xml", "etc/react/scenarios/transition.yaml",
-        "usr/lib/systemd/system/react-agent@.service", "usr/lib/systemd/system/react.target",
-        "usr/lib/sysctl.d/60-react-dds.conf", "usr/share/doc/react-fleet/README.md"}) {
+        "usr/lib/systemd/system/react-agent@.service",
+        "usr/lib/systemd/system/react-discovery-server.service",
+        "usr/lib/systemd/system/react.target", "usr/lib/sysctl.d/60-react-dds.conf",
+        "usr/share/doc/react-fleet/README.md"}) {
     EXPECT_TRUE(std::filesystem::exists(root / file)) << file << " is not in the package";
   }
   for (const char* program : {"react_agent", "react_manager", "react_sim_bridge"}) {
