@@ -23,6 +23,9 @@ install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/systemd/react-agent@.service
         DESTINATION lib/systemd/system)
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/systemd/60-react-dds.conf
         DESTINATION lib/sysctl.d)
+# DDS Security's files are made on the operator's machine (README, "DDS Security").
+install(PROGRAMS ${CMAKE_CURRENT_SOURCE_DIR}/security/make_security.sh
+        DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/react-fleet)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/configuration.md
         DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/react-fleet)
 

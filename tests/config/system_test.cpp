@@ -71,10 +71,25 @@ TEST(System, ProfilesFileMustExist) {
             "(line 4, column 22)");
 }
 
+// dds.security: a directory that exists (deploy/security/make_security.sh's output).
+TEST(System, SecurityIsAnExistingDirectory) {
+  EXPECT_FALSE(parse_system(system_yaml(""), "r").dds.security.has_value());
+  const SystemConfig system =
+      parse_system(system_yaml("dds: {security: " + config_dir().string() + "}\n"), "r");
+  ASSERT_TRUE(system.dds.security.has_value());
+  EXPECT_EQ(*system.dds.security, config_dir());
+  EXPECT_EQ(system_error("dds: {security: nowhere/security}\n"),
+            "react.yaml: dds.security: directory does not exist: nowhere/security "
+            "(line 4, column 17)");
+  const std::string file = (config_dir() / "fleet.yaml").string();
+  EXPECT_EQ(system_error("dds: {security: " + file + "}\n"),
+            "react.yaml: dds.security: not a directory: " + file + " (line 4, column 17)");
+}
+
 TEST(System, UnknownKey) {
   EXPECT_EQ(system_error("dds: {domain: 3}\n"),
             "react.yaml: dds.domain: unknown key (expected one of: domain_id, profiles_file, "
-            "participant_profile) (line 4, column 7)");
+            "participant_profile, security) (line 4, column 7)");
   EXPECT_EQ(system_error("scenario_file: x.yaml\n"),
             "react.yaml: scenario_file: unknown key (expected one of: fleet_file, vehicle_file, "
             "planner_file, dds) (line 4, column 1)");

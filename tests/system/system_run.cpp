@@ -65,7 +65,8 @@ std::string tail_of(const std::filesystem::path& file, std::size_t lines) {
 
 std::filesystem::path write_test_config(const std::filesystem::path& dir, const std::string& stem,
                                         const std::filesystem::path& dds_profile,
-                                        const std::string& can_udp_address) {
+                                        const std::string& can_udp_address,
+                                        const std::filesystem::path& security_dir) {
   write(dir / "fleet.yaml", fleet_yaml(stem, can_udp_address));
   const std::filesystem::path profile =
       dds_profile.empty() ? kSource / "config/dds/udp_only.xml" : dds_profile;
@@ -73,7 +74,8 @@ std::filesystem::path write_test_config(const std::filesystem::path& dir, const 
   const std::filesystem::path config_file = dir / "react.yaml";
   write(config_file,
         "fleet_file: fleet.yaml\nvehicle_file: " + (kSource / "config/vehicle.yaml").string() +
-            "\nplanner_file: planner.yaml\ndds:\n  profiles_file: " + profile.string() + "\n");
+            "\nplanner_file: planner.yaml\ndds:\n  profiles_file: " + profile.string() + "\n" +
+            (security_dir.empty() ? "" : "  security: " + security_dir.string() + "\n"));
   return config_file;
 }
 
@@ -83,7 +85,8 @@ SystemRun::SystemRun(const SystemRunOptions& options) {
       std::filesystem::temp_directory_path() / (stem + "-" + options.scenario.stem().string());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  config_file_ = write_test_config(dir, stem, options.dds_profile, options.can_udp_address);
+  config_file_ = write_test_config(dir, stem, options.dds_profile, options.can_udp_address,
+                                   options.security_dir);
 
   out_ = dir / "out";
   const std::filesystem::path launcher =

@@ -24,6 +24,8 @@ struct SystemRunOptions {
   std::vector<std::string> extra_args;  // passed to the launcher
   // The robots' UDP CAN buses go to this address (fleet.yaml can.udp_address); empty: loopback.
   std::string can_udp_address;
+  // react.yaml's dds.security (deploy/security/make_security.sh's directory); empty: off.
+  std::filesystem::path security_dir;
 };
 
 struct SystemRunResult {
@@ -70,11 +72,12 @@ int processes_using(const std::filesystem::path& file, int signal = 0);
 
 // Writes the configuration SystemRun runs with into `dir` (which must exist): react.yaml, the
 // seven robots' fleet.yaml on user-space buses named `stem`-canN (to `can_udp_address`, empty:
-// loopback), planner.yaml, the DDS profile `dds_profile` (empty: config/dds/udp_only.xml).
-// Returns the path of react.yaml.
+// loopback), planner.yaml, the DDS profile `dds_profile` (empty: config/dds/udp_only.xml),
+// DDS Security from `security_dir` (empty: off). Returns the path of react.yaml.
 std::filesystem::path write_test_config(const std::filesystem::path& dir, const std::string& stem,
                                         const std::filesystem::path& dds_profile = {},
-                                        const std::string& can_udp_address = {});
+                                        const std::string& can_udp_address = {},
+                                        const std::filesystem::path& security_dir = {});
 
 // A whole run: SystemRun, waiting at most the scenario's duration plus two minutes.
 SystemRunResult run_system(const SystemRunOptions& options);

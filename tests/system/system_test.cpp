@@ -25,7 +25,10 @@
 #include "react/config/planner.hpp"
 #include "react/config/scenario.hpp"
 #include "react/config/vehicle.hpp"
+#include "react/dds/publisher.hpp"
+#include "react/dds/subscriber.hpp"
 #include "react/experiment/experiment.hpp"
+#include "samples.hpp"
 #include "system_run.hpp"
 
 namespace react::test {
@@ -480,6 +483,123 @@ TEST(SystemDiscoveryServer, TheServerRestartedMidRunAndARestartedAgentRejoinsThr
   if (metric(*run.metrics, "goal_reached") != 1.0 || metric(*run.metrics, "collisions") != 0.0) {
     GTEST_SKIP() << kKilledAgentLate;
   }
+}
+
+// DDS Security (deploy/security/make_security.sh, react.yaml dds.security): the fleet's CA,
+// governance and one identity per process and robot, in a directory of this test's own.
+class FleetSecurity {
+ public:
+  FleetSecurity()
+      : dir_(std::filesystem::temp_directory_path() /
+             ("react-security-" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(dir_);
+    ChildProcess make(
+        {"/bin/bash",
+         (std::filesystem::path(REACT_SOURCE_DIR) / "deploy/security/make_security.sh").string(),
+         "--robots", "1 2 3 4 5 6 7", "--out", dir_.string()},
+        {}, Stderr::kCapture);
+    EXPECT_EQ(make.wait(std::chrono::seconds(120)), 0) << make.stderr_text();
+  }
+  ~FleetSecurity() { std::filesystem::remove_all(dir_); }
+
+  const std::filesystem::path& dir() const { return dir_; }
+  dds::SecurityFiles identity(const std::string& name) const {
+    dds::SecurityFiles files;
+    files.identity_ca = (dir_ / "ca.pem").string();
+    files.permissions_ca = files.identity_ca;
+    files.governance = (dir_ / "governance.p7s").string();
+    files.identity_certificate = (dir_ / name / "cert.pem").string();
+    files.private_key = (dir_ / name / "key.pem").string();
+    files.permissions = (dir_ / name / "permissions.p7s").string();
+    return files;
+  }
+
+ private:
+  std::filesystem::path dir_;
+};
+
+dds::ParticipantOptions test_participant(const std::string& name, int domain) {
+  dds::ParticipantOptions options;
+  options.name = name;
+  options.domain_id = domain;
+  options.profiles_file = (kConfig / "dds" / "udp_only.xml").string();
+  return options;
+}
+
+// An identity may create writers only for what its permissions grant (Fast DDS's access control
+// refuses the others): the inspector none, an agent no robot state (another robot's, or any),
+// only the manager a formation.
+TEST(SystemSecurity, AnIdentityWritesOnlyWhatItsPermissionsGrant) {
+  FleetSecurity security;
+  const int domain = test_domain_id();
+  dds::ParticipantOptions inspect = test_participant("inspect", domain);
+  inspect.security = security.identity("inspect");
+  dds::Participant inspector(inspect);
+  EXPECT_THROW(dds::Publisher<dds::FormationTopic>{inspector}, dds::DdsError);
+  EXPECT_NO_THROW(dds::Subscriber<dds::FormationTopic>{inspector});
+
+  dds::ParticipantOptions agent3 = test_participant("agent3", domain);
+  agent3.security = security.identity("agent3");
+  dds::Participant robot3(agent3);
+  EXPECT_THROW(dds::Publisher<dds::RobotStateTopic>{robot3}, dds::DdsError);
+  EXPECT_THROW(dds::Publisher<dds::FormationTopic>{robot3}, dds::DdsError);
+  EXPECT_NO_THROW(dds::Publisher<dds::TrajectoryTopic>{robot3});
+
+  dds::ParticipantOptions manager_options = test_participant("manager", domain);
+  manager_options.security = security.identity("manager");
+  dds::Participant manager(manager_options);
+  EXPECT_NO_THROW(dds::Publisher<dds::FormationTopic>{manager});
+  EXPECT_THROW(dds::Publisher<dds::RobotStateTopic>{manager}, dds::DdsError);
+}
+
+// Transition as processes with security on for every process: it runs as without. A participant
+// without credentials on the fleet's domain hears nothing and reaches nobody (its formation goes
+// nowhere; no agent takes it); one with the inspector's identity hears the robots.
+TEST(SystemSecurity, TransitionRunsSecuredAndAnOutsiderNeitherHearsNorSpeaks) {
+  FleetSecurity security;
+  SystemRunOptions options;
+  options.scenario = kConfig / "scenarios" / "transition.yaml";
+  options.security_dir = security.dir();
+  SystemRun background(options);
+
+  dds::ParticipantOptions inspect = test_participant("inspect", background.domain_id());
+  inspect.security = security.identity("inspect");
+  dds::Participant insider(inspect);
+  dds::Subscriber<dds::RobotStateTopic> heard(insider);
+  dds::Participant outsider(test_participant("outsider", background.domain_id()));
+  dds::Subscriber<dds::RobotStateTopic> overheard(outsider);
+  dds::Publisher<dds::FormationTopic> injected(outsider);
+
+  EXPECT_TRUE(heard.wait_for_writers(1, std::chrono::seconds(60)))
+      << "the inspector's identity hears no robot state";
+  bool insider_heard = false;
+  for (int i = 0; i < 600 && !insider_heard; ++i) {
+    insider_heard = !heard.latest_per_key().empty();
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_TRUE(insider_heard);
+  constexpr std::uint32_t kInjectedId = 999999;
+  EXPECT_FALSE(injected.wait_for_readers(1, std::chrono::seconds(5)))
+      << "a reader of the secured fleet matched a participant without credentials";
+  for (int i = 0; i < 20; ++i) {
+    injected.publish(make_formation(kInjectedId));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_EQ(overheard.statistics().matched_writers, 0);
+  EXPECT_TRUE(overheard.latest_per_key().empty()) << "a robot state reached an outsider";
+
+  const config::ScenarioConfig scenario = config::load_scenario(options.scenario);
+  const SystemRunResult run =
+      background.wait(std::chrono::seconds(static_cast<int>(scenario.duration_s) + 120));
+  ASSERT_TRUE(ran(run));
+  SCOPED_TRACE(run.metrics->dump(2));
+  for (int id = 1; id <= 7; ++id) {
+    EXPECT_EQ(log_of(run, "agent_" + std::to_string(id)).find(std::to_string(kInjectedId)),
+              std::string::npos)
+        << "agent " << id << " took the outsider's formation";
+  }
+  if (metric(*run.metrics, "goal_reached") != 1.0) GTEST_SKIP() << kTransitionCrossing;
+  expect_safe_run(*run.metrics, scenario);
 }
 
 }  // namespace

@@ -79,7 +79,26 @@ dds::ParticipantOptions participant_options(const config::SystemConfig& system, 
   options.domain_id = system.dds.domain_id;
   if (system.dds.profiles_file) options.profiles_file = system.dds.profiles_file->string();
   options.profile = system.dds.participant_profile;
+  if (system.dds.security) {
+    const std::filesystem::path& dir = *system.dds.security;
+    const std::filesystem::path own = dir / security_identity(options.name);
+    dds::SecurityFiles files;
+    files.identity_ca = (dir / "ca.pem").string();
+    files.permissions_ca = files.identity_ca;
+    files.governance = (dir / "governance.p7s").string();
+    files.identity_certificate = (own / "cert.pem").string();
+    files.private_key = (own / "key.pem").string();
+    files.permissions = (own / "permissions.p7s").string();
+    options.security = files;
+  }
   return options;
+}
+
+std::string security_identity(std::string_view participant_name) {
+  std::string identity(participant_name);
+  if (identity.rfind("react_", 0) == 0) identity.erase(0, 6);
+  std::erase(identity, '/');
+  return identity;
 }
 
 ShutdownSignal::ShutdownSignal() {

@@ -135,4 +135,20 @@ struct ExistingFile {
 
 inline ExistingFile existing_file() { return {}; }
 
+// A path naming an existing directory.
+struct ExistingDirectory {
+  std::optional<std::string> operator()(const std::filesystem::path& path) const {
+    std::error_code error;
+    if (std::filesystem::is_directory(path, error)) {
+      return std::nullopt;
+    }
+    if (std::filesystem::exists(path, error)) {
+      return "not a directory: " + path.string();
+    }
+    return "directory does not exist: " + path.string();
+  }
+};
+
+inline ExistingDirectory existing_directory() { return {}; }
+
 }  // namespace react::config::detail

@@ -21,6 +21,7 @@ SystemConfig read_system(const detail::Document& document) {
   dds.optional("domain_id", system.dds.domain_id, detail::in_closed(0, kMaxDdsDomainId));
   dds.optional("profiles_file", system.dds.profiles_file, detail::existing_file());
   dds.optional("participant_profile", system.dds.participant_profile, detail::not_empty());
+  dds.optional("security", system.dds.security, detail::existing_directory());
   dds.finish();
   root.finish();
 

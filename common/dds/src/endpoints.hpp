@@ -106,7 +106,8 @@ struct Publisher<Topic>::Impl final : public fdds::DataWriterListener {
                                                       fdds::StatusMask::all());
     if (writer == nullptr) {
       participant.release_topic(topic_name);
-      throw DdsError("cannot create a DDS writer for " + topic_name);
+      throw DdsError("cannot create a DDS writer for " + topic_name +
+                     participant.endpoint_hint("publish"));
     }
   }
 
@@ -289,7 +290,8 @@ struct Subscriber<Topic>::Impl final : public fdds::DataReaderListener {
     if (reader == nullptr) {
       if (filtered != nullptr) participant.participant->delete_contentfilteredtopic(filtered);
       participant.release_topic(topic_name);
-      throw DdsError("cannot create a DDS reader for " + topic_name);
+      throw DdsError("cannot create a DDS reader for " + topic_name +
+                     participant.endpoint_hint("subscribe to"));
     }
   }
 

@@ -82,6 +82,36 @@ void forget_type_description(const ProxyData& announced) {
   if (data.has_type_information()) data.type_information(fdds::xtypes::TypeInformation());
 }
 
+// The DDS Security plugins' properties (DDS Security 1.1, Fast DDS's builtin plugins) on `qos`.
+void enable_security(const SecurityFiles& files, fdds::DomainParticipantQos& qos) {
+  const std::pair<const char*, const std::string*> named[] = {
+      {"identity_ca", &files.identity_ca}, {"identity_certificate", &files.identity_certificate},
+      {"private_key", &files.private_key}, {"permissions_ca", &files.permissions_ca},
+      {"governance", &files.governance},   {"permissions", &files.permissions}};
+  for (const auto& [what, file] : named) {
+    if (!std::filesystem::is_regular_file(*file)) {
+      throw DdsError("dds.security: " + std::string(what) + " " + *file +
+                     ": no such file (deploy/security/make_security.sh makes them)");
+    }
+  }
+  const auto uri = [](const std::string& file) {
+    return "file://" + std::filesystem::absolute(file).string();
+  };
+  auto& properties = qos.properties().properties();
+  const auto set = [&properties](std::string name, std::string value) {
+    properties.emplace_back(std::move(name), std::move(value));
+  };
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(files.identity_ca));
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(files.identity_certificate));
+  set("dds.sec.auth.builtin.PKI-DH.private_key", uri(files.private_key));
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(files.permissions_ca));
+  set("dds.sec.access.builtin.Access-Permissions.governance", uri(files.governance));
+  set("dds.sec.access.builtin.Access-Permissions.permissions", uri(files.permissions));
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 }  // namespace
 
 void DiscoveryListener::on_participant_discovery(fdds::DomainParticipant* /*participant*/,
@@ -242,8 +272,11 @@ Participant::Participant(const ParticipantOptions& options, DiscoveryCallback on
     impl_->profile_used = options.profile;
   }
 
+  if (options.security) enable_security(*options.security, qos);
+
   impl_->domain_id = resolve_domain_id(options.domain_id, std::getenv("REACT_DOMAIN_ID"));
   impl_->name = options.name;
+  impl_->secured = options.security.has_value();
   qos.name(options.name);
 
   if (const auto warning = receive_buffer_warning(requested_receive_buffer(qos), read_rmem_max())) {
@@ -253,7 +286,11 @@ Participant::Participant(const ParticipantOptions& options, DiscoveryCallback on
                                                    fdds::StatusMask::none());
   if (impl_->participant == nullptr) {
     throw DdsError("cannot create DDS participant '" + options.name + "' on domain " +
-                   std::to_string(impl_->domain_id));
+                   std::to_string(impl_->domain_id) +
+                   (options.security ? " with DDS Security (see the Fast DDS log above: a "
+                                       "certificate, key or signed document that does not match "
+                                       "the CA, or expired permissions)"
+                                     : ""));
   }
   if (impl_->participant->register_content_filter_factory(
           kRobotFilterClass, &impl_->robot_filters) != ReturnCode_t::RETCODE_OK) {

@@ -56,6 +56,15 @@ struct Participant::Impl {
   int domain_id = 0;
   std::string name;
   std::string profile_used;
+  bool secured = false;  // DDS Security on (ParticipantOptions::security)
+
+  // Why an endpoint may not have been created, for its error: "" or, with security on, that
+  // the permissions may not grant it.
+  std::string endpoint_hint(const char* what) const {
+    return secured ? std::string(" (DDS Security: identity '") + name + "' may not be allowed to " +
+                         what + " it; see the Fast DDS log above)"
+                   : std::string();
+  }
 
   // Returns the topic `topic_name` with type `type`, creating (and registering the type) on
   // first use; every acquire is matched by a release. Throws DdsError.

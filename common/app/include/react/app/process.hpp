@@ -43,7 +43,12 @@ std::optional<config::SystemConfig> start_process(std::string_view process,
 TimeNs system_now();
 
 // The participant react.yaml's dds: section describes, named `name` (e.g. "react_agent/3").
+// With dds.security, its identity is DIR/security_identity(name) (deploy/security).
 dds::ParticipantOptions participant_options(const config::SystemConfig& system, std::string name);
+
+// The DDS Security identity of a participant: its name without "react_" and "/"
+// ("react_agent/3": "agent3", "react_manager": "manager").
+std::string security_identity(std::string_view participant_name);
 
 // SIGINT and SIGTERM as a shutdown request, without a signal handler or global state: the
 // constructor blocks both signals in the calling thread, so create it in main() before any

@@ -26,6 +26,10 @@ struct DdsSettings {
   std::optional<std::filesystem::path> profiles_file;
   // participant_profile: profile name in that file, non-empty; default "react_participant".
   std::string participant_profile = "react_participant";
+  // security: DDS Security on for every process; the directory deploy/security/make_security.sh
+  // wrote (the CA, the governance and one directory per identity), resolved against
+  // react.yaml's directory, must exist; default none (security off).
+  std::optional<std::filesystem::path> security;
 
   bool operator==(const DdsSettings&) const = default;
 };

@@ -26,6 +26,18 @@ class DdsError : public std::runtime_error {
 //        DEFAULT_FASTRTPS_PROFILES.xml in the working directory, or one an earlier
 //        participant of this process loaded); else Fast DDS's defaults (UDPv4 + shared
 //        memory, multicast discovery).
+// DDS Security with Fast DDS's built-in plugins (PKI-DH authentication, Access-Permissions,
+// AES-GCM-GMAC cryptography): the files of one identity, as deploy/security/make_security.sh
+// writes them. Paths; each must exist.
+struct SecurityFiles {
+  std::string identity_ca;           // the CA that signed every identity (ca.pem)
+  std::string identity_certificate;  // this participant's certificate (NAME/cert.pem)
+  std::string private_key;           // its private key (NAME/key.pem)
+  std::string permissions_ca;        // the CA that signed the documents (ca.pem)
+  std::string governance;            // the domain's rules (governance.p7s)
+  std::string permissions;           // what this identity may publish and read (permissions.p7s)
+};
+
 // The participant must outlive its publishers and subscribers (destroying it first aborts).
 struct ParticipantOptions {
   // Participant name shown by discovery tools, e.g. "react_agent/3".
@@ -37,6 +49,9 @@ struct ParticipantOptions {
   // Name of the <participant profile_name="..."> to use. Required to exist in `profiles_file`
   // when that is set; optional in an environment-provided file.
   std::string profile = "react_participant";
+  // DDS Security; none: off. With it the participant authenticates, may only publish and read
+  // what its permissions grant, and talks only to participants of the same CA.
+  std::optional<SecurityFiles> security;
 };
 
 // Resolves the domain id: `configured`, else `environment` (the value of REACT_DOMAIN_ID, may
