@@ -76,5 +76,17 @@ TEST(DomainId, InvalidValuesAreClearErrors) {
   EXPECT_THROW(resolve_domain_id(std::nullopt, "300"), DdsError);
 }
 
+// The robot an agent's DDS Security identity stands for (deploy/security: agentN).
+TEST(RobotOfIdentity, OnlyAnAgentsIdentityHasARobot) {
+  EXPECT_EQ(robot_of_identity("agent3"), RobotId{3});
+  EXPECT_EQ(robot_of_identity("agent12"), RobotId{12});
+  EXPECT_FALSE(robot_of_identity("agent"));
+  EXPECT_FALSE(robot_of_identity("agent03"));
+  EXPECT_FALSE(robot_of_identity("agent3x"));
+  EXPECT_FALSE(robot_of_identity("manager"));
+  EXPECT_FALSE(robot_of_identity("sim_bridge"));
+  EXPECT_FALSE(robot_of_identity(""));
+}
+
 }  // namespace
 }  // namespace react::dds

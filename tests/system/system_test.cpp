@@ -552,6 +552,35 @@ TEST(SystemSecurity, AnIdentityWritesOnlyWhatItsPermissionsGrant) {
   EXPECT_THROW(dds::Publisher<dds::RobotStateTopic>{manager}, dds::DdsError);
 }
 
+// An agent's identity may write only its own robot's samples: a reader with security on
+// rejects robot 4's trajectory from agent 3's identity (kOtherRobotsIdentity) and takes robot
+// 3's.
+TEST(SystemSecurity, ARobotsTrajectoryFromAnotherRobotsIdentityIsRefused) {
+  FleetSecurity security;
+  const int domain = test_domain_id();
+  dds::ParticipantOptions agent3 = test_participant("agent3", domain);
+  agent3.security = security.identity("agent3");
+  dds::ParticipantOptions inspect = test_participant("inspect", domain);
+  inspect.security = security.identity("inspect");
+  dds::Participant writer_side(agent3);
+  dds::Participant reader_side(inspect);
+  dds::Publisher<dds::TrajectoryTopic> trajectories(writer_side);
+  dds::Subscriber<dds::TrajectoryTopic> received(reader_side);
+  ASSERT_TRUE(trajectories.wait_for_readers(1, std::chrono::seconds(30)));
+  std::uint64_t seq = 0;
+  for (int i = 0; i < 300; ++i) {
+    trajectories.publish(make_trajectory(3, ++seq));
+    trajectories.publish(make_trajectory(4, seq));
+    const dds::SubscriberStatistics stats = received.statistics();
+    if (stats.accepted > 0 && stats.rejected[dds::RejectReason::kOtherRobotsIdentity] > 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  const dds::SubscriberStatistics stats = received.statistics();
+  EXPECT_GT(stats.rejected[dds::RejectReason::kOtherRobotsIdentity], 0u);
+  EXPECT_TRUE(received.latest(3).has_value()) << "agent 3's own trajectory was not taken";
+  EXPECT_FALSE(received.latest(4).has_value()) << "robot 4's trajectory from agent 3 was taken";
+}
+
 // Transition as processes with security on for every process: it runs as without. A participant
 // without credentials on the fleet's domain hears nothing and reaches nobody (its formation goes
 // nowhere; no agent takes it); one with the inspector's identity hears the robots.

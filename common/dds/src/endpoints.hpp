@@ -325,6 +325,9 @@ struct Subscriber<Topic>::Impl final : public fdds::DataReaderListener {
       if (!info.valid_data) continue;  // instance state changes: see liveliness and matching
       std::optional<Rejection> rejection = convert_checked(buffer, options.roster, scratch);
       const RobotId key = Topic::key(scratch);
+      if (!rejection && Topic::kKeyed && participant.secured) {
+        rejection = check_writer_identity(info, key);
+      }
       if (!rejection &&
           !gate.accept(key, detail::writer_id(info.publication_handle), Topic::sequence(scratch))) {
         rejection = Rejection{RejectReason::kOutOfOrder,
@@ -345,6 +348,17 @@ struct Subscriber<Topic>::Impl final : public fdds::DataReaderListener {
       }
       if (options.on_sample) options.on_sample(scratch);
     }
+  }
+
+  // With DDS Security an agent's identity may write only its own robot's samples.
+  std::optional<Rejection> check_writer_identity(const fdds::SampleInfo& info, RobotId key) const {
+    Identities::Prefix prefix{};
+    std::copy_n(info.sample_identity.writer_guid().guidPrefix.value, prefix.size(), prefix.begin());
+    const std::string identity = participant.discovery.identities.of(prefix);
+    const std::optional<RobotId> robot = robot_of_identity(identity);
+    if (!robot || *robot == key) return std::nullopt;
+    return Rejection{RejectReason::kOtherRobotsIdentity,
+                     "robot " + std::to_string(key) + " written by identity " + identity};
   }
 
   void on_subscription_matched(fdds::DataReader*,

@@ -114,8 +114,38 @@ void enable_security(const SecurityFiles& files, fdds::DomainParticipantQos& qos
 
 }  // namespace
 
+// The CN of the subject name in the participant's identity token ("dds.cert.sn" of its
+// certificate, "/O=REACT fleet/CN=agent3" or "CN=agent3,O=REACT fleet"), "" without one. Fast
+// DDS reports a participant with security on once its authentication (PKI-DH) has succeeded.
+std::string identity_of(const rtps::ParticipantProxyData& data) {
+  for (const rtps::Property& property : data.identity_token_.properties()) {
+    if (property.name() != "dds.cert.sn") continue;
+    const std::string& subject = property.value();
+    for (std::size_t at = subject.find("CN="); at != std::string::npos;
+         at = subject.find("CN=", at + 3)) {
+      if (at != 0 && subject[at - 1] != '/' && subject[at - 1] != ',' && subject[at - 1] != ' ') {
+        continue;
+      }
+      const std::size_t begin = at + 3;
+      const std::size_t end = subject.find_first_of("/,", begin);
+      return subject.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+    }
+  }
+  return "";
+}
+
 void DiscoveryListener::on_participant_discovery(fdds::DomainParticipant* /*participant*/,
                                                  rtps::ParticipantDiscoveryInfo&& info) {
+  Identities::Prefix prefix{};
+  std::copy_n(info.info.m_guid.guidPrefix.value, prefix.size(), prefix.begin());
+  if (info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ||
+      info.status == rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT) {
+    if (std::string identity = identity_of(info.info); !identity.empty()) {
+      identities.set(prefix, std::move(identity));
+    }
+  } else {
+    identities.erase(prefix);
+  }
   if (!on_discovery_) return;
   DiscoveryEvent event;
   switch (info.status) {

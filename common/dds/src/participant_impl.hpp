@@ -1,5 +1,7 @@
 #pragma once
 
+#include <array>
+
 // Internal: the Fast DDS side of a Participant, shared by publishers and subscribers.
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -25,8 +27,35 @@ namespace fdds = eprosima::fastdds::dds;
 // Every participant's listener (for discovery only: its status mask is empty). It drops the
 // type descriptions remote endpoints announce before Fast DDS acts on them (participant.hpp),
 // and reports discovery to the participant's DiscoveryCallback.
+// The DDS Security identity of each remote participant (the CN of its authenticated
+// certificate, "agent3"), by its GUID prefix: kept from its discovery to its removal, read by the
+// subscribers (kOtherRobotsIdentity). Thread-safe.
+class Identities {
+ public:
+  using Prefix = std::array<std::uint8_t, 12>;
+  void set(const Prefix& prefix, std::string identity) {
+    std::lock_guard lock(mutex_);
+    by_prefix_[prefix] = std::move(identity);
+  }
+  void erase(const Prefix& prefix) {
+    std::lock_guard lock(mutex_);
+    by_prefix_.erase(prefix);
+  }
+  std::string of(const Prefix& prefix) const {  // "" if unknown
+    std::lock_guard lock(mutex_);
+    const auto it = by_prefix_.find(prefix);
+    return it == by_prefix_.end() ? std::string() : it->second;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<Prefix, std::string> by_prefix_;
+};
+
 class DiscoveryListener final : public fdds::DomainParticipantListener {
  public:
+  Identities identities;  // filled on participant discovery
+
   explicit DiscoveryListener(DiscoveryCallback on_discovery)
       : on_discovery_(std::move(on_discovery)) {}
 

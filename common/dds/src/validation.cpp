@@ -1,6 +1,7 @@
 #include "react/dds/validation.hpp"
 
 #include <algorithm>
+#include <charconv>
 
 namespace react::dds {
 
@@ -22,8 +23,23 @@ std::string_view to_string(RejectReason reason) {
       return "invalid enum value";
     case RejectReason::kOutOfOrder:
       return "out-of-order sequence number";
+    case RejectReason::kOtherRobotsIdentity:
+      return "written by another robot's identity";
   }
   return "unknown reason";
+}
+
+std::optional<RobotId> robot_of_identity(std::string_view identity) {
+  constexpr std::string_view kAgent = "agent";
+  if (identity.size() <= kAgent.size() || identity.substr(0, kAgent.size()) != kAgent) {
+    return std::nullopt;
+  }
+  RobotId id = 0;
+  const char* first = identity.data() + kAgent.size();
+  const char* last = identity.data() + identity.size();
+  const auto [end, error] = std::from_chars(first, last, id);
+  if (error != std::errc() || end != last || *first == '0') return std::nullopt;
+  return id;
 }
 
 std::uint64_t RejectionCounts::total() const {

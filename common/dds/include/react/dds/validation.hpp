@@ -27,10 +27,16 @@ enum class RejectReason : std::uint8_t {
   kOutOfRange,           // a number outside its documented range
   kInvalidEnum,          // an enum value or flag bit the receiver does not know
   kOutOfOrder,           // a sequence number not above the last one from the same writer
+  kOtherRobotsIdentity,  // with DDS Security: a robot's sample written by another robot's agent
 };
-inline constexpr std::size_t kRejectReasonCount = 8;
+inline constexpr std::size_t kRejectReasonCount = 9;
 
 std::string_view to_string(RejectReason reason);
+
+// The robot whose agent a DDS Security identity is ("agent3": 3, deploy/security), if it is
+// one; a reader with security on accepts a robot's samples from an agent's identity only when
+// they are that agent's robot's (kOtherRobotsIdentity).
+std::optional<RobotId> robot_of_identity(std::string_view identity);
 
 // A rejected sample: the reason (for counting) and what exactly was wrong (for the log).
 struct Rejection {
