@@ -496,7 +496,8 @@ class FleetSecurity {
     ChildProcess make(
         {"/bin/bash",
          (std::filesystem::path(REACT_SOURCE_DIR) / "deploy/security/make_security.sh").string(),
-         "--robots", "1 2 3 4 5 6 7", "--out", dir_.string()},
+         "--robots", "1 2 3 4 5 6 7", "--out", dir_.string(), "--identity",
+         "guest:react/formation"},
         {}, Stderr::kCapture);
     EXPECT_EQ(make.wait(std::chrono::seconds(120)), 0) << make.stderr_text();
   }
@@ -528,7 +529,7 @@ dds::ParticipantOptions test_participant(const std::string& name, int domain) {
 
 // An identity may create writers only for what its permissions grant (Fast DDS's access control
 // refuses the others): the inspector none, an agent no robot state (another robot's, or any),
-// only the manager a formation.
+// only the manager a formation; and a participant cannot take another identity's permissions.
 TEST(SystemSecurity, AnIdentityWritesOnlyWhatItsPermissionsGrant) {
   FleetSecurity security;
   const int domain = test_domain_id();
@@ -550,6 +551,13 @@ TEST(SystemSecurity, AnIdentityWritesOnlyWhatItsPermissionsGrant) {
   dds::Participant manager(manager_options);
   EXPECT_NO_THROW(dds::Publisher<dds::FormationTopic>{manager});
   EXPECT_THROW(dds::Publisher<dds::RobotStateTopic>{manager}, dds::DdsError);
+
+  // Another identity's permissions (guest's grant react/formation) do not go with the
+  // inspector's certificate: their subject is not its.
+  dds::ParticipantOptions borrowed = test_participant("inspect", domain);
+  borrowed.security = security.identity("inspect");
+  borrowed.security->permissions = security.identity("guest").permissions;
+  EXPECT_THROW(dds::Participant{borrowed}, dds::DdsError);
 }
 
 // An agent's identity may write only its own robot's samples: a reader with security on

@@ -18,14 +18,6 @@ class DdsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Where a participant's configuration comes from. Precedence, highest first:
-//   domain id: `domain_id`, then the REACT_DOMAIN_ID environment variable, then 0;
-//   QoS: the participant profile `profile` from `profiles_file`; if `profiles_file` is empty,
-//        the profile `profile` if any profiles file loaded in this process defines it (the
-//        file Fast DDS loads itself, FASTRTPS_DEFAULT_PROFILES_FILE or
-//        DEFAULT_FASTRTPS_PROFILES.xml in the working directory, or one an earlier
-//        participant of this process loaded); else Fast DDS's defaults (UDPv4 + shared
-//        memory, multicast discovery).
 // DDS Security with Fast DDS's built-in plugins (PKI-DH authentication, Access-Permissions,
 // AES-GCM-GMAC cryptography): the files of one identity, as deploy/security/make_security.sh
 // writes them. Paths; each must exist.
@@ -38,6 +30,14 @@ struct SecurityFiles {
   std::string permissions;           // what this identity may publish and read (permissions.p7s)
 };
 
+// Where a participant's configuration comes from. Precedence, highest first:
+//   domain id: `domain_id`, then the REACT_DOMAIN_ID environment variable, then 0;
+//   QoS: the participant profile `profile` from `profiles_file`; if `profiles_file` is empty,
+//        the profile `profile` if any profiles file loaded in this process defines it (the
+//        file Fast DDS loads itself, FASTRTPS_DEFAULT_PROFILES_FILE or
+//        DEFAULT_FASTRTPS_PROFILES.xml in the working directory, or one an earlier
+//        participant of this process loaded); else Fast DDS's defaults (UDPv4 + shared
+//        memory, multicast discovery).
 // The participant must outlive its publishers and subscribers (destroying it first aborts).
 struct ParticipantOptions {
   // Participant name shown by discovery tools, e.g. "react_agent/3".
