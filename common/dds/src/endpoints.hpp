@@ -354,11 +354,11 @@ struct Subscriber<Topic>::Impl final : public fdds::DataReaderListener {
   std::optional<Rejection> check_writer_identity(const fdds::SampleInfo& info, RobotId key) const {
     Identities::Prefix prefix{};
     std::copy_n(info.sample_identity.writer_guid().guidPrefix.value, prefix.size(), prefix.begin());
-    const std::optional<RobotId> robot = participant.discovery.identities.robot_of(prefix);
+    const std::string identity = participant.discovery.identities.of(prefix);
+    const std::optional<RobotId> robot = robot_of_identity(identity);
     if (!robot || *robot == key) return std::nullopt;
     return Rejection{RejectReason::kOtherRobotsIdentity,
-                     "robot " + std::to_string(key) + " written by identity " +
-                         participant.discovery.identities.name_of(prefix)};
+                     "robot " + std::to_string(key) + " written by identity " + identity};
   }
 
   void on_subscription_matched(fdds::DataReader*,

@@ -13,13 +13,11 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <map>
 #include <mutex>
-#include <optional>
 #include <set>
 #include <string>
 #include <utility>
 
 #include "react/dds/participant.hpp"
-#include "react/dds/validation.hpp"
 #include "robot_filter.hpp"
 
 namespace react::dds {
@@ -30,39 +28,28 @@ namespace fdds = eprosima::fastdds::dds;
 // type descriptions remote endpoints announce before Fast DDS acts on them (participant.hpp),
 // and reports discovery to the participant's DiscoveryCallback.
 // The DDS Security identity of each remote participant (the CN of its authenticated
-// certificate, "agent3") and the robot it is the agent of, by its GUID prefix: kept from its
-// discovery to its removal, read by the subscribers (kOtherRobotsIdentity). Thread-safe.
+// certificate, "agent3"), by its GUID prefix: kept from its discovery to its removal, read by the
+// subscribers (kOtherRobotsIdentity). Thread-safe.
 class Identities {
  public:
   using Prefix = std::array<std::uint8_t, 12>;
-  struct Identity {
-    std::string name;
-    std::optional<RobotId> robot;  // robot_of_identity(name)
-  };
-  void set(const Prefix& prefix, std::string name) {
-    std::optional<RobotId> robot = robot_of_identity(name);
+  void set(const Prefix& prefix, std::string identity) {
     std::lock_guard lock(mutex_);
-    by_prefix_[prefix] = Identity{std::move(name), robot};
+    by_prefix_[prefix] = std::move(identity);
   }
   void erase(const Prefix& prefix) {
     std::lock_guard lock(mutex_);
     by_prefix_.erase(prefix);
   }
-  // The robot whose agent the participant is, if it is one (no allocation).
-  std::optional<RobotId> robot_of(const Prefix& prefix) const {
+  std::string of(const Prefix& prefix) const {  // "" if unknown
     std::lock_guard lock(mutex_);
     const auto it = by_prefix_.find(prefix);
-    return it == by_prefix_.end() ? std::nullopt : it->second.robot;
-  }
-  std::string name_of(const Prefix& prefix) const {  // "" if unknown
-    std::lock_guard lock(mutex_);
-    const auto it = by_prefix_.find(prefix);
-    return it == by_prefix_.end() ? std::string() : it->second.name;
+    return it == by_prefix_.end() ? std::string() : it->second;
   }
 
  private:
   mutable std::mutex mutex_;
-  std::map<Prefix, Identity> by_prefix_;
+  std::map<Prefix, std::string> by_prefix_;
 };
 
 class DiscoveryListener final : public fdds::DomainParticipantListener {
