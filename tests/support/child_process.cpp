@@ -147,6 +147,15 @@ std::optional<int> ChildProcess::wait(std::chrono::milliseconds timeout) {
   }
 }
 
+CommandOutput run_command(const std::vector<std::string>& argv, std::chrono::milliseconds timeout) {
+  ChildProcess child(argv, {}, Stderr::kCapture);
+  CommandOutput result;
+  while (auto line = child.read_line(timeout)) result.out += *line + "\n";
+  result.code = child.wait(timeout).value_or(-1);
+  result.err = child.stderr_text();
+  return result;
+}
+
 int test_domain_id() { return 1 + static_cast<int>(getpid() % 200); }
 
 }  // namespace react::test

@@ -50,6 +50,18 @@ class ChildProcess {
   std::string stderr_file_;  // empty unless captured
 };
 
+// What a command wrote and how it ended (run_command).
+struct CommandOutput {
+  int code = -1;    // its exit code; -1: it did not end within the timeout
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+// Runs `argv` (argv[0] a path, or /usr/bin/env NAME ...) to its end, at most `timeout` between
+// two lines and for the exit.
+CommandOutput run_command(const std::vector<std::string>& argv,
+                          std::chrono::milliseconds timeout = std::chrono::seconds(60));
+
 // A DDS domain id for this test process, so that tests running in parallel do not see each
 // other's samples: derived from the process id.
 int test_domain_id();

@@ -15,7 +15,7 @@ add_dependencies(react_system_run react_agent react_manager react_sim_bridge)
 # other DDS test runs beside it.
 react_test(react_system_tests
   SOURCES system_test.cpp
-  DEPS react_system_run react_experiment_core react_config react_dds
+  DEPS react_system_run react_experiment_core react_config react_dds react_app
   LABELS system
   RESOURCE_LOCK dds_domain)
 

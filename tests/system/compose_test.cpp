@@ -24,22 +24,6 @@ const std::filesystem::path kSource = REACT_SOURCE_DIR;
 const std::filesystem::path kBin = std::filesystem::path(REACT_BINARY_DIR) / "bin";
 const std::filesystem::path kDocker = kSource / "deploy/docker";
 
-// A command's stdout (stderr captured apart) and exit code.
-struct Output {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-Output run(const std::vector<std::string>& argv) {
-  ChildProcess child(argv, {}, Stderr::kCapture);
-  Output result;
-  while (auto line = child.read_line(std::chrono::seconds(60))) result.out += *line + "\n";
-  result.code = child.wait(std::chrono::seconds(60)).value_or(-1);
-  result.err = child.stderr_text();
-  return result;
-}
-
 std::vector<std::string> split(const std::string& line) {
   std::istringstream words(line);
   std::vector<std::string> out;
@@ -60,9 +44,10 @@ std::vector<std::pair<std::string, std::string>> flags(const std::vector<std::st
 
 // run_simulation.sh's processes for transition: host name -> argv.
 std::map<std::string, std::vector<std::string>> launcher_commands() {
-  const Output printed = run({"/bin/bash", (kSource / "tools/launch/run_simulation.sh").string(),
-                              (kSource / "config/scenarios/transition.yaml").string(), "--bin",
-                              kBin.string(), "--print-commands"});
+  const CommandOutput printed =
+      run_command({"/bin/bash", (kSource / "tools/launch/run_simulation.sh").string(),
+                   (kSource / "config/scenarios/transition.yaml").string(), "--bin", kBin.string(),
+                   "--print-commands"});
   EXPECT_EQ(printed.code, 0) << printed.err;
   std::map<std::string, std::vector<std::string>> commands;
   std::istringstream lines(printed.out);
@@ -80,8 +65,8 @@ class ComposeFile : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ComposeFile, IsValidAndRunsWhatTheLauncherRuns) {
   const bool host = std::string(GetParam()) == "docker-compose.yml";
-  const Output config =
-      run({"/usr/bin/env", "docker-compose", "-f", (kDocker / GetParam()).string(), "config"});
+  const CommandOutput config = run_command(
+      {"/usr/bin/env", "docker-compose", "-f", (kDocker / GetParam()).string(), "config"});
   ASSERT_EQ(config.code, 0) << config.err;
   EXPECT_EQ(config.err, "") << "docker-compose config has something to say";
   const YAML::Node compose = YAML::Load(config.out);

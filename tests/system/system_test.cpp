@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "child_process.hpp"
+#include "react/app/process.hpp"
 #include "react/config/planner.hpp"
 #include "react/config/scenario.hpp"
 #include "react/config/vehicle.hpp"
@@ -240,6 +241,16 @@ std::string log_of(const SystemRunResult& run, const std::string& name) {
   return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
 }
 
+// A run with agent 4 killed and started again (--kill-agent 4:...): the manager left robot 4 out
+// and took it back (`not_back`: what it means if not), and no robot touched another or a wall.
+void expect_left_out_and_taken_back(const SystemRunResult& run, const std::string& not_back) {
+  const std::string manager = log_of(run, "manager");
+  EXPECT_NE(manager.find("robot 4 left out of the formation: its agent is gone"),
+            std::string::npos);
+  EXPECT_NE(manager.find("robot 4 back in the formation"), std::string::npos) << not_back;
+  EXPECT_EQ(collisions_without_dynamic_obstacles(*run.metrics), 0);
+}
+
 // A failed robot: agent 4 gets SIGKILL in transition's narrowing (12 s after the launch) and is
 // started again 10 s later. Its drives stop on their own (heartbeat); the manager leaves the
 // robot out, re-forms the six others past it, and takes it back once its agent reports; no
@@ -255,12 +266,9 @@ TEST(SystemFaults, AKilledAgentIsLeftOutAndTakenBackWhenRestarted) {
   const SystemRunResult run = run_system(options);
   ASSERT_TRUE(ran(run));
   SCOPED_TRACE(run.metrics->dump(2));
-  const std::string manager = log_of(run, "manager");
-  EXPECT_NE(manager.find("robot 4 left out of the formation: its agent is gone"),
-            std::string::npos);
-  EXPECT_NE(manager.find("6 robots in"), std::string::npos) << "no formation without robot 4";
-  EXPECT_NE(manager.find("robot 4 back in the formation"), std::string::npos);
-  EXPECT_EQ(collisions_without_dynamic_obstacles(*run.metrics), 0);
+  expect_left_out_and_taken_back(run, "");
+  EXPECT_NE(log_of(run, "manager").find("6 robots in"), std::string::npos)
+      << "no formation without robot 4";
   EXPECT_EQ(metric(*run.metrics, "assignment_conflicts"), 0.0);
   if (metric(*run.metrics, "goal_reached") != 1.0 || metric(*run.metrics, "collisions") != 0.0) {
     GTEST_SKIP() << kKilledAgentLate;
@@ -474,12 +482,8 @@ TEST(SystemDiscoveryServer, TheServerRestartedMidRunAndARestartedAgentRejoinsThr
       background.wait(std::chrono::seconds(static_cast<int>(scenario.duration_s) + 120));
   ASSERT_TRUE(ran(run));
   SCOPED_TRACE(run.metrics->dump(2));
-  const std::string manager = log_of(run, "manager");
-  EXPECT_NE(manager.find("robot 4 left out of the formation: its agent is gone"),
-            std::string::npos);
-  EXPECT_NE(manager.find("robot 4 back in the formation"), std::string::npos)
-      << "the restarted agent was not found through the restarted server";
-  EXPECT_EQ(collisions_without_dynamic_obstacles(*run.metrics), 0);
+  expect_left_out_and_taken_back(run,
+                                 "the restarted agent was not found through the restarted server");
   if (metric(*run.metrics, "goal_reached") != 1.0 || metric(*run.metrics, "collisions") != 0.0) {
     GTEST_SKIP() << kKilledAgentLate;
   }
@@ -505,14 +509,7 @@ class FleetSecurity {
 
   const std::filesystem::path& dir() const { return dir_; }
   dds::SecurityFiles identity(const std::string& name) const {
-    dds::SecurityFiles files;
-    files.identity_ca = (dir_ / "ca.pem").string();
-    files.permissions_ca = files.identity_ca;
-    files.governance = (dir_ / "governance.p7s").string();
-    files.identity_certificate = (dir_ / name / "cert.pem").string();
-    files.private_key = (dir_ / name / "key.pem").string();
-    files.permissions = (dir_ / name / "permissions.p7s").string();
-    return files;
+    return app::security_files(dir_, name);
   }
 
  private:
@@ -595,9 +592,8 @@ TEST(SystemSecurity, ARobotsTrajectoryFromAnotherRobotsIdentityIsRefused) {
 constexpr const char* kSecuredStartRace =
     "transition with DDS Security did not start: the manager waited for agents whose secured "
     "endpoints never matched (Fast DDS 2.9's crypto key material missing between some pairs of "
-    "participants started together; 6 of 11 runs here, all six with one build of the identity "
-    "check "
-    "and none of five with the one now in use)";
+    "participants started together; 7 of 12 runs here, all but one with an earlier build of the "
+    "identity check)";
 
 // Transition as processes with security on for every process: it runs as without. A participant
 // without credentials on the fleet's domain hears nothing and reaches nobody (its formation goes

@@ -40,14 +40,11 @@ struct Output {
   std::string text;  // stdout and stderr
 };
 
-Output run(const std::vector<std::string>& argv) {
-  std::string command;
-  for (const std::string& a : argv) command += "'" + a + "' ";
-  ChildProcess child({"/bin/sh", "-c", command + "2>&1"}, {});
-  Output out;
-  while (auto line = child.read_line(std::chrono::seconds(60))) out.text += *line + "\n";
-  out.code = child.wait(std::chrono::seconds(60)).value_or(-1);
-  return out;
+// argv[0] found on PATH.
+Output run(std::vector<std::string> argv) {
+  argv.insert(argv.begin(), "/usr/bin/env");
+  const CommandOutput out = run_command(argv);
+  return {out.code, out.out + out.err};
 }
 
 // The value of `key` in the unit's text (its last assignment), "" if none.

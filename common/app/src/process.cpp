@@ -80,18 +80,20 @@ dds::ParticipantOptions participant_options(const config::SystemConfig& system, 
   if (system.dds.profiles_file) options.profiles_file = system.dds.profiles_file->string();
   options.profile = system.dds.participant_profile;
   if (system.dds.security) {
-    const std::filesystem::path& dir = *system.dds.security;
-    const std::filesystem::path own = dir / security_identity(options.name);
-    dds::SecurityFiles files;
-    files.identity_ca = (dir / "ca.pem").string();
-    files.permissions_ca = files.identity_ca;
-    files.governance = (dir / "governance.p7s").string();
-    files.identity_certificate = (own / "cert.pem").string();
-    files.private_key = (own / "key.pem").string();
-    files.permissions = (own / "permissions.p7s").string();
-    options.security = files;
+    options.security = security_files(*system.dds.security, security_identity(options.name));
   }
   return options;
+}
+
+dds::SecurityFiles security_files(const std::filesystem::path& dir, const std::string& identity) {
+  dds::SecurityFiles files;
+  files.identity_ca = (dir / "ca.pem").string();
+  files.permissions_ca = files.identity_ca;
+  files.governance = (dir / "governance.p7s").string();
+  files.identity_certificate = (dir / identity / "cert.pem").string();
+  files.private_key = (dir / identity / "key.pem").string();
+  files.permissions = (dir / identity / "permissions.p7s").string();
+  return files;
 }
 
 std::string security_identity(std::string_view participant_name) {

@@ -119,36 +119,25 @@ struct NotEmpty {
 
 inline NotEmpty not_empty() { return {}; }
 
-// A path naming an existing regular file.
-struct ExistingFile {
+// A path naming an existing regular file, or (directory) an existing directory.
+struct ExistingPath {
+  bool directory = false;
   std::optional<std::string> operator()(const std::filesystem::path& path) const {
     std::error_code error;
-    if (std::filesystem::is_regular_file(path, error)) {
+    const bool is_kind = directory ? std::filesystem::is_directory(path, error)
+                                   : std::filesystem::is_regular_file(path, error);
+    if (is_kind) {
       return std::nullopt;
     }
+    const char* kind = directory ? "directory" : "file";
     if (std::filesystem::exists(path, error)) {
-      return "not a regular file: " + path.string();
+      return std::string(directory ? "not a directory: " : "not a regular file: ") + path.string();
     }
-    return "file does not exist: " + path.string();
+    return std::string(kind) + " does not exist: " + path.string();
   }
 };
 
-inline ExistingFile existing_file() { return {}; }
-
-// A path naming an existing directory.
-struct ExistingDirectory {
-  std::optional<std::string> operator()(const std::filesystem::path& path) const {
-    std::error_code error;
-    if (std::filesystem::is_directory(path, error)) {
-      return std::nullopt;
-    }
-    if (std::filesystem::exists(path, error)) {
-      return "not a directory: " + path.string();
-    }
-    return "directory does not exist: " + path.string();
-  }
-};
-
-inline ExistingDirectory existing_directory() { return {}; }
+inline ExistingPath existing_file() { return {false}; }
+inline ExistingPath existing_directory() { return {true}; }
 
 }  // namespace react::config::detail

@@ -50,6 +50,10 @@ dds::ParticipantOptions participant_options(const config::SystemConfig& system, 
 // ("react_agent/3": "agent3", "react_manager": "manager").
 std::string security_identity(std::string_view participant_name);
 
+// The files of `identity` in the directory deploy/security/make_security.sh wrote: DIR/ca.pem
+// (both CAs), DIR/governance.p7s, DIR/IDENTITY/{cert.pem, key.pem, permissions.p7s}.
+dds::SecurityFiles security_files(const std::filesystem::path& dir, const std::string& identity);
+
 // SIGINT and SIGTERM as a shutdown request, without a signal handler or global state: the
 // constructor blocks both signals in the calling thread, so create it in main() before any
 // thread starts (threads inherit the mask, Fast DDS's too) and the signals stay pending until
