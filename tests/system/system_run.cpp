@@ -112,6 +112,18 @@ SystemRunResult SystemRun::wait(std::chrono::seconds limit) {
   return finish(code);  // no code: it did not end in time
 }
 
+bool SystemRun::wait_until_started(std::chrono::seconds limit) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::ifstream log(out_ / "logs" / "sim_bridge.log");
+    for (std::string line; std::getline(log, line);) {
+      if (line.find("] run started: ") != std::string::npos) return true;
+    }
+    if (launcher_->wait(std::chrono::milliseconds(100))) return false;
+  }
+  return false;
+}
+
 SystemRunResult SystemRun::stop() { return finish(terminate()); }
 
 std::optional<int> SystemRun::terminate() {

@@ -49,6 +49,9 @@ class SystemRun {
   const std::filesystem::path& config_file() const { return config_file_; }
   int domain_id() const;
 
+  // Waits at most `limit` for the sim_bridge to start the run (its log's "run started", the
+  // moment the launcher's faults count from); false if the launcher ended or time ran out first.
+  bool wait_until_started(std::chrono::seconds limit);
   // Waits at most `limit` for the launcher to end (SIGTERM after that), then reads the results.
   SystemRunResult wait(std::chrono::seconds limit);
   // Ends the run now: SIGTERM, then the results.

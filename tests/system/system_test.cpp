@@ -251,18 +251,20 @@ void expect_left_out_and_taken_back(const SystemRunResult& run, const std::strin
   EXPECT_EQ(collisions_without_dynamic_obstacles(*run.metrics), 0);
 }
 
-// A failed robot: agent 4 gets SIGKILL in transition's narrowing (12 s after the launch) and is
+// A failed robot: agent 4 gets SIGKILL in transition's narrowing (9 s into the run) and is
 // started again 10 s later. Its drives stop on their own (heartbeat); the manager leaves the
 // robot out, re-forms the six others past it, and takes it back once its agent reports; no
 // robot touches another or a wall. The goal within the scenario's 60 s is not yet reliable
 // (kKilledAgentLate): such a run is reported and skipped, not passed.
 constexpr const char* kKilledAgentLate =
-    "transition with agent 4 killed and restarted: the goal missed within 60 s in 1 of 4 runs "
-    "with run_simulation.sh (robot 3 held by its AEB behind robot 7, 56 engagements)";
+    "transition with agent 4 killed and restarted: the goal missed within 60 s in some runs "
+    "(2 of 5 with run_simulation.sh and this test): after the re-formation into three columns "
+    "robots stand 0.4 to 0.7 m from their slots braking for each other (AEB), a deadlock "
+    "between robots";
 TEST(SystemFaults, AKilledAgentIsLeftOutAndTakenBackWhenRestarted) {
   SystemRunOptions options;
   options.scenario = kConfig / "scenarios" / "transition.yaml";
-  options.extra_args = {"--kill-agent", "4:12:10"};
+  options.extra_args = {"--kill-agent", "4:9:10"};
   const SystemRunResult run = run_system(options);
   ASSERT_TRUE(ran(run));
   SCOPED_TRACE(run.metrics->dump(2));
@@ -283,7 +285,7 @@ TEST(SystemFaults, AKilledAgentIsLeftOutAndTakenBackWhenRestarted) {
 TEST(SystemFaults, APausedSimBridgeStopsEveryRobotAndTheFleetGoesOn) {
   SystemRunOptions options;
   options.scenario = kConfig / "scenarios" / "transition.yaml";
-  options.extra_args = {"--pause-bridge", "12:2"};
+  options.extra_args = {"--pause-bridge", "9:2"};
   const SystemRunResult run = run_system(options);
   ASSERT_TRUE(ran(run));
   SCOPED_TRACE(run.metrics->dump(2));
@@ -309,7 +311,7 @@ TEST(SystemFaults, AnAgentCutOffIsLeftOutAndRejoins) {
   options.dds_profile = kConfig / "dds" / "udp_only.xml";
   const std::string prefix = "10.78." + std::to_string(test_domain_id());
   options.can_udp_address = prefix + ".255";
-  options.extra_args = {"--netns", prefix, "--cut-agent", "4:8:3"};
+  options.extra_args = {"--netns", prefix, "--cut-agent", "4:5:3"};
   const SystemRunResult run = run_system(options);
   ASSERT_TRUE(ran(run));
   SCOPED_TRACE(run.metrics->dump(2));
@@ -331,7 +333,7 @@ std::vector<std::uint32_t> formation_ids(const std::string& log) {
   return ids;
 }
 
-// The manager gets SIGKILL in transition's narrowing (8 s after the launch) and is started again
+// The manager gets SIGKILL in transition's narrowing (5 s into the run) and is started again
 // 3 s later. The agents keep following the last formation meanwhile; the new manager resumes it
 // from its state file (react_manager --state) without publishing it anew under another id, and
 // its next formation (the widening) has the next id, which every agent takes: the ids each agent
@@ -340,7 +342,7 @@ std::vector<std::uint32_t> formation_ids(const std::string& log) {
 TEST(SystemFaults, AKilledManagerIsRestartedAndResumesItsFormation) {
   SystemRunOptions options;
   options.scenario = kConfig / "scenarios" / "transition.yaml";
-  options.extra_args = {"--kill-manager", "8:3"};
+  options.extra_args = {"--kill-manager", "5:3"};
   const SystemRunResult run = run_system(options);
   ASSERT_TRUE(ran(run));
   SCOPED_TRACE(run.metrics->dump(2));
@@ -461,19 +463,20 @@ TEST(SystemDiscoveryServer, ConvergenceThroughTheServerOnly) {
   expect_safe_run(*run.metrics, config::load_scenario(options.scenario));
 }
 
-// The server killed 5 s into transition and started again 4 s later: the processes, discovered
-// already, go on meanwhile; agent 4, killed at 12 s and started again at 22 s, is found through
-// the new server and taken back into the formation (as SystemFaults.AKilledAgent... over
-// multicast discovery).
+// The server killed as transition's run starts and started again 4 s later: the processes,
+// discovered already, go on meanwhile; agent 4, killed 9 s into the run and started again 10 s
+// later, is found through the new server and taken back into the formation (as
+// SystemFaults.AKilledAgent... over multicast discovery).
 TEST(SystemDiscoveryServer, TheServerRestartedMidRunAndARestartedAgentRejoinsThroughIt) {
   DiscoveryServer server;
   server.start();
   SystemRunOptions options;
   options.scenario = kConfig / "scenarios" / "transition.yaml";
   options.dds_profile = server.profile();
-  options.extra_args = {"--kill-agent", "4:12:10"};
+  options.extra_args = {"--kill-agent", "4:9:10"};
   SystemRun background(options);
-  std::this_thread::sleep_for(std::chrono::seconds(5));
+  ASSERT_TRUE(background.wait_until_started(std::chrono::seconds(120)))
+      << "the fleet never started through the server";
   server.kill();
   std::this_thread::sleep_for(std::chrono::seconds(4));
   server.start();

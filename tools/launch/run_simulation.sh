@@ -15,20 +15,22 @@
 #   --log-level L      every process's log level (default info)
 #   --agents-late S    start the processes in the reverse order, the agents S seconds after the
 #                      sim_bridge and the manager (which waits for them)
+#   Fault injection: AT counts from the run's start (the sim_bridge's "run started"), so that
+#   a fault hits the same moment of the scenario however long discovery took; a run that ends
+#   before it started gets none (said on stderr).
 #   --kill-agent ID:AT[:BACK]
-#                      fault injection: SIGKILL robot ID's agent AT seconds after the start
-#                      and, with BACK, start it again BACK seconds later (its exit by SIGKILL
-#                      does not count as unclean)
+#                      SIGKILL robot ID's agent AT seconds into the run and, with BACK, start it
+#                      again BACK seconds later (its exit by SIGKILL does not count as unclean)
 #   --kill-manager AT[:BACK]
-#                      fault injection: SIGKILL the manager AT seconds after the start and,
-#                      with BACK, start it again BACK seconds later: it resumes its formation
-#                      from DIR/manager.state (react_manager --state)
+#                      SIGKILL the manager AT seconds into the run and, with BACK, start it
+#                      again BACK seconds later: it resumes its formation from
+#                      DIR/manager.state (react_manager --state)
 #   --pause-bridge AT:FOR
-#                      fault injection: SIGSTOP the sim_bridge AT seconds after the start and
-#                      SIGCONT it FOR seconds later (no states, scans or drives meanwhile)
+#                      SIGSTOP the sim_bridge AT seconds into the run and SIGCONT it FOR seconds
+#                      later (no states, scans or drives meanwhile)
 #   --cut-agent ID:AT:FOR
-#                      fault injection (with --netns): robot ID's agent's link down AT seconds
-#                      after the start, up again FOR seconds later (its DDS and its CAN bus)
+#                      (with --netns) robot ID's agent's link down AT seconds into the run, up
+#                      again FOR seconds later (its DDS and its CAN bus)
 #   --print-commands   print each process's host name and command line, one per line
 #                      ("agent3 /path/react_agent --config ... --robot-id 3"), and exit
 #                      without starting anything (tests/system/compose_test.cpp compares
@@ -251,15 +253,26 @@ else  # the reverse order, the agents last: the manager waits for them
   sleep "$agents_late"
   start_agents
 fi
-if [[ -n "$kill_agent" ]]; then
+# The faults' AT counts from here: the sim_bridge has started the run (false: it ended first).
+run_started() {
+  until grep -q '\] run started: ' "$out/logs/sim_bridge.log" 2>/dev/null; do
+    kill -0 "$bridge_pid" 2>/dev/null || return 1
+    sleep 0.05
+  done
+}
+if [[ $faults -eq 1 ]] && ! run_started; then
+  printf 'run_simulation: the run ended before it started: no fault injected\n' >&2
+  faults=0
+fi
+if [[ $faults -eq 1 && -n "$kill_agent" ]]; then
   IFS=: read -r kill_id kill_at kill_back <<<"$kill_agent"
   inject_kill "react_agent/$kill_id" "$kill_at" "$kill_back" start_agent "$kill_id"
 fi
-if [[ -n "$kill_manager" ]]; then
+if [[ $faults -eq 1 && -n "$kill_manager" ]]; then
   IFS=: read -r kill_at kill_back <<<"$kill_manager"
   inject_kill react_manager "$kill_at" "$kill_back" start_manager
 fi
-if [[ -n "$cut_agent" ]]; then
+if [[ $faults -eq 1 && -n "$cut_agent" ]]; then
   IFS=: read -r cut_id cut_at cut_for <<<"$cut_agent"
   sleep "$cut_at"
   printf 'run_simulation: %s fault injection: react_agent/%s link down\n' "$(date +%T.%3N)" "$cut_id" >&2
@@ -269,7 +282,7 @@ if [[ -n "$cut_agent" ]]; then
   ip -n "$tag-agent$cut_id" route replace default dev eth0
   printf 'run_simulation: %s fault injection: react_agent/%s link up\n' "$(date +%T.%3N)" "$cut_id" >&2
 fi
-if [[ -n "$pause_bridge" ]]; then
+if [[ $faults -eq 1 && -n "$pause_bridge" ]]; then
   sleep "${pause_bridge%%:*}"
   printf 'run_simulation: %s fault injection: SIGSTOP to react_sim_bridge\n' "$(date +%T.%3N)" >&2
   kill -STOP "$bridge_pid"
