@@ -58,3 +58,13 @@ publication:                   # which new plans go on react/trajectory (send on
                                #   window is not sent (the others keep that one; 0 = send all)
   window_s: 1.5                # [s], > 0: how far ahead the two are compared
   max_interval_s: 0.15         # [s], in (0, 0.2): sent at least this often (trajectory deadline)
+
+recovery:                      # a robot held at rest
+  max_slow_down: 1.25          # >= 1 (1 = never): a candidate from rest refused for the speed or
+                               #   acceleration limit is taken slowed down in time by up to this
+  back_out_after_s: 1.0        # [s], >= 0 (0 = never): a robot at rest, its candidates refused
+                               #   this long (the last for an obstacle's clearance), backs
+                               #   straight up
+  back_out_distance_m: 0.2     # [m], > 0: by this much
+  back_out_speed_mps: 0.2      # [m/s], in (0, 0.3]: at this peak speed (the controller reverses
+                               #   at up to 0.3 m/s)

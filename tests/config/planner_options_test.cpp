@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "react/config/vehicle_options.hpp"
+#include "react/vehicle/tracking_controller.hpp"
 
 namespace react::config {
 namespace {
@@ -48,6 +49,10 @@ void expect_same(const planning::RobotPlannerOptions& a, const planning::RobotPl
   EXPECT_DOUBLE_EQ(a.safety.check_horizon_s, b.safety.check_horizon_s);
   EXPECT_DOUBLE_EQ(a.safety.severity_time_s, b.safety.severity_time_s);
   EXPECT_DOUBLE_EQ(a.continuity_tolerance, b.continuity_tolerance);
+  EXPECT_DOUBLE_EQ(a.max_slow_down, b.max_slow_down);
+  EXPECT_DOUBLE_EQ(a.back_out_after_s, b.back_out_after_s);
+  EXPECT_DOUBLE_EQ(a.back_out_distance, b.back_out_distance);
+  EXPECT_DOUBLE_EQ(a.back_out_speed, b.back_out_speed);
 }
 
 TEST(PlannerOptions, TheExampleFilesGiveThePlannersDefaults) {
@@ -83,6 +88,8 @@ formation: {a: 2.0, laplacian: plain, neighbours: 4}
 solver: {max_iterations: 30, time_cap_ms: 15, function_tolerance: 1e-7, gradient_tolerance: 1e-8,
          lbfgs_memory: 5}
 safety: {check_step_s: 0.05}
+recovery: {max_slow_down: 1.5, back_out_after_s: 2, back_out_distance_m: 0.3,
+           back_out_speed_mps: 0.1}
 )",
                                               "p.yaml");
   const VehicleConfig vehicle = parse_vehicle(R"(
@@ -120,6 +127,17 @@ limits: {max_speed: 1.5, max_acceleration: 3.0, max_steering_angle: 0.4}
   EXPECT_DOUBLE_EQ(o.safety.max_speed, 1.5);
   EXPECT_DOUBLE_EQ(o.safety.max_curvature, std::tan(0.4) / 0.2);
   EXPECT_DOUBLE_EQ(o.safety.check_step_s, 0.05);
+  EXPECT_DOUBLE_EQ(o.max_slow_down, 1.5);
+  EXPECT_DOUBLE_EQ(o.back_out_after_s, 2.0);
+  EXPECT_DOUBLE_EQ(o.back_out_distance, 0.3);
+  EXPECT_DOUBLE_EQ(o.back_out_speed, 0.1);
+}
+
+// A back-out no faster than the tracking controller reverses (config::kMaxBackOutSpeed is its
+// default, kept equal here).
+TEST(PlannerOptions, TheBackOutSpeedLimitIsTheControllersReverseSpeed) {
+  EXPECT_DOUBLE_EQ(kMaxBackOutSpeed, vehicle::TrackingOptions{}.max_reverse_speed);
+  EXPECT_LE(planning::RobotPlannerOptions{}.back_out_speed, kMaxBackOutSpeed);
 }
 
 TEST(VehicleOptions, EveryVehicleKeyReachesTheVehicleLibrary) {

@@ -41,6 +41,10 @@ TEST(Planner, DefaultsFollowThePaper) {
   EXPECT_DOUBLE_EQ(planner.safety.check_horizon_s, 1.5);
   EXPECT_DOUBLE_EQ(planner.safety.severity_time_s, 0.5);
   EXPECT_DOUBLE_EQ(planner.continuity_tolerance_mps, 0.3);
+  EXPECT_DOUBLE_EQ(planner.recovery.max_slow_down, 1.25);
+  EXPECT_DOUBLE_EQ(planner.recovery.back_out_after_s, 1.0);
+  EXPECT_DOUBLE_EQ(planner.recovery.back_out_distance_m, 0.2);
+  EXPECT_DOUBLE_EQ(planner.recovery.back_out_speed_mps, 0.2);
   // The collision terms an order of magnitude above the others (paper Sec. IV-D).
   EXPECT_GE(planner.weights.inter, 10.0 * planner.weights.dyn);
   EXPECT_GE(planner.weights.obs, 10.0 * planner.weights.dyn);
@@ -202,6 +206,23 @@ TEST(Planner, SafetyCheckStep) {
   EXPECT_EQ(planner_error("continuity_tolerance_mps: -0.1\n"),
             "config/planner.yaml: continuity_tolerance_mps: must be >= 0, got -0.1 (line 1, "
             "column 27)");
+}
+
+TEST(Planner, Recovery) {
+  EXPECT_EQ(planner_error("recovery: {max_slow_down: 0.9}\n"),
+            "config/planner.yaml: recovery.max_slow_down: must be >= 1, got 0.9 (line 1, column "
+            "27)");
+  EXPECT_EQ(planner_error("recovery: {back_out_after_s: -1}\n"),
+            "config/planner.yaml: recovery.back_out_after_s: must be >= 0, got -1 (line 1, column "
+            "30)");
+  EXPECT_EQ(planner_error("recovery: {back_out_distance_m: 0}\n"),
+            "config/planner.yaml: recovery.back_out_distance_m: must be > 0, got 0 (line 1, "
+            "column 33)");
+  EXPECT_EQ(planner_error("recovery: {back_out_speed_mps: 0.5}\n"),
+            "config/planner.yaml: recovery.back_out_speed_mps: must be <= the tracking "
+            "controller's reverse speed 0.3 m/s, got 0.5 (line 1, column 32)");
+  EXPECT_EQ(planner_error("recovery: {back_up: 1}\n").substr(0, 40),
+            "config/planner.yaml: recovery.back_up: u");
 }
 
 }  // namespace

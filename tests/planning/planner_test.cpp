@@ -491,7 +491,9 @@ TEST(RobotPlanner, ObstacleOnThePathNeverGivesAnUnsafeTrajectory) {
 // the robot stood on its kept plan; continued from the refused candidate, the solve passes the
 // check within a few cycles and the robot drives off.
 TEST(RobotPlanner, ARefusedCandidateIsContinuedUntilOnePasses) {
-  RobotPlanner planner(test_options());
+  RobotPlannerOptions options = test_options();
+  options.max_slow_down = 1.0;  // refused, not slowed (ACandidateOverTheAccelerationLimit...)
+  RobotPlanner planner(options);
   const Eigen::Vector2d start(0.0, 0.0), zero(0.0, 0.0);
   Eigen::Vector2d p = start, v = zero, a = zero;
   planner.set_previous(braking_trajectory(p, v, a, 0, 2.0));
@@ -524,6 +526,38 @@ TEST(RobotPlanner, ARefusedCandidateIsContinuedUntilOnePasses) {
   EXPECT_GT(first_optimized, 0);
   EXPECT_LE(first_optimized, 8);
   EXPECT_GT((p - start).norm(), 0.02);  // it got going
+}
+
+// The same robot with slowing down on: the first candidate, over the acceleration limit, is
+// taken slowed down in time: the same path, from rest, within the limits, passing the check.
+TEST(RobotPlanner, ACandidateOverTheAccelerationLimitIsSlowedDown) {
+  RobotPlanner planner(test_options());
+  const Eigen::Vector2d zero(0.0, 0.0);
+  planner.set_previous(braking_trajectory(zero, zero, zero, 0, 2.0));
+  PlannerInput input;
+  input.now = kCycle;
+  input.goal_position = 4.0 * Eigen::Vector2d(std::cos(3.0), std::sin(3.0));
+  input.goal_velocity = Eigen::Vector2d(0.3, 0.0);
+  const Result<PlannerOutput> out = planner.plan(input);
+  ASSERT_TRUE(out.ok()) << out.error().message;
+  ASSERT_EQ(out->plan.candidate_report.violation, Violation::kAcceleration);
+  ASSERT_EQ(out->plan.outcome, PlanOutcome::kSlowed);
+  const PlannedTrajectory& candidate = out->candidate;
+  const PlannedTrajectory& slowed = out->plan.trajectory;
+  const double factor = slowed.total_duration() / candidate.total_duration();
+  EXPECT_GT(factor, 1.0);
+  EXPECT_LE(factor, planner.options().max_slow_down);
+  const SafetyLimits& limits = planner.options().safety;
+  for (double t = 0.0; t <= candidate.total_duration(); t += 0.01) {
+    const TimeNs at = input.now + from_seconds(t), slow_at = input.now + from_seconds(factor * t);
+    EXPECT_LT((slowed.position_at(slow_at) - candidate.position_at(at)).norm(), 1e-6) << t;
+    EXPECT_LT((slowed.velocity_at(slow_at) - candidate.velocity_at(at) / factor).norm(), 1e-6) << t;
+  }
+  EXPECT_LT(slowed.velocity_at(input.now).norm(), 1e-12);
+  EXPECT_TRUE(check_trajectory(slowed, input.now, {}, limits).ok());
+  for (TimeNs t = input.now; t < input.now + from_seconds(limits.check_horizon_s); t += 5'000'000) {
+    EXPECT_LE(slowed.acceleration_at(t).norm(), limits.max_acceleration * (1.0 + limits.tolerance));
+  }
 }
 
 // yield_point: head-on (the obstacle coming down the robot's line, the robot facing it), the
@@ -619,6 +653,87 @@ TEST(RobotPlanner, AHeadOnObstacleIsYieldedToAndPassed) {
       << "closest " << closest_standing << ", past " << past_standing;
 }
 
+// A robot at rest at the end of a blind alley 0.5 m wide, facing its end wall: both are inside
+// d_thr_obs (0.25 m from the robot), the road's goal lies beyond the end wall, and every
+// candidate comes closer to a wall (on the alley's axis, by symmetry, on into the end wall).
+// Held for back_out_after_s, the robot backs out: straight back along its heading by
+// back_out_distance, within back_out_speed and the acceleration limit, then standing. The
+// back-out is driven to its end (the robot follows it), and it is not taken where it is not safe
+// (the alley closed 0.4 m behind the robot) or the heading is not known.
+TEST(RobotPlanner, ARobotHeldAtRestBacksOutWhereThatIsSafe) {
+  RobotPlannerOptions options = test_options();
+  std::vector<Eigen::Vector2d> alley;
+  for (double y = -0.25; y <= 0.25 + 1e-9; y += 0.02) alley.emplace_back(0.25, y);
+  for (double x = -1.5; x <= 0.25 + 1e-9; x += 0.02) {
+    alley.emplace_back(x, 0.25);
+    alley.emplace_back(x, -0.25);
+  }
+  std::vector<Eigen::Vector2d> closed = alley;
+  for (double y = -0.25; y <= 0.25 + 1e-9; y += 0.02) closed.emplace_back(-0.4, y);
+  const auto held_input = [&](TimeNs now) {
+    PlannerInput input = road_input(now, {0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}, 4.0);
+    input.heading = 0.0;
+    input.static_points = &alley;
+    return input;
+  };
+  const auto first_back_out = [&](double heading, const std::vector<Eigen::Vector2d>& points,
+                                  PlannedTrajectory* back_out) -> TimeNs {
+    RobotPlanner planner(options);
+    for (int cycle = 0; cycle < 40; ++cycle) {
+      PlannerInput input = held_input(cycle * kCycle);
+      input.heading = heading;
+      input.static_points = &points;
+      const Result<PlannerOutput> out = planner.plan(input);
+      EXPECT_TRUE(out.ok());
+      if (!out.ok()) return -1;
+      EXPECT_NE(out->plan.outcome, PlanOutcome::kOptimized) << "cycle " << cycle;
+      if (out->plan.outcome == PlanOutcome::kBackOut) {
+        if (back_out != nullptr) *back_out = out->plan.trajectory;
+        return input.now;
+      }
+    }
+    return -1;
+  };
+  PlannedTrajectory back_out;
+  const TimeNs at = first_back_out(0.0, alley, &back_out);
+  EXPECT_EQ(at, from_seconds(options.back_out_after_s));
+  ASSERT_FALSE(back_out.pieces.empty());
+  EXPECT_EQ(back_out.start_time, at);
+  const TimeNs moved = at + from_seconds(back_out.pieces.front().duration);
+  EXPECT_TRUE(
+      back_out.position_at(moved).isApprox(Eigen::Vector2d(-options.back_out_distance, 0.0), 1e-9));
+  for (TimeNs t = at; t <= back_out.end_time(); t += 5'000'000) {
+    EXPECT_NEAR(back_out.position_at(t).y(), 0.0, 1e-12);
+    EXPECT_LE(back_out.velocity_at(t).norm(), options.back_out_speed + 1e-9);
+    EXPECT_LE(back_out.acceleration_at(t).norm(), options.safety.max_acceleration);
+  }
+  EXPECT_GE(back_out.end_time(), moved + from_seconds(options.safety.check_horizon_s));
+
+  // Followed, it goes on to its end, whatever the candidates.
+  RobotPlanner planner(options);
+  TimeNs now = 0;
+  for (;; now += kCycle) {
+    const Result<PlannerOutput> out = planner.plan(held_input(now));
+    ASSERT_TRUE(out.ok());
+    if (out->plan.outcome == PlanOutcome::kBackOut) break;
+    ASSERT_LT(now, from_seconds(5.0));
+  }
+  const PlannedTrajectory driven = *planner.previous();
+  for (now += kCycle; now < moved; now += kCycle) {
+    PlannerInput input = held_input(now);
+    input.position = driven.position_at(now);
+    input.velocity = driven.velocity_at(now);
+    input.acceleration = driven.acceleration_at(now);
+    const Result<PlannerOutput> out = planner.plan(input);
+    ASSERT_TRUE(out.ok());
+    EXPECT_EQ(out->plan.outcome, PlanOutcome::kBackOut) << "at " << to_seconds(now) << " s";
+    EXPECT_EQ(out->plan.trajectory, driven);
+  }
+
+  EXPECT_EQ(first_back_out(0.0, closed, nullptr), -1);
+  EXPECT_EQ(first_back_out(std::nan(""), alley, nullptr), -1);
+}
+
 // The log line names what was used and why the candidate was not: its violation with the numbers,
 // or, for a candidate that passes the check, the tracked obstacle over the obstacle horizon.
 TEST(DescribeFallback, NamesThePlanUsedAndWhyNotTheCandidate) {
@@ -634,6 +749,9 @@ TEST(DescribeFallback, NamesThePlanUsedAndWhyNotTheCandidate) {
       SafetyReport{Violation::kObstacleClearance, from_seconds(1.42), 0.291, 0.3};
   EXPECT_EQ(describe_fallback(output, 0),
             "braking: the candidate too close to an obstacle: 0.291 against 0.300 at +1.42 s");
+  output.plan.outcome = PlanOutcome::kBackOut;
+  EXPECT_EQ(describe_fallback(output, 0),
+            "backing out: the candidate too close to an obstacle: 0.291 against 0.300 at +1.42 s");
 }
 
 // The same reasons in a few words (the Monte Carlo's stuck robots count them).

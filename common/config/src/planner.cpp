@@ -63,6 +63,18 @@ PlannerConfig read_planner(const detail::Document& document) {
   solver.optional("lbfgs_memory", planner.solver.lbfgs_memory, detail::at_least(1));
   solver.finish();
 
+  MapReader recovery = root.optional_map("recovery");
+  recovery.optional("max_slow_down", planner.recovery.max_slow_down, detail::at_least(1.0));
+  recovery.optional("back_out_after_s", planner.recovery.back_out_after_s, non_negative);
+  recovery.optional("back_out_distance_m", planner.recovery.back_out_distance_m, positive);
+  recovery.optional("back_out_speed_mps", planner.recovery.back_out_speed_mps, positive);
+  if (planner.recovery.back_out_speed_mps > kMaxBackOutSpeed) {
+    recovery.fail_at("back_out_speed_mps", "must be <= the tracking controller's reverse speed " +
+                                               format_number(kMaxBackOutSpeed) + " m/s, got " +
+                                               format_number(planner.recovery.back_out_speed_mps));
+  }
+  recovery.finish();
+
   MapReader safety = root.optional_map("safety");
   safety.optional("check_step_s", planner.safety.check_step_s, positive);
   if (planner.safety.check_step_s > planner.horizon.duration_s) {

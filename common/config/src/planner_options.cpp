@@ -45,6 +45,10 @@ planning::RobotPlannerOptions robot_planner_options(const PlannerConfig& planner
   options.safety.severity_time_s = planner.safety.severity_time_s;
   options.safety.obstacle_horizon_s = planner.safety.obstacle_horizon_s;
   options.continuity_tolerance = planner.continuity_tolerance_mps;
+  options.max_slow_down = planner.recovery.max_slow_down;
+  options.back_out_after_s = planner.recovery.back_out_after_s;
+  options.back_out_distance = planner.recovery.back_out_distance_m;
+  options.back_out_speed = planner.recovery.back_out_speed_mps;
   return options;
 }
 

@@ -129,6 +129,16 @@ const RobotPlannerOptions& validated(const RobotPlannerOptions& o) {
   if (!(std::isfinite(o.safety.obstacle_horizon_s) && o.safety.obstacle_horizon_s >= 0.0)) {
     throw std::invalid_argument("RobotPlanner: safety.obstacle_horizon_s must be finite and >= 0");
   }
+  if (!(std::isfinite(o.max_slow_down) && o.max_slow_down >= 1.0)) {
+    throw std::invalid_argument("RobotPlanner: max_slow_down must be finite and >= 1");
+  }
+  if (!(std::isfinite(o.back_out_after_s) && o.back_out_after_s >= 0.0 &&
+        std::isfinite(o.back_out_distance) && o.back_out_distance > 0.0 &&
+        std::isfinite(o.back_out_speed) && o.back_out_speed > 0.0)) {
+    throw std::invalid_argument(
+        "RobotPlanner: back_out_after_s must be finite and >= 0, back_out_distance and "
+        "back_out_speed finite and > 0");
+  }
   const PlannerWeights& w = o.weights;
   for (const double v : {w.inter, w.obs, w.dyn, w.form, w.ctrl, w.time}) {
     if (!std::isfinite(v) || v < 0.0) {
@@ -158,6 +168,10 @@ constexpr double kSameRefusal = 1e-3;       // of the violated limit
 constexpr double kSameRefusalTimeS = 0.03;  // [s], where ahead it is first violated
 // A tracked obstacle slower than this [m/s] is not yielded to (it does not come at the robot).
 constexpr double kMinYieldObstacleSpeed = 0.02;
+// A candidate slowed down for a speed or acceleration limit is checked at most this many times,
+// each slowed by what its first violation asks and this much more (the peak may lie elsewhere).
+constexpr int kSlowDownAttempts = 3;
+constexpr double kSlowDownSlack = 0.01;
 
 // Linear interpolation of a polyline whose vertex k is at time k * step.
 Eigen::Vector2d interpolate(const std::vector<Eigen::Vector2d>& path, double step, double t) {
@@ -217,6 +231,12 @@ std::string describe_fallback(const PlannerOutput& output, TimeNs now) {
       break;
     case PlanOutcome::kYield:
       used = "out of a moving obstacle's way";
+      break;
+    case PlanOutcome::kBackOut:
+      used = "backing out";
+      break;
+    case PlanOutcome::kSlowed:
+      used = "the candidate slowed down";
       break;
   }
   if (!output.solver_ok) return std::string(used) + ": failed to solve: " + output.solver_error;
@@ -581,6 +601,8 @@ Result<PlannedTrajectory> RobotPlanner::stop(const Eigen::Vector2d& position,
   previous_ = stop;
   refused_.reset();
   refusals_in_a_row_ = 0;
+  held_since_.reset();
+  back_out_end_.reset();
   return stop;
 }
 
@@ -711,6 +733,109 @@ void RobotPlanner::try_yield(const PlannerInput& input, const TrackedObstacle& o
   }
 }
 
+namespace {
+
+// `trajectory` slowed down in time by `factor` (> 0): q(t) = p(t / factor), each piece's duration
+// times factor and its coefficient c_k divided by factor^k. The same path, its speeds divided by
+// factor and its accelerations by factor^2; a start at rest stays at rest.
+PlannedTrajectory time_scaled(const PlannedTrajectory& trajectory, double factor) {
+  PlannedTrajectory scaled = trajectory;
+  for (QuinticPiece& piece : scaled.pieces) {
+    piece.duration *= factor;
+    double power = 1.0;
+    for (int k = 0; k < 6; ++k) {
+      piece.coefficients.col(k) /= power;
+      power *= factor;
+    }
+  }
+  return scaled;
+}
+
+bool dynamics_violation(Violation violation) {
+  return violation == Violation::kSpeed || violation == Violation::kAcceleration;
+}
+
+// How much slower a trajectory over `report`'s speed or acceleration limit has to be for it.
+double slow_down_for(const SafetyReport& report) {
+  const double excess = report.value / report.limit;
+  return report.violation == Violation::kSpeed ? excess : std::sqrt(excess);
+}
+
+}  // namespace
+
+void RobotPlanner::try_slowed_candidate(const PlannerInput& input,
+                                        const Eigen::Vector2d& start_velocity,
+                                        const SafetyEnvironment& environment,
+                                        PlannerOutput& output) {
+  const SafetyReport& why = output.plan.candidate_report;
+  if (options_.max_slow_down <= 1.0 || !output.solver_ok || output.candidate.pieces.empty() ||
+      !dynamics_violation(why.violation) ||
+      start_velocity.norm() >= options_.safety.curvature_min_speed) {
+    return;
+  }
+  double factor = 1.0;
+  SafetyReport report = why;
+  for (int attempt = 0; attempt < kSlowDownAttempts && dynamics_violation(report.violation);
+       ++attempt) {
+    factor *= slow_down_for(report) * (1.0 + kSlowDownSlack);
+    if (factor > options_.max_slow_down) return;
+    PlannedTrajectory slowed = time_scaled(output.candidate, factor);
+    const Unsafety unsafe = unsafety(slowed, input.now, environment, options_.safety);
+    if (unsafe.zero()) {
+      output.plan.trajectory = std::move(slowed);
+      output.plan.outcome = PlanOutcome::kSlowed;
+      output.plan.unsafety = unsafe;
+      return;
+    }
+    report = check_trajectory(slowed, input.now, environment, options_.safety);
+  }
+}
+
+void RobotPlanner::try_back_out(const PlannerInput& input, const SafetyEnvironment& environment,
+                                PlannerOutput& output) {
+  // A back-out in progress goes on to its end while the robot follows it and it stays safe.
+  if (back_out_end_ && input.now < *back_out_end_ && output.continued_previous && previous_) {
+    const Unsafety unsafe = unsafety(*previous_, input.now, environment, options_.safety);
+    if (unsafe.zero()) {
+      output.plan.trajectory = *previous_;
+      output.plan.outcome = PlanOutcome::kBackOut;
+      output.plan.unsafety = unsafe;
+      return;
+    }
+  }
+  back_out_end_.reset();
+  const bool at_rest = input.velocity.norm() < options_.safety.curvature_min_speed;
+  if (output.plan.outcome == PlanOutcome::kOptimized || !at_rest) {
+    held_since_.reset();
+    return;
+  }
+  if (!held_since_) held_since_ = input.now;
+  const Violation why = output.plan.candidate_report.violation;
+  if (options_.back_out_after_s <= 0.0 || !std::isfinite(input.heading) ||
+      input.now - *held_since_ < from_seconds(options_.back_out_after_s) ||
+      why != Violation::kObstacleClearance) {
+    return;
+  }
+  // Peak speed 1.875 d / T and peak acceleration 5.774 d / T^2 of the rest-to-rest quintic.
+  const double d = options_.back_out_distance;
+  const double a = (1.0 - options_.dynamics_margin) * options_.max_acceleration;
+  const double duration = std::max(1.875 * d / options_.back_out_speed, std::sqrt(5.774 * d / a));
+  const Eigen::Vector2d back(-std::cos(input.heading), -std::sin(input.heading));
+  PlannedTrajectory back_out =
+      rest_to_rest_trajectory(input.position, input.position + d * back, duration, input.now,
+                              options_.safety.check_horizon_s);
+  const Unsafety unsafe = unsafety(back_out, input.now, environment, options_.safety);
+  if (!unsafe.zero()) return;
+  back_out.robot_id = options_.robot_id;
+  back_out.formation_id = options_.formation_id;
+  back_out.seq = output.candidate.seq;
+  output.plan.trajectory = std::move(back_out);
+  output.plan.outcome = PlanOutcome::kBackOut;
+  output.plan.unsafety = unsafe;
+  back_out_end_ = input.now + from_seconds(duration);
+  held_since_.reset();
+}
+
 Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
   if (!input.position.allFinite() || !input.velocity.allFinite() ||
       !input.acceleration.allFinite()) {
@@ -807,11 +932,16 @@ Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
     output.plan.trajectory.seq = output.candidate.seq;
     output.plan.trajectory.stamp = input.now;
   }
-  if (options_.yield_to_obstacles && output.plan.outcome != PlanOutcome::kOptimized) {
+  if (output.plan.outcome != PlanOutcome::kOptimized) {
+    try_slowed_candidate(input, start_velocity, environment, output);
+  }
+  if (options_.yield_to_obstacles && output.plan.outcome != PlanOutcome::kOptimized &&
+      output.plan.outcome != PlanOutcome::kSlowed) {
     if (const TrackedObstacle* obstacle = obstacle_coming_at(input)) {
       try_yield(input, *obstacle, environment, output);
     }
   }
+  try_back_out(input, environment, output);
   previous_ = output.plan.trajectory;
   // A refusal is counted while it repeats: the same violation, its value and time ahead within
   // kSameRefusal of the last cycle's. That is a robot standing on its kept plan with nothing

@@ -298,6 +298,51 @@ Unsafety unsafety(const PlannedTrajectory& trajectory, TimeNs from,
                         environment, limits);
 }
 
+namespace {
+
+// The quintic for p(0) = p0, p'(0) = v0, p''(0) = a0, p(T) = p1, p'(T) = 0, p''(T) = 0, per
+// dimension (closed form of the boundary-value problem), and, with hold_s > 0, a second piece
+// standing at p1 for hold_s.
+PlannedTrajectory quintic_to_rest(const Eigen::Vector2d& p0, const Eigen::Vector2d& v0,
+                                  const Eigen::Vector2d& a0, const Eigen::Vector2d& p1, double T,
+                                  TimeNs now, double hold_s) {
+  QuinticPiece piece;
+  piece.duration = T;
+  const double T2 = T * T;
+  const double T3 = T2 * T;
+  const double T4 = T3 * T;
+  const double T5 = T4 * T;
+  for (int d = 0; d < 2; ++d) {
+    const double h = p1(d) - p0(d);
+    piece.coefficients(d, 0) = p0(d);
+    piece.coefficients(d, 1) = v0(d);
+    piece.coefficients(d, 2) = a0(d) / 2.0;
+    piece.coefficients(d, 3) = (20.0 * h - 12.0 * v0(d) * T - 3.0 * a0(d) * T2) / (2.0 * T3);
+    piece.coefficients(d, 4) = (-30.0 * h + 16.0 * v0(d) * T + 3.0 * a0(d) * T2) / (2.0 * T4);
+    piece.coefficients(d, 5) = (12.0 * h - 6.0 * v0(d) * T - a0(d) * T2) / (2.0 * T5);
+  }
+  PlannedTrajectory trajectory;
+  trajectory.start_time = now;
+  trajectory.stamp = now;
+  trajectory.pieces = {piece};
+  if (hold_s > 0.0 && std::isfinite(hold_s)) {
+    QuinticPiece hold;
+    hold.duration = hold_s;
+    hold.coefficients.setZero();
+    hold.coefficients.col(0) = p1;
+    trajectory.pieces.push_back(hold);
+  }
+  return trajectory;
+}
+
+}  // namespace
+
+PlannedTrajectory rest_to_rest_trajectory(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                                          double duration, TimeNs now, double hold_s) {
+  return quintic_to_rest(from, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), to, duration, now,
+                         hold_s);
+}
+
 PlannedTrajectory braking_trajectory(const Eigen::Vector2d& position,
                                      const Eigen::Vector2d& velocity,
                                      const Eigen::Vector2d& acceleration, TimeNs now,
@@ -309,40 +354,8 @@ PlannedTrajectory braking_trajectory(const Eigen::Vector2d& position,
   const double deceleration = max_deceleration > 0.0 ? max_deceleration : 1.0;
   const double duration = std::max(0.1, 1.875 * speed / deceleration);
   const Eigen::Vector2d end = position + velocity * (duration / 2.0);
-  // Quintic coefficients for p(0) = p0, p'(0) = v0, p''(0) = a0, p(T) = p1, p'(T) = 0,
-  // p''(T) = 0, per dimension (closed form of the boundary-value problem).
-  QuinticPiece piece;
-  piece.duration = duration;
-  const double T = duration;
-  const double T2 = T * T;
-  const double T3 = T2 * T;
-  const double T4 = T3 * T;
-  const double T5 = T4 * T;
-  for (int d = 0; d < 2; ++d) {
-    const double p0 = position(d);
-    const double v0 = velocity(d);
-    const double a0 = acceleration.allFinite() ? acceleration(d) : 0.0;
-    const double p1 = end(d);
-    const double h = p1 - p0;
-    piece.coefficients(d, 0) = p0;
-    piece.coefficients(d, 1) = v0;
-    piece.coefficients(d, 2) = a0 / 2.0;
-    piece.coefficients(d, 3) = (20.0 * h - 12.0 * v0 * T - 3.0 * a0 * T2) / (2.0 * T3);
-    piece.coefficients(d, 4) = (-30.0 * h + 16.0 * v0 * T + 3.0 * a0 * T2) / (2.0 * T4);
-    piece.coefficients(d, 5) = (12.0 * h - 6.0 * v0 * T - a0 * T2) / (2.0 * T5);
-  }
-  PlannedTrajectory braking;
-  braking.start_time = now;
-  braking.stamp = now;
-  braking.pieces = {piece};
-  if (hold_s > 0.0 && std::isfinite(hold_s)) {
-    QuinticPiece hold;
-    hold.duration = hold_s;
-    hold.coefficients.setZero();
-    hold.coefficients.col(0) = end;
-    braking.pieces.push_back(hold);
-  }
-  return braking;
+  const Eigen::Vector2d a0 = acceleration.allFinite() ? acceleration : Eigen::Vector2d::Zero();
+  return quintic_to_rest(position, velocity, a0, end, duration, now, hold_s);
 }
 
 SafePlan choose_safe_trajectory(const PlannedTrajectory& candidate,

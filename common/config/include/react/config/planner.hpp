@@ -87,6 +87,25 @@ struct SafetyCheck {
   bool operator==(const SafetyCheck&) const = default;
 };
 
+// A robot held at rest (planner.yaml recovery; RobotPlannerOptions::max_slow_down, back_out_*).
+struct Recovery {
+  double max_slow_down = 1.25;       // max_slow_down: a candidate from rest refused for the speed
+                                     //   or acceleration limit is taken slowed down in time by up
+                                     //   to this factor, >= 1 (1: never); default 1.25
+  double back_out_after_s = 1.0;     // back_out_after_s: a robot at rest, its candidates refused
+                                     //   this long (the last for an obstacle's clearance), backs
+                                     //   straight up [s], >= 0 (0: never); default 1.0
+  double back_out_distance_m = 0.2;  // back_out_distance_m: by this much [m], > 0; default 0.2
+  double back_out_speed_mps = 0.2;   // back_out_speed_mps: at this peak speed [m/s], in (0,
+                                     //   kMaxBackOutSpeed]; default 0.2
+
+  bool operator==(const Recovery&) const = default;
+};
+
+// The tracking controller's fastest reverse command [m/s] (TrackingOptions::max_reverse_speed's
+// default, in react_vehicle): a back-out faster than this could not be followed.
+inline constexpr double kMaxBackOutSpeed = 0.3;
+
 // react/trajectory's deadline [s] (TrajectoryTopic::qos in react_dds, which this library does
 // not depend on; a dds test keeps the two equal): publication.max_interval_s stays below it.
 inline constexpr double kTrajectoryDeadlineS = 0.2;
@@ -119,6 +138,7 @@ struct PlannerConfig {
   SolverSettings solver;        // solver: optional
   SafetyCheck safety;           // safety: optional
   PlanPublication publication;  // publication: optional
+  Recovery recovery;            // recovery: optional
 
   // 1 / rate_hz [s].
   double period_s() const { return 1.0 / rate_hz; }

@@ -119,6 +119,28 @@ struct RobotPlannerOptions {
   // of the four solves is capped at a quarter of solver.time_cap_s, so that a cycle takes at most
   // twice the cap.
   bool yield_to_obstacles = true;
+  // Slowing down: a candidate from rest (|v| under safety.curvature_min_speed) refused for the
+  // speed or acceleration limit is slowed down in time, by at most max_slow_down (>= 1; 1:
+  // never), and taken where that passes (unsafety zero). Slower by a factor s, the same path has
+  // its speeds divided by s and its accelerations by s^2, and a start at rest stays at rest (a
+  // moving one would start at v0 / s, off the robot's state). The penalties are soft, and a robot
+  // far behind its slot had candidates 5-7 % over the acceleration limit refused cycle after
+  // cycle while it stood (planner_test.cpp:
+  // RobotPlanner.ACandidateOverTheAccelerationLimitIsSlowedDown).
+  double max_slow_down = 1.25;
+  // Backing out: a robot at rest (|v| under safety.curvature_min_speed) whose candidates have
+  // been refused for back_out_after_s [s] (0: never), with its heading known, backs straight up
+  // by back_out_distance [m] at a peak speed of back_out_speed [m/s] (a rest-to-rest quintic,
+  // within (1 - dynamics_margin) max_acceleration) where that is safe (unsafety zero), and drives
+  // it to its end while it stays safe. A car-like robot at rest facing an obstacle inside its
+  // clearance cannot turn away on the spot: every plan from there comes closer first. Only a
+  // robot whose candidate is refused for a static obstacle's clearance backs out; one held by
+  // another robot's clearance waits for that robot to move, rather than fall behind its slot
+  // (planner_test.cpp: RobotPlanner.ARobotHeldAtRestBacksOutWhereThatIsSafe). back_out_speed must
+  // not exceed the tracking controller's max_reverse_speed.
+  double back_out_after_s = 1.0;
+  double back_out_distance = 0.2;
+  double back_out_speed = 0.2;
   // Solver caps (max_iterations, time_cap_s, tolerances, first_step, lbfgs_memory).
   // samples_per_piece, weight_ctrl, weight_time and optimize_durations are taken from the
   // fields above.
@@ -259,6 +281,8 @@ class RobotPlanner {
     previous_.reset();
     refused_.reset();
     refusals_in_a_row_ = 0;
+    held_since_.reset();
+    back_out_end_.reset();
   }
 
   const RobotPlannerOptions& options() const { return options_; }
@@ -300,6 +324,13 @@ class RobotPlanner {
   // into output.plan where it is less unsafe than output.plan.
   void try_yield(const PlannerInput& input, const TrackedObstacle& obstacle,
                  const SafetyEnvironment& environment, PlannerOutput& output);
+  // max_slow_down: replaces output.plan by the candidate slowed down in time where that passes.
+  void try_slowed_candidate(const PlannerInput& input, const Eigen::Vector2d& start_velocity,
+                            const SafetyEnvironment& environment, PlannerOutput& output);
+  // back_out_after_s: counts how long the robot has been held at rest, and takes (or goes on
+  // with) the back-out into output.plan where it is safe.
+  void try_back_out(const PlannerInput& input, const SafetyEnvironment& environment,
+                    PlannerOutput& output);
 
   RobotPlannerOptions options_;
   JstpSolver solver_;
@@ -332,9 +363,11 @@ class RobotPlanner {
   // obstacle_rich jams as processes). Started from the refused candidate, each cycle's solve goes
   // on where the last one stopped.
   std::optional<PlannedTrajectory> refused_;
-  SafetyReport last_refusal_;       // why refused_ was refused
-  int refusals_in_a_row_ = 0;       // cycles in a row that refused the same candidate (planner.cpp)
-  Eigen::VectorXd best_durations_;  // the durations of best_points_'s guess
+  SafetyReport last_refusal_;  // why refused_ was refused
+  int refusals_in_a_row_ = 0;  // cycles in a row that refused the same candidate (planner.cpp)
+  std::optional<TimeNs> held_since_;    // at rest with no candidate taken since (try_back_out)
+  std::optional<TimeNs> back_out_end_;  // the back-out in progress ends then (try_back_out)
+  Eigen::VectorXd best_durations_;      // the durations of best_points_'s guess
   std::uint64_t seq_ = 0;
 };
 

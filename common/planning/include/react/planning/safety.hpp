@@ -131,6 +131,12 @@ Unsafety unsafety(const PlannedTrajectory& trajectory, TimeNs from,
 // hold_s > 0 a second piece stands still there for hold_s [s], so that checks, and the other
 // robots, see the robot stand after the stop (choose_safe_trajectory holds it for the check
 // horizon).
+// A rest-to-rest quintic from `from` to `to` over `duration` [s] (> 0), starting at `now`, then
+// standing at `to` for hold_s [s] (if > 0): its peak speed is 1.875 |to - from| / duration, its
+// peak acceleration 5.774 |to - from| / duration^2.
+PlannedTrajectory rest_to_rest_trajectory(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                                          double duration, TimeNs now, double hold_s = 0.0);
+
 PlannedTrajectory braking_trajectory(const Eigen::Vector2d& position,
                                      const Eigen::Vector2d& velocity,
                                      const Eigen::Vector2d& acceleration, TimeNs now,
@@ -150,6 +156,10 @@ enum class PlanOutcome {
   // A plan out of a tracked obstacle's way, less unsafe than all three (RobotPlanner: the robot
   // stands in the way of an obstacle coming at it).
   kYield,
+  // Backing straight up, the robot held at rest (RobotPlannerOptions::back_out_after_s).
+  kBackOut,
+  // The candidate slowed down in time, which passes (RobotPlannerOptions::max_slow_down).
+  kSlowed,
 };
 
 struct SafePlan {
