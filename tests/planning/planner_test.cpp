@@ -752,6 +752,9 @@ TEST(DescribeFallback, NamesThePlanUsedAndWhyNotTheCandidate) {
   output.plan.outcome = PlanOutcome::kBackOut;
   EXPECT_EQ(describe_fallback(output, 0),
             "backing out: the candidate too close to an obstacle: 0.291 against 0.300 at +1.42 s");
+  output.plan.candidate_report = SafetyReport{};  // a back-out driven on past a good candidate
+  EXPECT_EQ(describe_fallback(output, 0),
+            "backing out: on to the back-out's end (the candidate passes the check)");
 }
 
 // The same reasons in a few words (the Monte Carlo's stuck robots count them).

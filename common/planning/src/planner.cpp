@@ -241,6 +241,9 @@ std::string describe_fallback(const PlannerOutput& output, TimeNs now) {
   }
   if (!output.solver_ok) return std::string(used) + ": failed to solve: " + output.solver_error;
   const SafetyReport& why = safe.candidate_report;
+  if (why.ok() && safe.outcome == PlanOutcome::kBackOut) {
+    return std::string(used) + ": on to the back-out's end (the candidate passes the check)";
+  }
   if (why.ok()) {
     return std::string(used) +
            ": the candidate passes the check, but a tracked obstacle breaks its clearance within "

@@ -219,8 +219,8 @@ struct PlannerOutput {
 // One line on a cycle's safety fallback for the logs: what was used instead of the candidate
 // and why the candidate failed, e.g. "braking: the candidate too close to an obstacle: 0.291
 // against 0.300 at +1.42 s" (or the solver's error, or a tracked obstacle over the obstacle
-// horizon for a candidate that passes the check); "" when the candidate was used
-// (planner_test.cpp: DescribeFallback.*).
+// horizon for a candidate that passes the check, or a back-out driven on to its end past one);
+// "" when the candidate was used (planner_test.cpp: DescribeFallback.*).
 std::string describe_fallback(const PlannerOutput& output, TimeNs now);
 
 // Why a cycle did not take its candidate, in a few words: "the solver failed", "a tracked
