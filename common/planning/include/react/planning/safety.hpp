@@ -126,17 +126,17 @@ struct Unsafety {
 Unsafety unsafety(const PlannedTrajectory& trajectory, TimeNs from,
                   const SafetyEnvironment& environment, const SafetyLimits& limits);
 
-// A single quintic from the current state (p, v, a) to rest, straight along the current
-// velocity, decelerating within max_deceleration: the fallback when nothing else is safe. With
-// hold_s > 0 a second piece stands still there for hold_s [s], so that checks, and the other
-// robots, see the robot stand after the stop (choose_safe_trajectory holds it for the check
-// horizon).
 // A rest-to-rest quintic from `from` to `to` over `duration` [s] (> 0), starting at `now`, then
 // standing at `to` for hold_s [s] (if > 0): its peak speed is 1.875 |to - from| / duration, its
 // peak acceleration 5.774 |to - from| / duration^2.
 PlannedTrajectory rest_to_rest_trajectory(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
                                           double duration, TimeNs now, double hold_s = 0.0);
 
+// A single quintic from the current state (p, v, a) to rest, straight along the current
+// velocity, decelerating within max_deceleration: the fallback when nothing else is safe. With
+// hold_s > 0 a second piece stands still there for hold_s [s], so that checks, and the other
+// robots, see the robot stand after the stop (choose_safe_trajectory holds it for the check
+// horizon).
 PlannedTrajectory braking_trajectory(const Eigen::Vector2d& position,
                                      const Eigen::Vector2d& velocity,
                                      const Eigen::Vector2d& acceleration, TimeNs now,
