@@ -783,14 +783,15 @@ void RobotPlanner::try_slowed_candidate(const PlannerInput& input,
     factor *= slow_down_for(report) * (1.0 + kSlowDownSlack);
     if (factor > options_.max_slow_down) return;
     PlannedTrajectory slowed = time_scaled(output.candidate, factor);
+    report = check_trajectory(slowed, input.now, environment, options_.safety);
+    if (!report.ok()) continue;  // slowed more where it still breaks a speed or acceleration
     const Unsafety unsafe = unsafety(slowed, input.now, environment, options_.safety);
-    if (unsafe.zero()) {
+    if (unsafe.zero()) {  // no tracked obstacle breaks its clearance beyond the check horizon
       output.plan.trajectory = std::move(slowed);
       output.plan.outcome = PlanOutcome::kSlowed;
       output.plan.unsafety = unsafe;
-      return;
     }
-    report = check_trajectory(slowed, input.now, environment, options_.safety);
+    return;
   }
 }
 
