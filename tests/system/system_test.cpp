@@ -18,6 +18,7 @@
 #include <iterator>
 #include <memory>
 #include <regex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -399,7 +400,13 @@ class DiscoveryServer {
     EXPECT_NE(ours, xml) << "discovery_server.xml has no server port 11811";
     std::ofstream(profile()) << ours;
   }
-  ~DiscoveryServer() { std::filesystem::remove_all(dir_); }
+  // The server first: as a backup server it writes into dir_ until it is gone, and removing a
+  // directory that is being written to fails ("Directory not empty").
+  ~DiscoveryServer() {
+    server_.reset();
+    std::error_code ignored;
+    std::filesystem::remove_all(dir_, ignored);
+  }
 
   std::filesystem::path profile() const { return dir_ / "discovery_server.xml"; }
   void start() {
