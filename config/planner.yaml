@@ -68,3 +68,9 @@ recovery:                      # a robot held at rest
   back_out_distance_m: 0.2     # [m], > 0: by this much
   back_out_speed_mps: 0.2      # [m/s], in (0, 0.3]: at this peak speed (the controller reverses
                                #   at up to 0.3 m/s)
+
+give_way:                      # a robot at its slot makes room for one held off its own
+  distance_m: 0.3              # [m], > 0: a robot within this of its slot is at it
+  room_m: 0.25                 # [m], >= 0 (0 = never): it keeps this much more than d_thr_wmr
+                               #   from a robot held off its slot, its goal moved out as far
+  after_s: 2.0                 # [s], >= 0: once that robot has stood off its slot this long

@@ -49,6 +49,34 @@ Result<PlannedTrajectory> FormationPlanner::stop(const vehicle::VehicleState& st
   return stop;
 }
 
+void FormationPlanner::give_way(const formation::MovingFormation& f, std::size_t slot,
+                                const Eigen::Vector2d& position, TimeNs now) {
+  const planning::RobotPlannerOptions& o = planner_->options();
+  rooms_.assign(others_.size(), 0.0);
+  if (o.give_way_room <= 0.0) return;
+  const bool settled = (position - f.slot_position(slot, now)).norm() <= o.give_way_distance;
+  for (std::size_t l = 0; l < others_.size(); ++l) {
+    const PlannedTrajectory& other = others_[l];
+    const std::optional<std::size_t> k = f.slot_index(other.robot_id);
+    if (!k || other.pieces.empty()) continue;
+    if ((other.position_at(now) - f.slot_position(*k, now)).norm() <= o.give_way_distance) {
+      held_since_.erase(other.robot_id);
+      given_room_.erase(other.robot_id);
+      continue;
+    }
+    if (!given_room_.contains(other.robot_id)) {
+      if (other.velocity_at(now).norm() >= o.safety.curvature_min_speed) {
+        held_since_.erase(other.robot_id);
+        continue;
+      }
+      const TimeNs since = held_since_.try_emplace(other.robot_id, now).first->second;
+      if (now - since < from_seconds(o.give_way_after_s)) continue;
+      given_room_.insert(other.robot_id);
+    }
+    if (settled) rooms_[l] = o.give_way_room;
+  }
+}
+
 Result<planning::PlannerOutput> FormationPlanner::plan(const PlanningInputs& in) {
   if (!formation_) return Error{"agent: no formation yet"};
   const formation::MovingFormation& f = *formation_;
@@ -62,6 +90,8 @@ Result<planning::PlannerOutput> FormationPlanner::plan(const PlanningInputs& in)
     }
   }
 
+  give_way(f, slot, in.state.pose.position, in.now);
+
   const TimeNs goal_time = in.now + from_seconds(planner_->options().horizon_s);
   planning::PlannerInput input;
   input.now = in.now;
@@ -71,6 +101,7 @@ Result<planning::PlannerOutput> FormationPlanner::plan(const PlanningInputs& in)
   input.goal_position = f.slot_position(slot, goal_time);
   input.goal_velocity = f.slot_velocity(goal_time);
   input.others = &others_;
+  input.others_room = rooms_;
   input.static_points = in.static_points;
   if (in.obstacles != nullptr) {
     input.obstacles = &in.obstacles->obstacles;

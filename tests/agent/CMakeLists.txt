@@ -2,6 +2,7 @@
 # and virtual drives on the UDP bus (tests/canopen's simulated-time rig).
 react_test(react_agent_tests
   SOURCES drive_supervisor_test.cpp controller_test.cpp perception_test.cpp
+          formation_planner_test.cpp
   DEPS react_agent_core react_canopen_test_rig
   LABELS agent)
 target_include_directories(react_agent_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/canopen)

@@ -53,6 +53,9 @@ void expect_same(const planning::RobotPlannerOptions& a, const planning::RobotPl
   EXPECT_DOUBLE_EQ(a.back_out_after_s, b.back_out_after_s);
   EXPECT_DOUBLE_EQ(a.back_out_distance, b.back_out_distance);
   EXPECT_DOUBLE_EQ(a.back_out_speed, b.back_out_speed);
+  EXPECT_DOUBLE_EQ(a.give_way_distance, b.give_way_distance);
+  EXPECT_DOUBLE_EQ(a.give_way_room, b.give_way_room);
+  EXPECT_DOUBLE_EQ(a.give_way_after_s, b.give_way_after_s);
 }
 
 TEST(PlannerOptions, TheExampleFilesGiveThePlannersDefaults) {
@@ -90,6 +93,7 @@ solver: {max_iterations: 30, time_cap_ms: 15, function_tolerance: 1e-7, gradient
 safety: {check_step_s: 0.05}
 recovery: {max_slow_down: 1.5, back_out_after_s: 2, back_out_distance_m: 0.3,
            back_out_speed_mps: 0.1}
+give_way: {distance_m: 0.4, room_m: 0.1, after_s: 3}
 )",
                                               "p.yaml");
   const VehicleConfig vehicle = parse_vehicle(R"(
@@ -131,6 +135,9 @@ limits: {max_speed: 1.5, max_acceleration: 3.0, max_steering_angle: 0.4}
   EXPECT_DOUBLE_EQ(o.back_out_after_s, 2.0);
   EXPECT_DOUBLE_EQ(o.back_out_distance, 0.3);
   EXPECT_DOUBLE_EQ(o.back_out_speed, 0.1);
+  EXPECT_DOUBLE_EQ(o.give_way_distance, 0.4);
+  EXPECT_DOUBLE_EQ(o.give_way_room, 0.1);
+  EXPECT_DOUBLE_EQ(o.give_way_after_s, 3.0);
 }
 
 // A back-out no faster than the tracking controller reverses (config::kMaxBackOutSpeed is its

@@ -45,6 +45,9 @@ TEST(Planner, DefaultsFollowThePaper) {
   EXPECT_DOUBLE_EQ(planner.recovery.back_out_after_s, 1.0);
   EXPECT_DOUBLE_EQ(planner.recovery.back_out_distance_m, 0.2);
   EXPECT_DOUBLE_EQ(planner.recovery.back_out_speed_mps, 0.2);
+  EXPECT_DOUBLE_EQ(planner.give_way.distance_m, 0.3);
+  EXPECT_DOUBLE_EQ(planner.give_way.room_m, 0.25);
+  EXPECT_DOUBLE_EQ(planner.give_way.after_s, 2.0);
   // The collision terms an order of magnitude above the others (paper Sec. IV-D).
   EXPECT_GE(planner.weights.inter, 10.0 * planner.weights.dyn);
   EXPECT_GE(planner.weights.obs, 10.0 * planner.weights.dyn);
@@ -223,6 +226,20 @@ TEST(Planner, Recovery) {
             "controller's reverse speed 0.3 m/s, got 0.5 (line 1, column 32)");
   EXPECT_EQ(planner_error("recovery: {back_up: 1}\n").substr(0, 40),
             "config/planner.yaml: recovery.back_up: u");
+}
+
+TEST(Planner, GiveWay) {
+  const PlannerConfig planner =
+      parse_planner("give_way: {distance_m: 0.4, room_m: 0, after_s: 3}\n", "p.yaml");
+  EXPECT_DOUBLE_EQ(planner.give_way.distance_m, 0.4);
+  EXPECT_DOUBLE_EQ(planner.give_way.room_m, 0.0);
+  EXPECT_DOUBLE_EQ(planner.give_way.after_s, 3.0);
+  EXPECT_EQ(planner_error("give_way: {distance_m: 0}\n"),
+            "config/planner.yaml: give_way.distance_m: must be > 0, got 0 (line 1, column 24)");
+  EXPECT_EQ(planner_error("give_way: {room_m: -0.1}\n"),
+            "config/planner.yaml: give_way.room_m: must be >= 0, got -0.1 (line 1, column 20)");
+  EXPECT_EQ(planner_error("give_way: {after_s: -1}\n"),
+            "config/planner.yaml: give_way.after_s: must be >= 0, got -1 (line 1, column 21)");
 }
 
 }  // namespace

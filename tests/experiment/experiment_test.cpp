@@ -68,6 +68,35 @@ TEST(Experiment, TransitionChangesColumnsTwiceAndReachesTheGoalWithoutCollisions
   EXPECT_EQ(result->column_changes, 2);
 }
 
+// transition's formation at its goal, every robot at its slot but robot 4, which stands
+// between the two robots of the middle column (0.31 and 0.33 m from them, inside d_thr_wmr) with
+// its slot 0.72 m to the side: where a run as processes left it after a re-formation
+// (SystemFaults.APausedSimBridge...). Whichever way it drives it comes closer to one of them,
+// and its plans are refused until they make room (planner.yaml give_way). The headings are
+// those from which, without giving way, it stood there for the run (30 deg) or took 20-38 s;
+// pointing it at the middle robot (160 deg round to -120 deg) its body overlaps that robot's
+// from the start.
+TEST(Experiment, ARobotBoxedInAmongSettledOnesReachesItsSlot) {
+  config::ScenarioConfig scenario =
+      config::load_scenario(kConfig / "scenarios" / "transition.yaml");
+  scenario.duration_s = 40.0;
+  scenario.dynamic_obstacles.clear();
+  scenario.route.waypoints = {{7.5, 2.5}, {7.6, 2.5}};
+  const std::vector<Eigen::Vector2d> at_slots = {{7.9, 3.1}, {8.2, 2.5}, {7.6, 2.5}, {7.91, 2.62},
+                                                 {7.0, 2.5}, {7.3, 1.9}, {7.3, 3.1}};
+  ASSERT_EQ(scenario.robots.size(), at_slots.size());
+  for (std::size_t i = 0; i < at_slots.size(); ++i) scenario.robots[i].pose = {at_slots[i], 0.0};
+  for (const int degrees : {0, 30, 45, -60}) {
+    SCOPED_TRACE("robot 4 heading " + std::to_string(degrees) + " deg");
+    scenario.robots[3].pose.heading = degrees * M_PI / 180.0;
+    const Result<ExperimentResult> result = run_experiment(scenario, shipped_options());
+    ASSERT_TRUE(result.ok()) << result.error().message;
+    EXPECT_TRUE(result->goal_reached);
+    EXPECT_LT(result->time_to_goal_s, 15.0);  // simulated
+    EXPECT_EQ(result->collisions, 0);
+  }
+}
+
 // Sec. V-C 2: five robots through the dense obstacle field, seen only by their LiDARs. Robots
 // whose straight way is blocked get round along the guide path instead of stopping beside an
 // obstacle, and the formation reaches the goal without touching anything.

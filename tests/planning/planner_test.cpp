@@ -61,6 +61,17 @@ TEST(RobotPlanner, RejectsBadOptionsAndInput) {
   input.formation_offsets = &offsets;
   input.formation_index = 3;
   EXPECT_FALSE(planner.plan(input).ok());
+  // A room per other robot, each finite and >= 0.
+  input = road_input(0, {0.0, 0.0}, {kSpeed, 0.0}, {0.0, 0.0}, 4.0);
+  const std::vector<PlannedTrajectory> others{
+      rest_to_rest_trajectory({2.0, 1.0}, {2.0, 1.0}, 4.0, 0)};
+  input.others = &others;
+  const std::vector<double> two_rooms{0.1, 0.1};
+  input.others_room = two_rooms;
+  EXPECT_EQ(planner.plan(input).error().message, "RobotPlanner: 2 rooms for 1 other robots");
+  const std::vector<double> negative{-0.1};
+  input.others_room = negative;
+  EXPECT_FALSE(planner.plan(input).ok());
   EXPECT_FALSE(planner.previous().has_value());
 }
 

@@ -315,6 +315,23 @@ TEST(InterRobotTerm, WorldFrameAnisotropicDistance) {
   expect_zero(gradient);
 }
 
+// A robot added with room r is kept d_thr_wmr + r away: 0.5 m along x is beyond 0.35 m but
+// within 0.35 + 0.25 m, with the same cubic hinge at the larger threshold.
+TEST(InterRobotTerm, ARobotGivenRoomIsKeptFarther) {
+  InterRobotTerm term({.weight = 1.0, .d_thr_wmr = 0.35, .inter_robot_b = 0.5});
+  const PlannedTrajectory other = make_trajectory(0.0, 0.5, Eigen::Vector2d::Zero());
+  term.reset(kEgoStart);
+  ASSERT_TRUE(term.add_robot(other, 0.25));
+  SampleGradient gradient;
+  EXPECT_NEAR(term.evaluate(make_state(Eigen::Vector2d(0.5, 0.0), 0.5), gradient),
+              std::pow((0.6 * 0.6 - 0.5 * 0.5) / (0.6 * 0.6), 3), 1e-12);
+  EXPECT_LT(gradient.p.x(), 0.0);  // the cost falls farther away
+  expect_partials(term, make_state(Eigen::Vector2d(0.45, 0.1), 0.5));
+  EXPECT_FALSE(term.add_robot(other, -0.1));
+  EXPECT_FALSE(term.add_robot(other, std::nan("")));
+  EXPECT_EQ(term.num_robots(), 1U);
+}
+
 TEST(InterRobotTerm, EndedTrajectoryHoldsItsLastPoint) {
   InterRobotTerm term({.weight = 5.0, .d_thr_wmr = 0.35, .inter_robot_b = 0.5});
   // Started 5 s before the ego trajectory and 2.3 s long: ended.

@@ -75,6 +75,12 @@ PlannerConfig read_planner(const detail::Document& document) {
   }
   recovery.finish();
 
+  MapReader give_way = root.optional_map("give_way");
+  give_way.optional("distance_m", planner.give_way.distance_m, positive);
+  give_way.optional("room_m", planner.give_way.room_m, non_negative);
+  give_way.optional("after_s", planner.give_way.after_s, non_negative);
+  give_way.finish();
+
   MapReader safety = root.optional_map("safety");
   safety.optional("check_step_s", planner.safety.check_step_s, positive);
   if (planner.safety.check_step_s > planner.horizon.duration_s) {

@@ -139,6 +139,13 @@ const RobotPlannerOptions& validated(const RobotPlannerOptions& o) {
         "RobotPlanner: back_out_after_s must be finite and >= 0, back_out_distance and "
         "back_out_speed finite and > 0");
   }
+  if (!(std::isfinite(o.give_way_distance) && o.give_way_distance > 0.0 &&
+        std::isfinite(o.give_way_room) && o.give_way_room >= 0.0 &&
+        std::isfinite(o.give_way_after_s) && o.give_way_after_s >= 0.0)) {
+    throw std::invalid_argument(
+        "RobotPlanner: give_way_distance must be finite and > 0, give_way_room and "
+        "give_way_after_s finite and >= 0");
+  }
   const PlannerWeights& w = o.weights;
   for (const double v : {w.inter, w.obs, w.dyn, w.form, w.ctrl, w.time}) {
     if (!std::isfinite(v) || v < 0.0) {
@@ -386,6 +393,19 @@ Eigen::Vector2d RobotPlanner::adjusted_goal(const PlannerInput& input) const {
         const Eigen::Vector2d centre = o.position + o.velocity * t_obs;
         if (centre.allFinite() && std::isfinite(o.radius) && o.radius >= 0.0) {
           moved = push(centre, r + o.radius) || moved;
+        }
+      }
+    }
+    // A robot given room: the goal out of it too, or the plan would come back to the slot
+    // beside it at the end of every horizon.
+    for (std::size_t l = 0; l < input.others_room.size(); ++l) {
+      const PlannedTrajectory& other = (*input.others)[l];
+      if (input.others_room[l] > 0.0 && !other.pieces.empty()) {
+        const Eigen::Vector2d centre = other.position_at(input.now);
+        if (centre.allFinite()) {
+          moved =
+              push(centre, options_.d_thr_wmr + options_.penalty_margin + input.others_room[l]) ||
+              moved;
         }
       }
     }
@@ -848,6 +868,16 @@ Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
   if (!input.goal_position.allFinite() || !input.goal_velocity.allFinite()) {
     return Error{"RobotPlanner: non-finite goal"};
   }
+  const std::size_t others = input.others != nullptr ? input.others->size() : 0;
+  if (!input.others_room.empty() && input.others_room.size() != others) {
+    return Error{"RobotPlanner: " + std::to_string(input.others_room.size()) + " rooms for " +
+                 std::to_string(others) + " other robots"};
+  }
+  for (double room : input.others_room) {
+    if (!(std::isfinite(room) && room >= 0.0)) {
+      return Error{"RobotPlanner: a robot's room must be finite and >= 0"};
+    }
+  }
   if (Result<bool> formation = prepare_formation(input); !formation.ok()) {
     return formation.error();
   }
@@ -889,10 +919,10 @@ Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
   } else {
     obstacle_term_.set_dynamic_obstacles(std::span<const TrackedObstacle>{}, 0.0);
   }
-  if (input.others != nullptr) {
-    inter_term_.set_robots(input.now, *input.others);
-  } else {
-    inter_term_.reset(input.now);
+  inter_term_.reset(input.now);
+  for (std::size_t l = 0; l < others; ++l) {
+    inter_term_.add_robot((*input.others)[l],
+                          input.others_room.empty() ? 0.0 : input.others_room[l]);
   }
   problem_.terms.clear();
   if (inter_term_.num_robots() > 0) problem_.terms.push_back(&inter_term_);

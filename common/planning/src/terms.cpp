@@ -128,9 +128,7 @@ double ObstacleTerm::evaluate(const SampleState& state, SampleGradient& gradient
 // --------------------------------------------------------------------------- InterRobotTerm
 
 InterRobotTerm::InterRobotTerm(const InterRobotTermOptions& options)
-    : options_(options),
-      e_sq_(1.0, options.inter_robot_b * options.inter_robot_b),
-      threshold_sq_(options.d_thr_wmr * options.d_thr_wmr) {
+    : options_(options), e_sq_(1.0, options.inter_robot_b * options.inter_robot_b) {
   require(finite_weight(options.weight), "InterRobotTerm", "weight must be finite and >= 0");
   require(finite_positive(options.d_thr_wmr), "InterRobotTerm", "d_thr_wmr must be finite and > 0");
   require(options.inter_robot_b > 0.0 && options.inter_robot_b <= 1.0, "InterRobotTerm",
@@ -142,9 +140,14 @@ void InterRobotTerm::reset(TimeNs trajectory_start) {
   count_ = 0;
 }
 
-bool InterRobotTerm::add_robot(const PlannedTrajectory& trajectory) {
-  if (count_ == others_.size()) others_.emplace_back();
+bool InterRobotTerm::add_robot(const PlannedTrajectory& trajectory, double room) {
+  if (!(std::isfinite(room) && room >= 0.0)) return false;
+  if (count_ == others_.size()) {
+    others_.emplace_back();
+    thresholds_.emplace_back();
+  }
   if (!others_[count_].assign(trajectory, trajectory_start_)) return false;
+  thresholds_[count_] = options_.d_thr_wmr + room;
   ++count_;
   return true;
 }
@@ -162,11 +165,12 @@ double InterRobotTerm::evaluate(const SampleState& state, SampleGradient& gradie
   double value = 0.0;
   Eigen::Vector2d d_p = Eigen::Vector2d::Zero();
   double d_tau = 0.0;
-  // |E Delta| < d_thr needs |Delta_x| < d_thr and |Delta_y| < d_thr / b: a robot whose whole
-  // trajectory box is farther adds nothing and is not evaluated.
-  const Eigen::Vector2d reach(options_.d_thr_wmr, options_.d_thr_wmr / options_.inter_robot_b);
   for (std::size_t l = 0; l < count_; ++l) {
     const TimedTrajectory& other = others_[l];
+    // |E Delta| < d_thr needs |Delta_x| < d_thr and |Delta_y| < d_thr / b: a robot whose whole
+    // trajectory box is farther adds nothing and is not evaluated.
+    const double threshold = thresholds_[l];
+    const Eigen::Vector2d reach(threshold, threshold / options_.inter_robot_b);
     if (((p - other.upper_bound()).array() > reach.array()).any() ||
         ((other.lower_bound() - p).array() > reach.array()).any()) {
       continue;
@@ -176,7 +180,7 @@ double InterRobotTerm::evaluate(const SampleState& state, SampleGradient& gradie
     const Eigen::Vector2d delta = p - position;
     const Eigen::Vector2d e_sq_delta = e_sq_.cwiseProduct(delta);  // E^T E Delta
     double slope = 0.0;
-    value += cubic_hinge(threshold_sq_, delta.dot(e_sq_delta), slope);
+    value += cubic_hinge(threshold * threshold, delta.dot(e_sq_delta), slope);
     if (slope != 0.0) {
       // d|E Delta|^2/dp = 2 E^2 Delta, d|E Delta|^2/dtau = -2 (E^2 Delta) . p_l'(tau)
       d_p += 2.0 * slope * e_sq_delta;

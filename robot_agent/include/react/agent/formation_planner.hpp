@@ -1,8 +1,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <span>
 #include <vector>
 
@@ -22,7 +24,8 @@
 //  - initial (p, v, a) from the measured state through the bicycle model's flatness;
 //  - P_form over the slots of the formation, with the others' latest trajectories by slot;
 //  - after a new formation, the first cycle seeds the optimisation with the robot's TCF-R2T
-//    path (paper Sec. III).
+//    path (paper Sec. III);
+//  - a robot at its slot gives way to one held off its own (RobotPlannerOptions::give_way_*).
 //
 // Pure: the caller passes time and inputs. Not thread-safe (one per robot).
 namespace react::agent {
@@ -67,6 +70,12 @@ class FormationPlanner {
   FormationPlanner(std::unique_ptr<planning::RobotPlanner> planner, double wheelbase)
       : planner_(std::move(planner)), wheelbase_(wheelbase) {}
 
+  // rooms_[l]: the room this robot gives others_[l] (RobotPlannerOptions::give_way_*):
+  // give_way_room where this robot is at its slot and others_[l] has been held off its own
+  // (at rest off it for give_way_after_s, and not at it since), else 0.
+  void give_way(const formation::MovingFormation& f, std::size_t slot,
+                const Eigen::Vector2d& position, TimeNs now);
+
   std::unique_ptr<planning::RobotPlanner> planner_;  // held by pointer: not movable
   double wheelbase_;
   std::optional<formation::MovingFormation> formation_;
@@ -74,6 +83,9 @@ class FormationPlanner {
   // Reused from cycle to cycle.
   std::vector<PlannedTrajectory> others_;
   std::vector<const PlannedTrajectory*> by_slot_;
+  std::vector<double> rooms_;
+  std::map<RobotId, TimeNs> held_since_;  // off its slot and at rest since (give_way)
+  std::set<RobotId> given_room_;          // held give_way_after_s: room until at its slot
 };
 
 // The flat outputs' derivatives at a measured state: v along the heading, a = v' t + v^2 kappa n

@@ -102,6 +102,19 @@ struct Recovery {
   bool operator==(const Recovery&) const = default;
 };
 
+// Giving way (planner.yaml give_way; RobotPlannerOptions::give_way_*): a robot at its slot makes
+// room for one held off its own.
+struct GiveWay {
+  double distance_m = 0.3;  // distance_m: a robot within this of its slot is at it [m], > 0;
+                            //   default 0.3
+  double room_m = 0.25;     // room_m: the room it gives a robot held off its slot, beyond
+                            //   d_thr_wmr [m], >= 0 (0: never); default 0.25
+  double after_s = 2.0;     // after_s: once that robot has stood off its slot this long [s],
+                            //   >= 0; default 2.0
+
+  bool operator==(const GiveWay&) const = default;
+};
+
 // The tracking controller's fastest reverse command [m/s] (TrackingOptions::max_reverse_speed's
 // default, in react_vehicle): a back-out faster than this could not be followed.
 inline constexpr double kMaxBackOutSpeed = 0.3;
@@ -139,6 +152,7 @@ struct PlannerConfig {
   SafetyCheck safety;           // safety: optional
   PlanPublication publication;  // publication: optional
   Recovery recovery;            // recovery: optional
+  GiveWay give_way;             // give_way: optional
 
   // 1 / rate_hz [s].
   double period_s() const { return 1.0 / rate_hz; }

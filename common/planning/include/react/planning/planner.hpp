@@ -99,6 +99,7 @@ struct RobotPlannerOptions {
   // Move a goal that lies within d_thr_obs + penalty_margin of an obstacle (static point, or a
   // dynamic obstacle predicted to the horizon) radially out of it: a goal inside an obstacle
   // makes every trajectory ending there unsafe, and the safety check would reject them all.
+  // Likewise out of d_thr_wmr + penalty_margin + room of a robot given room (others_room).
   bool adjust_goal = true;
   // Guide path (DESIGN.md: an optimiser stuck beside an obstacle stops the robot; "seed from a
   // collision-free path"): with static obstacle points or tracked obstacles, a grid search (A*,
@@ -141,6 +142,19 @@ struct RobotPlannerOptions {
   double back_out_after_s = 1.0;
   double back_out_distance = 0.2;
   double back_out_speed = 0.2;
+  // Giving way (agent::FormationPlanner, PlannerInput::others_room): a robot within
+  // give_way_distance [m] (> 0) of its slot keeps give_way_room [m] (>= 0; 0: never) more than
+  // d_thr_wmr from each robot held off its own slot (standing farther than give_way_distance
+  // from it for give_way_after_s [s], >= 0), in P_inter and with its goal moved out as far
+  // (adjust_goal), until that robot is at its slot. A car-like robot still on its way among
+  // settled ones has no room to turn in at d_thr_wmr: between two robots of a column of the
+  // interlaced formation, 0.6 m apart, it comes closer to one whichever way it drives, and its
+  // plans are refused (formation_planner_test.cpp: FormationPlanner.*Room*; experiment_test.cpp:
+  // Experiment.ARobotBoxedInAmongSettledOnesReachesItsSlot). A robot that only waits, for a
+  // moving obstacle to pass, does not stand give_way_after_s and pushes nobody about.
+  double give_way_distance = 0.3;
+  double give_way_room = 0.25;
+  double give_way_after_s = 2.0;
   // Solver caps (max_iterations, time_cap_s, tolerances, first_step, lbfgs_memory).
   // samples_per_piece, weight_ctrl, weight_time and optimize_durations are taken from the
   // fields above.
@@ -164,6 +178,10 @@ struct PlannerInput {
   Eigen::Vector2d goal_velocity = Eigen::Vector2d::Zero();
 
   const std::vector<PlannedTrajectory>* others = nullptr;  // the other robots' latest plans
+  // Per entry of *others (or empty: none), how much more than d_thr_wmr P_inter keeps from it
+  // [m], >= 0: the room a robot gives another one on its way (agent::FormationPlanner's
+  // give_way). The safety check keeps d_thr_wmr from every robot.
+  std::span<const double> others_room;
   const std::vector<Eigen::Vector2d>* static_points = nullptr;
   const std::vector<TrackedObstacle>* obstacles = nullptr;  // constant-velocity prediction
   TimeNs obstacles_stamp = 0;

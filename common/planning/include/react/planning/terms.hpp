@@ -113,9 +113,11 @@ class InterRobotTerm final : public SampledTerm {
 
   // Forgets the other robots and sets the ego trajectory's absolute start time (tau = 0).
   void reset(TimeNs trajectory_start);
-  // Adds another robot's trajectory. Returns false (and ignores it) if it is invalid (see
-  // TimedTrajectory::assign).
-  bool add_robot(const PlannedTrajectory& trajectory);
+  // Adds another robot's trajectory, kept d_thr_wmr + room [m] away (room >= 0: more clearance
+  // for this one, e.g. a robot on its way to its slot that a settled one gives way to). Returns
+  // false (and ignores it) if it is invalid (see TimedTrajectory::assign) or room is not finite
+  // and >= 0.
+  bool add_robot(const PlannedTrajectory& trajectory, double room = 0.0);
   // reset(trajectory_start), then add_robot for each. Returns the number kept.
   std::size_t set_robots(TimeNs trajectory_start, std::span<const PlannedTrajectory> others);
 
@@ -128,9 +130,9 @@ class InterRobotTerm final : public SampledTerm {
  private:
   InterRobotTermOptions options_;
   Eigen::Vector2d e_sq_;  // diagonal of E^2 = (1, b^2)
-  double threshold_sq_;   // d_thr_wmr^2
   TimeNs trajectory_start_ = 0;
   std::vector<TimedTrajectory> others_;  // the first count_ are in use
+  std::vector<double> thresholds_;       // others_[l]'s (d_thr_wmr + room)
   std::size_t count_ = 0;
 };
 
