@@ -259,7 +259,8 @@ void expect_left_out_and_taken_back(const SystemRunResult& run, const std::strin
 // (kKilledAgentLate): such a run is reported and skipped, not passed.
 constexpr const char* kKilledAgentLate =
     "transition with agent 4 killed and restarted: the goal missed within 60 s in some runs "
-    "(1 of 6 with run_simulation.sh --kill-agent 4:9:10, 1 of 1 through the discovery server): "
+    "(1 of 6 with run_simulation.sh --kill-agent 4:9:10 alone; this test in the whole suite and "
+    "the discovery server's one, once each): "
     "after the re-formation into three columns two robots off their slots brake for each "
     "other (AEB), a deadlock between robots";
 TEST(SystemFaults, AKilledAgentIsLeftOutAndTakenBackWhenRestarted) {
