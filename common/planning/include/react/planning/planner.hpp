@@ -179,8 +179,8 @@ struct PlannerInput {
 
   const std::vector<PlannedTrajectory>* others = nullptr;  // the other robots' latest plans
   // Per entry of *others (or empty: none), how much more than d_thr_wmr P_inter keeps from it
-  // [m], >= 0: the room a robot gives another one on its way (agent::FormationPlanner's
-  // give_way). The safety check keeps d_thr_wmr from every robot.
+  // [m], >= 0: the room a robot at its slot gives one held off its own (give_way_*, decided by
+  // agent::FormationPlanner). The safety check keeps d_thr_wmr from every robot.
   std::span<const double> others_room;
   const std::vector<Eigen::Vector2d>* static_points = nullptr;
   const std::vector<TrackedObstacle>* obstacles = nullptr;  // constant-velocity prediction

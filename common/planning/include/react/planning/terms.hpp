@@ -114,7 +114,7 @@ class InterRobotTerm final : public SampledTerm {
   // Forgets the other robots and sets the ego trajectory's absolute start time (tau = 0).
   void reset(TimeNs trajectory_start);
   // Adds another robot's trajectory, kept d_thr_wmr + room [m] away (room >= 0: more clearance
-  // for this one, e.g. a robot on its way to its slot that a settled one gives way to). Returns
+  // for this one, e.g. a robot held off its slot that one at its slot gives way to). Returns
   // false (and ignores it) if it is invalid (see TimedTrajectory::assign) or room is not finite
   // and >= 0.
   bool add_robot(const PlannedTrajectory& trajectory, double room = 0.0);
