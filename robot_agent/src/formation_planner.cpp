@@ -58,20 +58,20 @@ void FormationPlanner::give_way(const formation::MovingFormation& f, std::size_t
   for (std::size_t l = 0; l < others_.size(); ++l) {
     const PlannedTrajectory& other = others_[l];
     const std::optional<std::size_t> k = f.slot_index(other.robot_id);
-    if (!k || other.pieces.empty()) continue;
-    if ((other.position_at(now) - f.slot_position(*k, now)).norm() <= o.give_way_distance) {
-      held_since_.erase(other.robot_id);
-      given_room_.erase(other.robot_id);
+    if (!k || other.pieces.empty() ||
+        (other.position_at(now) - f.slot_position(*k, now)).norm() <= o.give_way_distance) {
+      held_.erase(other.robot_id);
       continue;
     }
-    if (!given_room_.contains(other.robot_id)) {
+    const auto it = held_.try_emplace(other.robot_id, Held{now, false}).first;
+    Held& held = it->second;
+    if (!held.given) {
       if (other.velocity_at(now).norm() >= o.safety.curvature_min_speed) {
-        held_since_.erase(other.robot_id);
+        held_.erase(it);
         continue;
       }
-      const TimeNs since = held_since_.try_emplace(other.robot_id, now).first->second;
-      if (now - since < from_seconds(o.give_way_after_s)) continue;
-      given_room_.insert(other.robot_id);
+      if (now - held.since < from_seconds(o.give_way_after_s)) continue;
+      held.given = true;
     }
     if (settled) rooms_[l] = o.give_way_room;
   }

@@ -4,7 +4,6 @@
 #include <map>
 #include <memory>
 #include <optional>
-#include <set>
 #include <span>
 #include <vector>
 
@@ -84,8 +83,13 @@ class FormationPlanner {
   std::vector<PlannedTrajectory> others_;
   std::vector<const PlannedTrajectory*> by_slot_;
   std::vector<double> rooms_;
-  std::map<RobotId, TimeNs> held_since_;  // off its slot and at rest since (give_way)
-  std::set<RobotId> given_room_;          // held give_way_after_s: room until at its slot
+  // Others off their slots (give_way): at rest since `since`, or, once that lasted
+  // give_way_after_s, `given` room until at the slot (a robot without a slot is forgotten).
+  struct Held {
+    TimeNs since = 0;
+    bool given = false;
+  };
+  std::map<RobotId, Held> held_;
 };
 
 // The flat outputs' derivatives at a measured state: v along the heading, a = v' t + v^2 kappa n
