@@ -51,6 +51,9 @@ std::optional<Error> validate(const ManagerOptions& o) {
   if (o.grid_margin < 0 || o.max_grid_refinements < 0) {
     return Error{"manager: grid_margin and max_grid_refinements must be >= 0"};
   }
+  if (!std::isfinite(o.shift_band) || o.shift_band < 0.0) {
+    return Error{"manager: shift_band must be finite and >= 0, got " + num(o.shift_band)};
+  }
   if (!positive(o.reassign_distance) || !positive(o.reassign_after_s)) {
     return Error{"manager: reassign_distance and reassign_after_s must be finite and > 0, got " +
                  num(o.reassign_distance) + " and " + num(o.reassign_after_s)};
@@ -125,6 +128,12 @@ Result<FormationManager> FormationManager::resume(const ManagerOptions& options,
   std::sort(members.begin(), members.end());
   manager.members_ = std::move(members);
   manager.current_ = last;
+  // An interlaced layout is symmetric across the route (every column holds a robot): the shift
+  // is the middle of the slots' lateral extent.
+  const auto [lowest, highest] = std::minmax_element(
+      last.slots.begin(), last.slots.end(),
+      [](const FormationSlot& a, const FormationSlot& b) { return a.offset.y() < b.offset.y(); });
+  manager.shift_ = 0.5 * (lowest->offset.y() + highest->offset.y());
   manager.next_id_ = last.id + 1;
   return made;
 }
@@ -150,7 +159,7 @@ std::optional<Error> FormationManager::check_positions(
 
 Result<ManagerDecision> FormationManager::make_formation(
     TimeNs now, const std::map<RobotId, Eigen::Vector2d>& positions, int columns,
-    const std::vector<RobotId>& members) const {
+    const std::vector<RobotId>& members, double shift) const {
   if (auto e = check_positions(positions)) return *e;
   const int n = static_cast<int>(members.size());
   const formation::Result<formation::InterlacedLayout> layout = generator_.layout(n, columns);
@@ -162,7 +171,9 @@ Result<ManagerDecision> FormationManager::make_formation(
   std::vector<Eigen::Vector2d> starts;
   std::vector<Eigen::Vector2d> targets;
   for (RobotId id : members) starts.push_back(to_route * (positions.at(id) - centre.position));
-  for (const formation::InterlacedSlot& slot : layout->slots) targets.push_back(slot.offset);
+  for (const formation::InterlacedSlot& slot : layout->slots) {
+    targets.push_back(slot.offset + Eigen::Vector2d(0.0, shift));
+  }
 
   assignment::GridOptions grid;
   grid.cell_x = options_.cell_x.value_or(options_.longitudinal_spacing);
@@ -195,6 +206,7 @@ Result<ManagerDecision> FormationManager::make_formation(
   }
 
   ManagerDecision decision;
+  decision.shift = shift;
   decision.makespan = makespan;
   decision.column_changes = solution.column_changes;
   decision.grid_refinements = refinements;
@@ -211,22 +223,21 @@ Result<ManagerDecision> FormationManager::make_formation(
 
   // slots in layout order; robot i (sorted ids) took target assignment[i].
   f.slots.resize(layout->slots.size());
-  for (std::size_t j = 0; j < layout->slots.size(); ++j)
-    f.slots[j].offset = layout->slots[j].offset;
+  for (std::size_t j = 0; j < layout->slots.size(); ++j) f.slots[j].offset = targets[j];
   for (std::size_t i = 0; i < members.size(); ++i) {
     f.slots[static_cast<std::size_t>(solution.assignment[i])].robot_id = members[i];
   }
 
   const std::vector<std::vector<Eigen::Vector2d>> metric =
       assignment::metric_paths(instance->frame, solution);
-  const double shift = instance->frame.target_shift_x;
+  const double shift_x = instance->frame.target_shift_x;
   for (std::size_t i = 0; i < members.size(); ++i) {
     SeedPath& seed = f.seed_paths.emplace_back();
     seed.robot_id = members[i];
     for (int k = 0; k <= makespan; ++k) {
       const double fraction = makespan > 0 ? static_cast<double>(k) / makespan : 1.0;
       const Eigen::Vector2d relative =
-          metric[i][static_cast<std::size_t>(k)] - Eigen::Vector2d(fraction * shift, 0.0);
+          metric[i][static_cast<std::size_t>(k)] - Eigen::Vector2d(fraction * shift_x, 0.0);
       const Pose2 pose = route_.pose_at(now + from_seconds(k * f.seed_step));
       seed.waypoints.push_back(pose.position + Eigen::Rotation2Dd(pose.heading) * relative);
     }
@@ -263,6 +274,39 @@ bool FormationManager::held_off_slots(TimeNs now,
     held = held || now - it->second.since > from_seconds(options_.reassign_after_s);
   }
   return held;
+}
+
+Result<double> FormationManager::lateral_shift(const ProfileRequest& request,
+                                               const OccupancyGrid* grid,
+                                               const TrackedObstacles* obstacles, int columns,
+                                               bool same) const {
+  // The static structure alone: the map, the static discs and the robots left out. A tracked
+  // obstacle moves on (one that waits may start any time), and the robots' planners make way
+  // for it: shifted away from one, the formation would drive its robots across and back.
+  TrackedObstacles standing;
+  if (obstacles != nullptr) {
+    standing.stamp = obstacles->stamp;
+    for (const TrackedObstacle& o : obstacles->obstacles) {
+      if (o.id >= kRobotObstacleId) standing.obstacles.push_back(o);
+    }
+  }
+  const Result<std::vector<formation::WidthSample>> profile =
+      width_.profile(request, grid, obstacles != nullptr ? &standing : nullptr);
+  if (!profile) return profile.error();
+  const std::optional<formation::ShiftRange> range =
+      formation::lateral_shift_range(*profile, generator_.required_width(columns));
+  if (!range) return same ? shift_ : 0.0;  // nothing fits every sample: as it is, or centred
+  // The shift nearest the route with shift_band to spare each side (the middle of a narrower
+  // range): the profile moves with the formation, and a shift at the range's edge would no
+  // longer fit a few centimetres on.
+  const double band = options_.shift_band;
+  const double spare = std::min(band, 0.5 * (range->hi - range->lo));
+  const double wanted = std::clamp(0.0, range->lo + spare, range->hi - spare);
+  if (!same) return wanted;
+  // The current shift while it fits, unless the wanted one is the route itself or shift_band
+  // nearer it.
+  if (wanted == 0.0 || !range->contains(shift_) || std::abs(wanted - shift_) > band) return wanted;
+  return shift_;
 }
 
 Result<ManagerDecision> FormationManager::update(
@@ -323,11 +367,19 @@ Result<ManagerDecision> FormationManager::update(
     if (!decided) return from_formation(decided.error());
     columns = *decided;
   }
+  // Sec. II-B: the columns across the free interval, as near the route as it allows.
+  const bool same = current_ && columns.columns == current_columns && !regroup;
+  double shift = options_.lateral_shift ? shift_ : 0.0;
+  if (options_.lateral_shift) {
+    const Result<double> wanted = lateral_shift(request, grid, obstacles, columns.columns, same);
+    if (!wanted) return wanted.error();
+    shift = *wanted;
+  }
+  const bool shifted = same && shift != shift_;
   std::optional<ManagerDecision> reassigned;
-  if (current_ && columns.columns == current_columns && !regroup &&
-      held_off_slots(now, positions)) {
+  if (same && !shifted && held_off_slots(now, positions)) {
     // Held off their slots: TCF-R2T again from here, kept only if it assigns otherwise.
-    Result<ManagerDecision> again = make_formation(now, positions, columns.columns, members);
+    Result<ManagerDecision> again = make_formation(now, positions, columns.columns, members, shift);
     if (again.ok()) {
       const WayToSlots before = way_to_slots(*current_, now, positions);
       const WayToSlots after = way_to_slots(again->formation, now, positions);
@@ -338,24 +390,27 @@ Result<ManagerDecision> FormationManager::update(
     }
     off_slot_.clear();  // the next look in reassign_after_s, whatever came of this one
   }
-  if (current_ && columns.columns == current_columns && !regroup && !reassigned) {
+  if (same && !shifted && !reassigned) {
     ManagerDecision keep;
     keep.formation = *current_;
     keep.columns = columns;
     keep.min_width = min_width;
+    keep.shift = shift_;
     return keep;
   }
-  Result<ManagerDecision> made = reassigned
-                                     ? Result<ManagerDecision>(std::move(*reassigned))
-                                     : make_formation(now, positions, columns.columns, members);
+  Result<ManagerDecision> made =
+      reassigned ? Result<ManagerDecision>(std::move(*reassigned))
+                 : make_formation(now, positions, columns.columns, members, shift);
   if (!made) return made;
   ManagerDecision decision = std::move(made).value();
   decision.publish = true;
   decision.reassigned = reassigned.has_value();
+  decision.shifted = shifted;
   decision.columns = columns;
   decision.min_width = min_width;
   decision.formation.id = next_id_++;
   current_ = decision.formation;
+  shift_ = shift;
   members_ = std::move(members);
   off_slot_.clear();
   return decision;

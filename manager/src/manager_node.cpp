@@ -234,11 +234,13 @@ ManagerTick ManagerNode::tick(TimeNs now) {
     publish(decision->formation, tick);
     if (!tick.published) return tick;
     spdlog::info(
-        "formation {}: {} robots in {} columns (narrowest width {:.2f} m), makespan {}, {} "
-        "column changes{}",
+        "formation {}: {} robots in {} columns (narrowest width {:.2f} m, shifted {:.2f} m off "
+        "the route), makespan {}, {} column changes{}",
         decision->formation.id, decision->formation.slots.size(), decision->formation.columns,
-        decision->min_width, decision->makespan, decision->column_changes,
-        decision->reassigned ? " (robots held off their slots: the slots assigned again)" : "");
+        decision->min_width, decision->shift, decision->makespan, decision->column_changes,
+        decision->reassigned ? " (robots held off their slots: the slots assigned again)"
+        : decision->shifted  ? " (a new lateral shift)"
+                             : "");
   }
   return tick;
 }

@@ -182,6 +182,7 @@ Result<std::vector<formation::WidthSample>> NavigableWidth::profile(
     formation::WidthSample sample;
     sample.s = rel;
     sample.width = w->width;
+    sample.center = w->center_offset;
     if (!samples.empty() && !(sample.s > samples.back().s)) continue;
     samples.push_back(sample);
   }

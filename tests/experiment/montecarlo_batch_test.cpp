@@ -15,8 +15,8 @@ namespace {
 using test::shipped_options;
 
 // Runs that do not reach the goal, or leave a robot standing off its slot (ProgressOptions),
-// are not yet removed (issue: robustness): robots that stand for more than 10 s before they get
-// round an obstacle or through a jam of a large fleet in a cluttered field. Such a batch still
+// are not yet removed (issue: robustness): robots that stand for more than 10 s in a jam of a
+// large fleet in a cluttered field, or waiting for a moving obstacle to pass. Such a batch still
 // has 0 collisions and no robot too close to a moving obstacle asserted, and is then reported
 // and skipped with this reason and its failing runs, not passed.
 constexpr const char* kNotYetLive =

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace react::formation {
@@ -242,6 +243,37 @@ TEST(ColumnSelector, BadInputIsAClearError) {
   rejects(options, "longitudinal_spacing");
   EXPECT_FALSE(validate(ColumnSelectorOptions{}).has_value());
   EXPECT_EQ(to_string(ColumnChange::kWiden), "widen");
+}
+
+// The shifts at which a formation 1 m wide stays inside every sample's free interval: around
+// the route where the intervals are, off it where one lies to a side, none where they do not
+// overlap by 1 m.
+TEST(LateralShiftRange, FitsTheFormationInsideEveryFreeInterval) {
+  const std::vector<WidthSample> centred{{0.0, 3.0, 0.0}, {0.5, 2.0, 0.0}};
+  const std::optional<ShiftRange> around = lateral_shift_range(centred, 1.0);
+  ASSERT_TRUE(around.has_value());
+  EXPECT_DOUBLE_EQ(around->lo, -0.5);
+  EXPECT_DOUBLE_EQ(around->hi, 0.5);
+  EXPECT_DOUBLE_EQ(around->nearest(0.0), 0.0);
+
+  // An obstacle on the route: the free interval 1.2 m wide, its centre 0.9 m to the right.
+  const std::vector<WidthSample> beside{{0.0, 3.0, 0.0}, {0.5, 1.2, -0.9}, {1.0, 3.0, 0.0}};
+  const std::optional<ShiftRange> right = lateral_shift_range(beside, 1.0);
+  ASSERT_TRUE(right.has_value());
+  EXPECT_DOUBLE_EQ(right->lo, -1.0);
+  EXPECT_DOUBLE_EQ(right->hi, -0.8);
+  EXPECT_FALSE(right->contains(0.0));
+  EXPECT_DOUBLE_EQ(right->nearest(0.0), -0.8);
+  EXPECT_DOUBLE_EQ(right->nearest(-2.0), -1.0);
+
+  // Free intervals to either side that no one 1 m formation fits.
+  const std::vector<WidthSample> zigzag{{0.0, 1.2, -0.9}, {0.5, 1.2, 0.9}};
+  EXPECT_FALSE(lateral_shift_range(zigzag, 1.0).has_value());
+  EXPECT_FALSE(lateral_shift_range(centred, 3.5).has_value());  // wider than the narrowest
+  EXPECT_FALSE(lateral_shift_range({}, 1.0).has_value());
+  const std::vector<WidthSample> bad{{0.0, 3.0, std::nan("")}};
+  EXPECT_FALSE(lateral_shift_range(bad, 1.0).has_value());
+  EXPECT_FALSE(lateral_shift_range(centred, std::nan("")).has_value());
 }
 
 }  // namespace

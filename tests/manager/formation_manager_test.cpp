@@ -165,6 +165,76 @@ TEST(FormationManager, NoFlappingWhileTheWidthStays) {
   }
 }
 
+// A 4 m wide corridor along the route with a box on it, x in [6, 6.6], y in [2.3, 3.0]: the
+// free interval beside it, y in [0.5, 2.3] (1.8 m), holds the three columns (1.69 m) only off
+// the route. Once the box is within the profile the formation is shifted right as little as
+// that allows, every column clear of the box, and once the box is behind it back on the route;
+// a formation kept centred would run its middle column into the box.
+TEST(FormationManager, AnObstacleOnTheRouteShiftsTheColumnsBesideIt) {
+  const OccupancyGrid grid = test::corridor_grid(
+      20.0, 5.0, 0.05,
+      {{0.0, 6.0, 0.5, 4.5}, {6.0, 6.6, 0.5, 2.3}, {6.0, 6.6, 3.0, 4.5}, {6.6, 20.0, 0.5, 4.5}});
+  const ManagerOptions options;
+  const double half = 0.5 * options.robot_size + options.safety_margin;
+  struct Seen {
+    double t;
+    ManagerDecision decision;
+  };
+  const auto drive = [&](bool lateral_shift) {
+    ManagerOptions o = options;
+    o.lateral_shift = lateral_shift;
+    FormationManager m = manager(o);
+    std::vector<Seen> published;
+    Formation current = m.update(0, scattered(), &grid, nullptr)->formation;
+    for (double t = 0.5; t <= 20.0; t += 0.5) {
+      const TimeNs now = from_seconds(t);
+      const Result<ManagerDecision> d =
+          m.update(now, on_slots(current, m.route(), now), &grid, nullptr);
+      EXPECT_TRUE(d) << "t = " << t << ": " << d.error().message;
+      if (!d) break;
+      EXPECT_EQ(d->formation.columns, 3) << "t = " << t;
+      if (d->publish) {
+        published.push_back({t, *d});
+        current = d->formation;
+      }
+    }
+    return published;
+  };
+
+  const std::vector<Seen> shifted = drive(true);
+  ASSERT_EQ(shifted.size(), 2u);
+  // Off the route while the box is within the profile (the front's lookahead, 0.6 + 2.5 m ahead
+  // of the centre, reaches x = 6 at centre x = 2.9; the back, 0.6 m behind it, leaves x = 6.6 at
+  // centre x = 7.2)...
+  const ManagerDecision& beside = shifted[0].decision;
+  EXPECT_TRUE(beside.shifted);
+  // The range of shifts is narrower than twice shift_band: the middle of the free interval.
+  EXPECT_NEAR(beside.shift, (0.5 + 2.3) / 2.0 - 2.5, 0.03);
+  for (const FormationSlot& slot : beside.formation.slots) {
+    EXPECT_LE(2.5 + slot.offset.y() + half, 2.3 + 0.03) << "robot " << slot.robot_id;
+    EXPECT_GE(2.5 + slot.offset.y() - half, 0.5 - 0.03) << "robot " << slot.robot_id;
+  }
+  EXPECT_NEAR(1.0 + 0.5 * shifted[0].t, 2.9, 0.25 + 1e-9);
+  // A manager restarted with it goes on with it (no new formation, no jump in id).
+  FormationManager resumed = FormationManager::resume(options, route().points(), 0.5,
+                                                      {1, 2, 3, 4, 5, 6, 7}, beside.formation)
+                                 .value();
+  const TimeNs later = from_seconds(shifted[0].t + 0.5);
+  const ManagerDecision next =
+      resumed.update(later, on_slots(beside.formation, resumed.route(), later), &grid, nullptr)
+          .value();
+  EXPECT_FALSE(next.publish);
+  EXPECT_DOUBLE_EQ(next.shift, beside.shift);
+  // ... and back on it once the box is behind.
+  const ManagerDecision& back = shifted[1].decision;
+  EXPECT_TRUE(back.shifted);
+  EXPECT_EQ(back.shift, 0.0);
+  EXPECT_NEAR(1.0 + 0.5 * shifted[1].t, 7.2, 0.25 + 1e-9);
+
+  // Centred on the route (lateral_shift false) it stays as it is, its middle column on the box.
+  EXPECT_TRUE(drive(false).empty());
+}
+
 TEST(FormationManager, RefusesBadInput) {
   FormationManager m = manager();
   const OccupancyGrid grid = transition_grid();
@@ -196,6 +266,11 @@ TEST(FormationManager, RefusesBadInput) {
   ManagerOptions bad;
   bad.sampling_step = 0.0;
   EXPECT_FALSE(FormationManager::create(bad, route(), {1}));
+  bad = ManagerOptions{};
+  bad.shift_band = -0.1;
+  const Result<FormationManager> negative_band = FormationManager::create(bad, route(), {1});
+  ASSERT_FALSE(negative_band);
+  EXPECT_NE(negative_band.error().message.find("shift_band"), std::string::npos);
 }
 
 TEST(FormationManager, TooNarrowIsAnError) {

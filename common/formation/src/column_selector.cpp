@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -143,6 +144,24 @@ Result<ColumnDecision> ColumnSelector::decide(int current_columns, int num_robot
     }
   }
   return ColumnDecision{current, ColumnChange::kKeep};
+}
+
+std::optional<ShiftRange> lateral_shift_range(std::span<const WidthSample> profile,
+                                              double required) {
+  if (profile.empty() || !std::isfinite(required) || required < 0.0) return std::nullopt;
+  ShiftRange range{-std::numeric_limits<double>::infinity(),
+                   std::numeric_limits<double>::infinity()};
+  for (const WidthSample& sample : profile) {
+    if (!std::isfinite(sample.width) || sample.width < 0.0 || !std::isfinite(sample.center)) {
+      return std::nullopt;
+    }
+    // The formation [shift - required / 2, shift + required / 2] inside the free interval.
+    const double slack = 0.5 * (sample.width - required);
+    range.lo = std::max(range.lo, sample.center - slack);
+    range.hi = std::min(range.hi, sample.center + slack);
+  }
+  if (!(range.lo <= range.hi)) return std::nullopt;
+  return range;
 }
 
 }  // namespace react::formation

@@ -368,9 +368,10 @@ Result<ExperimentResult> run_experiment(const config::ScenarioConfig& scenario,
             formation::MovingFormation::create(decision->formation);
         if (!moving.ok()) return moving.error();
         formation = std::move(moving).value();
-        // Slots assigned again to robots held off them: their counts go on (a robot the new
-        // slot does not bring progress_m closer still counts as stuck).
-        if (!decision->reassigned) progress.restart();
+        // Slots assigned again to robots held off them, or moved across the route: their
+        // counts go on (a robot the new slot does not bring progress_m closer still counts as
+        // stuck).
+        if (!decision->reassigned && !decision->shifted) progress.restart();
         if (spdlog::should_log(spdlog::level::debug)) {
           std::string slots;
           for (const FormationSlot& slot : decision->formation.slots) {

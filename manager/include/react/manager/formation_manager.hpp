@@ -80,7 +80,16 @@ struct ManagerOptions {
   // formation_manager_test RobotsHeldOffTheirSlots..., ARobotLeftBehindInItsColumn...
   double reassign_distance = 0.3;  // [m], > 0
   double reassign_after_s = 5.0;   // [s], > 0
-  NavigableWidthOptions width;     // how the width is measured
+  // The columns spread across the free interval, which a static obstacle on or beside the route
+  // moves off it (paper Sec. II-B; formation::lateral_shift_range): a new formation is shifted
+  // across the route as little as the width profile of the static structure allows with
+  // shift_band to spare each side (or to the middle of a range narrower than that), the current
+  // one again once it no longer fits, once it could stand more than shift_band nearer the route,
+  // or back on it once that fits with shift_band to spare. false: centred on the route.
+  // formation_manager_test AnObstacleOnTheRouteShiftsTheColumnsBesideIt.
+  bool lateral_shift = true;
+  double shift_band = 0.15;     // [m], >= 0; default 0.15, a quarter of lateral_spacing
+  NavigableWidthOptions width;  // how the width is measured
   assignment::TcfR2tOptions tcf;
 };
 
@@ -104,6 +113,8 @@ struct ManagerDecision {
   int column_changes = 0;
   int grid_refinements = 0;
   bool reassigned = false;  // robots held off their slots got a new assignment (same columns)
+  double shift = 0.0;       // the formation's lateral shift off the route, positive left [m]
+  bool shifted = false;     // a new formation for a new shift alone (same columns and robots)
 };
 
 class FormationManager {
@@ -147,7 +158,7 @@ class FormationManager {
   Result<ManagerDecision> make_formation(TimeNs now,
                                          const std::map<RobotId, Eigen::Vector2d>& positions,
                                          int columns) const {
-    return make_formation(now, positions, columns, members_);
+    return make_formation(now, positions, columns, members_, shift_);
   }
 
  private:
@@ -155,9 +166,11 @@ class FormationManager {
                    std::vector<RobotId> robots);
 
   std::optional<Error> check_positions(const std::map<RobotId, Eigen::Vector2d>& positions) const;
+  // The slots shifted across the route by `shift` [m].
   Result<ManagerDecision> make_formation(TimeNs now,
                                          const std::map<RobotId, Eigen::Vector2d>& positions,
-                                         int columns, const std::vector<RobotId>& members) const;
+                                         int columns, const std::vector<RobotId>& members,
+                                         double shift) const;
 
   ManagerOptions options_;
   RouteReference route_;
@@ -173,10 +186,15 @@ class FormationManager {
   };
   WayToSlots way_to_slots(const Formation& formation, TimeNs now,
                           const std::map<RobotId, Eigen::Vector2d>& positions) const;
+  // The lateral shift for a formation of `columns` columns (lateral_shift); same: the current
+  // one's columns and robots, else a new formation.
+  Result<double> lateral_shift(const ProfileRequest& request, const OccupancyGrid* grid,
+                               const TrackedObstacles* obstacles, int columns, bool same) const;
   // Whether robots held off their slots need a new assignment (see reassign_after_s).
   bool held_off_slots(TimeNs now, const std::map<RobotId, Eigen::Vector2d>& positions);
 
   std::optional<Formation> current_;
+  double shift_ = 0.0;  // current_'s lateral shift [m]
   std::uint32_t next_id_ = 1;
   struct OffSlot {
     TimeNs since = 0;       // last progress (or first seen off its slot)

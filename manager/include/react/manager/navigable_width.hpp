@@ -77,7 +77,8 @@ class NavigableWidth {
   Result<WidthAt> at(double s, TimeNs when, const OccupancyGrid* grid,
                      const TrackedObstacles* obstacles) const;
 
-  // WidthSample list (s relative to the front, as formation::ColumnSelector expects). The last
+  // WidthSample list (s relative to the front, as formation::ColumnSelector expects; the free
+  // interval's width and center_offset, for formation::lateral_shift_range). The last
   // sample is at exactly `to`. Arc lengths beyond the route's ends are measured at the end
   // points (the formation waits before the start and stops at the end). Errors: those of at(), bad
   // request.

@@ -30,8 +30,9 @@ namespace react::formation {
 // others. The width between samples is taken as unknown beyond the two samples around it: a
 // window [.., s_end] includes every sample with s <= s_end and the first one after it.
 struct WidthSample {
-  double s = 0.0;      // [m], finite, strictly increasing along the profile
-  double width = 0.0;  // [m], finite, >= 0
+  double s = 0.0;       // [m], finite, strictly increasing along the profile
+  double width = 0.0;   // [m], finite, >= 0
+  double center = 0.0;  // lateral offset of the free interval's centre, positive left [m]
 
   bool operator==(const WidthSample&) const = default;
 };
@@ -65,6 +66,22 @@ struct ColumnDecision {
 
   bool operator==(const ColumnDecision&) const = default;
 };
+
+// The lateral shifts [lo, hi] of a formation `required` wide (InterlacedGenerator::
+// required_width) at which every sample's free interval, [center - width / 2, center + width / 2]
+// across the route, holds it: the columns spread across the navigable width (paper Sec. II-B)
+// where an obstacle on or beside the route leaves more of it on one side. None where no one
+// shift fits every sample (or the profile is empty, or a sample or `required` not finite or
+// negative).
+struct ShiftRange {
+  double lo = 0.0;  // [m], positive left
+  double hi = 0.0;  // [m], >= lo
+  bool contains(double shift) const { return lo <= shift && shift <= hi; }
+  // The shift in the range nearest `shift`.
+  double nearest(double shift) const { return shift < lo ? lo : (shift > hi ? hi : shift); }
+};
+std::optional<ShiftRange> lateral_shift_range(std::span<const WidthSample> profile,
+                                              double required);
 
 class ColumnSelector {
  public:
