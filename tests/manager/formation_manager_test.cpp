@@ -235,6 +235,40 @@ TEST(FormationManager, AnObstacleOnTheRouteShiftsTheColumnsBesideIt) {
   EXPECT_TRUE(drive(false).empty());
 }
 
+// Only what stands counts for the shift: a tracked obstacle driving slowly along the route ahead
+// of the formation leaves it centred (counted, it would shift it), a robot left out standing on
+// the route shifts the others beside it.
+TEST(FormationManager, ARobotLeftOutOnTheRouteShiftsTheFormationAMovingObstacleDoesNot) {
+  const OccupancyGrid grid = test::corridor_grid(20.0, 5.0, 0.05, {{0.0, 20.0, 0.5, 4.5}});
+  FormationManager m = manager();
+  const Formation first = m.update(0, scattered(), &grid, nullptr)->formation;
+  TrackedObstacles moving;
+  moving.obstacles.push_back({7, {4.0, 2.5}, {0.1, 0.0}, 0.3});
+  for (double t = 0.5; t <= 4.0; t += 0.5) {
+    const TimeNs now = from_seconds(t);
+    moving.stamp = now;
+    moving.obstacles.front().position = {4.0 + 0.1 * t, 2.5};
+    const Result<ManagerDecision> d =
+        m.update(now, on_slots(first, m.route(), now), &grid, &moving);
+    ASSERT_TRUE(d) << d.error().message;
+    EXPECT_FALSE(d->shifted) << "t = " << t;
+    EXPECT_EQ(d->shift, 0.0) << "t = " << t;
+  }
+  // Robot 7 left out where the obstacle was: the six others beside it, clear of its disc.
+  const TimeNs now = from_seconds(4.5);
+  Positions positions = on_slots(first, m.route(), now);
+  positions[7] = {m.route().pose_at(now).position.x() + 1.5, 2.5};
+  const Result<ManagerDecision> d = m.update(now, positions, &grid, nullptr, {7});
+  ASSERT_TRUE(d) << d.error().message;
+  ASSERT_TRUE(d->publish);
+  EXPECT_GT(std::abs(d->shift), 0.3);
+  const double half = 0.5 * m.options().robot_size + m.options().safety_margin;
+  for (const FormationSlot& slot : d->formation.slots) {
+    EXPECT_GE(std::abs(slot.offset.y()) - half, 0.5 * m.options().robot_size - 0.03)
+        << "robot " << slot.robot_id;
+  }
+}
+
 TEST(FormationManager, RefusesBadInput) {
   FormationManager m = manager();
   const OccupancyGrid grid = transition_grid();
