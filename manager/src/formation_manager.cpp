@@ -277,12 +277,14 @@ bool FormationManager::held_off_slots(TimeNs now,
 }
 
 Result<double> FormationManager::lateral_shift(const ProfileRequest& request,
+                                               const std::vector<formation::WidthSample>& profile,
                                                const OccupancyGrid* grid,
                                                const TrackedObstacles* obstacles, int columns,
                                                bool same) const {
   // The static structure alone: the map, the static discs and the robots left out. A tracked
   // obstacle moves on (one that waits may start any time), and the robots' planners make way
   // for it: shifted away from one, the formation would drive its robots across and back.
+  // `profile` (with every obstacle) serves where there is no tracked obstacle.
   TrackedObstacles standing;
   if (obstacles != nullptr) {
     standing.stamp = obstacles->stamp;
@@ -290,18 +292,20 @@ Result<double> FormationManager::lateral_shift(const ProfileRequest& request,
       if (o.id >= kRobotObstacleId) standing.obstacles.push_back(o);
     }
   }
-  const Result<std::vector<formation::WidthSample>> profile =
-      width_.profile(request, grid, obstacles != nullptr ? &standing : nullptr);
-  if (!profile) return profile.error();
+  Result<std::vector<formation::WidthSample>> without_tracked = profile;
+  if (obstacles != nullptr && standing.obstacles.size() < obstacles->obstacles.size()) {
+    without_tracked = width_.profile(request, grid, &standing);
+    if (!without_tracked) return without_tracked.error();
+  }
   const std::optional<formation::ShiftRange> range =
-      formation::lateral_shift_range(*profile, generator_.required_width(columns));
+      formation::lateral_shift_range(*without_tracked, generator_.required_width(columns));
   if (!range) return same ? shift_ : 0.0;  // nothing fits every sample: as it is, or centred
   // The shift nearest the route with shift_band to spare each side (the middle of a narrower
   // range): the profile moves with the formation, and a shift at the range's edge would no
   // longer fit a few centimetres on.
   const double band = options_.shift_band;
   const double spare = std::min(band, 0.5 * (range->hi - range->lo));
-  const double wanted = std::clamp(0.0, range->lo + spare, range->hi - spare);
+  const double wanted = formation::ShiftRange{range->lo + spare, range->hi - spare}.nearest(0.0);
   if (!same) return wanted;
   // The current shift while it fits, unless the wanted one is the route itself or shift_band
   // nearer it.
@@ -371,7 +375,8 @@ Result<ManagerDecision> FormationManager::update(
   const bool same = current_ && columns.columns == current_columns && !regroup;
   double shift = options_.lateral_shift ? shift_ : 0.0;
   if (options_.lateral_shift) {
-    const Result<double> wanted = lateral_shift(request, grid, obstacles, columns.columns, same);
+    const Result<double> wanted =
+        lateral_shift(request, *profile, grid, obstacles, columns.columns, same);
     if (!wanted) return wanted.error();
     shift = *wanted;
   }

@@ -188,8 +188,11 @@ class FormationManager {
                           const std::map<RobotId, Eigen::Vector2d>& positions) const;
   // The lateral shift for a formation of `columns` columns (lateral_shift); same: the current
   // one's columns and robots, else a new formation.
-  Result<double> lateral_shift(const ProfileRequest& request, const OccupancyGrid* grid,
-                               const TrackedObstacles* obstacles, int columns, bool same) const;
+  // profile: the width profile of request with every obstacle (the column decision's).
+  Result<double> lateral_shift(const ProfileRequest& request,
+                               const std::vector<formation::WidthSample>& profile,
+                               const OccupancyGrid* grid, const TrackedObstacles* obstacles,
+                               int columns, bool same) const;
   // Whether robots held off their slots need a new assignment (see reassign_after_s).
   bool held_off_slots(TimeNs now, const std::map<RobotId, Eigen::Vector2d>& positions);
 
