@@ -163,6 +163,34 @@ TEST(Aeb, ObjectsThatBrakingCannotEscapeAreNoThreat) {
   EXPECT_TRUE(brake().update(in).braking);
 }
 
+// A robot the AEB has stopped tracks its stop plan with commands of a few mm/s either way. An
+// obstacle coming at it from ahead and to the side reaches it at rest a few ms later than on
+// such a creeping arc: braking gains under one sample step there, no help, and the AEB lets the
+// robot go (its planner can then take it out of the way) instead of holding it where it is hit.
+TEST(Aeb, BrakingThatDelaysTheContactByLessThanAStepCannotHelp) {
+  AebInputs in = inputs_for(ego(0, 0, 0.161, 0.0, -0.489));
+  in.command.speed = -0.011;
+  in.command.steering = -0.494;
+  const std::vector<TrackedObstacle> coming = {obstacle(0.229, 0.338, -0.168, -0.189, 0.162)};
+  in.obstacles = coming;
+  TimeToCollision t = ttc(in);
+  EXPECT_TRUE(std::isinf(t.ttc)) << t.ttc;
+  EXPECT_TRUE(t.braking_cannot_help);
+  EmergencyBrake aeb = brake();
+  for (int cycle = 0; cycle < 5; ++cycle) {
+    in.command.speed = cycle % 2 == 0 ? -0.011 : 0.004;
+    in.now = cycle * kCycle;
+    in.obstacles_stamp = in.now;
+    EXPECT_FALSE(aeb.update(in).braking) << cycle;
+  }
+  // Driving at it, braking delays the contact by far more than a step: a threat.
+  in = inputs_for(ego(0, 0, std::atan2(0.338, 0.229), 0.3));
+  in.obstacles = coming;
+  t = ttc(in);
+  EXPECT_LT(t.ttc, 1.0);
+  EXPECT_FALSE(t.braking_cannot_help);
+}
+
 TEST(Aeb, CrossingRobotBrakes) {
   // A robot from the right heading for the point the ego reaches at the same time.
   EmergencyBrake aeb = brake();
@@ -483,7 +511,8 @@ TEST(Aeb, RandomScenesMatchABruteForceSearch) {
       for (const Eigen::Vector2d& p : points) {
         expected = std::min(expected, first([&](int k) { return signed_distance(bodies[k], p); }));
       }
-      // An obstacle counts unless it reaches the ego at rest no later (braking cannot help).
+      // An obstacle counts unless it reaches the ego at rest no more than a step later (braking
+      // cannot help).
       const OrientedBox at_rest = footprint_at(start.pose, no_lag);
       for (const TrackedObstacle& o : obstacles) {
         const auto clearance_from = [&](const auto& body_at) {
@@ -495,7 +524,7 @@ TEST(Aeb, RandomScenesMatchABruteForceSearch) {
         };
         const double moving = first(clearance_from([&](int k) { return bodies[k]; }));
         const double resting = first(clearance_from([&](int) { return at_rest; }));
-        if (resting > moving) {
+        if (resting > moving + options.step_s) {
           expected = std::min(expected, moving);
         } else if (std::isfinite(moving)) {
           ++braking_cannot_help;

@@ -308,14 +308,15 @@ TimeToCollision time_to_collision(const AebInputs& inputs, const VehicleOptions&
     at_rest.time[k] = std::min(options.horizon_s, k * options.step_s);
     at_rest.body[k] = body_now;
   }
-  // A moving object's threat at `ttc` counts unless it reaches the ego at rest no later:
-  // then braking cannot delay the contact (it comes from behind or the side, faster than the
-  // ego leaves), and is left to the planner, which can get the robot out of the way.
+  // A moving object's threat at `ttc` counts unless it reaches the ego at rest no more than one
+  // step later: then braking cannot delay the contact (it comes from behind or the side, faster
+  // than the ego leaves, or the ego only creeps), and is left to the planner, which can get the
+  // robot out of the way.
   const auto braking_helps = [&](double ttc, double closing_at_rest, auto clearance_at_rest) {
     if (!std::isfinite(ttc) || ttc >= result.ttc) return true;  // `consider` drops it anyway
     const double at_rest_ttc = first_threat(at_rest, options.margin, closing_at_rest,
-                                            ttc + options.step_s, clearance_at_rest);
-    if (at_rest_ttc <= ttc) {
+                                            ttc + 2.0 * options.step_s, clearance_at_rest);
+    if (at_rest_ttc <= ttc + options.step_s) {
       result.braking_cannot_help = true;
       return false;
     }

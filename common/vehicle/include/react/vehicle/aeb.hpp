@@ -50,12 +50,15 @@
 // max_mask_age_s) mask points; older ones are still predicted but hide nothing.
 //
 // Braking must help: a moving object (tracked obstacle, other robot) that reaches the robot at
-// rest where it is now no later than it reaches the robot on its predicted arc is no threat for
-// the AEB. Braking cannot delay that contact, and a stopped robot with an obstacle coming from
-// behind or the side would stay braked (the TTC only shrinks) until it is hit; getting out of
-// the way is the planner's job. An object that comes head-on, or that the robot drives into,
-// reaches the robot at rest later (or never) and stays a threat; static scan points never
-// reach a robot at rest.
+// rest where it is now no more than step_s later than it reaches the robot on its predicted arc
+// is no threat for the AEB. Braking cannot delay that contact (or by less than the sampling
+// resolves), and a stopped robot with an obstacle coming from behind or the side would stay
+// braked (the TTC only shrinks) until it is hit; getting out of the way is the planner's job.
+// The step also covers a stopped robot whose controller creeps at a few mm/s about its stop
+// plan: braking gains it milliseconds, and holding it would keep its planner from taking it out
+// of the way (Aeb.BrakingThatDelaysTheContactByLessThanAStepCannotHelp). An object that comes
+// head-on, or that the robot drives into, reaches the robot at rest later (or never) and stays a
+// threat; static scan points never reach a robot at rest.
 //
 // Collision test: the robot's body box (footprint.hpp) at the predicted pose against each
 // object, sampled every step_s up to horizon_s. An object is a threat at time t when its
