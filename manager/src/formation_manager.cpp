@@ -276,15 +276,13 @@ bool FormationManager::held_off_slots(TimeNs now,
   return held;
 }
 
-Result<double> FormationManager::lateral_shift(const ProfileRequest& request,
-                                               const std::vector<formation::WidthSample>& profile,
-                                               const OccupancyGrid* grid,
-                                               const TrackedObstacles* obstacles, int columns,
-                                               bool same) const {
-  // The static structure alone: the map, the static discs and the robots left out. A tracked
-  // obstacle moves on (one that waits may start any time), and the robots' planners make way
-  // for it: shifted away from one, the formation would drive its robots across and back.
-  // `profile` (with every obstacle) serves where there is no tracked obstacle.
+Result<std::vector<formation::WidthSample>> FormationManager::static_profile(
+    const ProfileRequest& request, const std::vector<formation::WidthSample>& profile,
+    const OccupancyGrid* grid, const TrackedObstacles* obstacles) const {
+  // The map, the static discs and the robots left out. A tracked obstacle moves on (one that
+  // waits may start any time), and the robots' planners make way for it: shifted away from one,
+  // the formation would drive its robots across and back. `profile` (with every obstacle)
+  // serves where there is no tracked obstacle.
   TrackedObstacles standing;
   if (obstacles != nullptr) {
     standing.stamp = obstacles->stamp;
@@ -292,14 +290,29 @@ Result<double> FormationManager::lateral_shift(const ProfileRequest& request,
       if (o.id >= kRobotObstacleId) standing.obstacles.push_back(o);
     }
   }
-  Result<std::vector<formation::WidthSample>> without_tracked = profile;
   if (obstacles != nullptr && standing.obstacles.size() < obstacles->obstacles.size()) {
-    without_tracked = width_.profile(request, grid, &standing);
-    if (!without_tracked) return without_tracked.error();
+    return width_.profile(request, grid, &standing);
   }
+  return profile;
+}
+
+int FormationManager::aligned_columns(const std::vector<formation::WidthSample>& profile,
+                                      int columns, int current_columns) const {
+  // More columns than now need widening_band to spare, as the selector's widening does: a
+  // range that only just exists would be gone again a sample on.
+  const auto fits = [&](int c) {
+    const double band = c > current_columns ? selector_.options().widening_band : 0.0;
+    return formation::lateral_shift_range(profile, generator_.required_width(c) + band).has_value();
+  };
+  while (columns > 1 && !fits(columns)) --columns;
+  return columns;
+}
+
+double FormationManager::lateral_shift(const std::vector<formation::WidthSample>& profile,
+                                       int columns, bool same) const {
   const std::optional<formation::ShiftRange> range =
-      formation::lateral_shift_range(*without_tracked, generator_.required_width(columns));
-  if (!range) return same ? shift_ : 0.0;  // nothing fits every sample: as it is, or centred
+      formation::lateral_shift_range(profile, generator_.required_width(columns));
+  if (!range) return same ? shift_ : 0.0;  // one column wider than every interval: as it is
   // The shift nearest the route with shift_band to spare each side (the middle of a narrower
   // range): the profile moves with the formation, and a shift at the range's edge would no
   // longer fit a few centimetres on.
@@ -372,13 +385,25 @@ Result<ManagerDecision> FormationManager::update(
     columns = *decided;
   }
   // Sec. II-B: the columns across the free interval, as near the route as it allows.
-  const bool same = current_ && columns.columns == current_columns && !regroup;
+  bool same = current_ && columns.columns == current_columns && !regroup;
   double shift = options_.lateral_shift ? shift_ : 0.0;
   if (options_.lateral_shift) {
-    const Result<double> wanted =
-        lateral_shift(request, *profile, grid, obstacles, columns.columns, same);
-    if (!wanted) return wanted.error();
-    shift = *wanted;
+    const Result<std::vector<formation::WidthSample>> standing =
+        static_profile(request, *profile, grid, obstacles);
+    if (!standing) return standing.error();
+    // Fewer columns where the free intervals beside and ahead of the formation do not line up
+    // for these (a chicane): the formation is rigid, and wide enough at every sample it would
+    // still drive a column into an obstacle. Not the first formation, the one the robots stand
+    // in (the selector decides from the next update on too).
+    const int aligned =
+        current_ ? aligned_columns(*standing, columns.columns, current_columns) : columns.columns;
+    if (aligned < columns.columns) {
+      columns.columns = aligned;
+      columns.change = aligned < current_columns ? formation::ColumnChange::kNarrow
+                                                 : formation::ColumnChange::kKeep;
+      same = columns.columns == current_columns && !regroup;
+    }
+    shift = lateral_shift(*standing, columns.columns, same);
   }
   const bool shifted = same && shift != shift_;
   std::optional<ManagerDecision> reassigned;

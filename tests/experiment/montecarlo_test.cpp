@@ -256,5 +256,18 @@ TEST(MonteCarlo, ARobotItsAebStoppedInAnObstaclesWayGetsOutOfIt) {
   EXPECT_GT(result->min_moving_obstacle_distance, o.planner.collision.d_thr_obs - 0.1);
 }
 
+// Found by the batch (montecarlo --runs 60 --seed 2): boxes below and then above the route, each
+// leaving room for three columns, which no shift of the formation fits both. Centred, the left
+// column drove into the second box, its front robot stood at its clearance, and the robot
+// behind it was boxed in there when an obstacle crossing from the left drove into it. The
+// formation narrows to two columns through it (FormationManager, aligned columns).
+TEST(MonteCarlo, AChicaneNarrowsTheFormationAndNobodyIsHit) {
+  const ExperimentOptions o = shipped_options();
+  const Result<ExperimentResult> result = run_generated(Family::kMixed, 480079234, 15);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  expect_collision_free_and_live(*result);
+  EXPECT_GT(result->min_moving_obstacle_distance, o.planner.collision.d_thr_obs - 0.1);
+}
+
 }  // namespace
 }  // namespace react::experiment

@@ -235,6 +235,63 @@ TEST(FormationManager, AnObstacleOnTheRouteShiftsTheColumnsBesideIt) {
   EXPECT_TRUE(drive(false).empty());
 }
 
+// A chicane: a box below the route, then one above it, each leaving the width of three columns
+// (2.7 m and 2.8 m, required 1.69 m) but only 1.5 m where the two free intervals overlap. No
+// shift fits a rigid formation of three columns through both: it narrows to two, which pass
+// shifted into the overlap, and widens again behind the chicane. Centred and by the widths alone
+// (lateral_shift false) it keeps three, a column driving into each box.
+TEST(FormationManager, AChicaneNarrowsTheFormationToColumnsThatLineUp) {
+  const OccupancyGrid grid = test::corridor_grid(20.0, 5.0, 0.05,
+                                                 {{0.0, 6.0, 0.5, 4.5},
+                                                  {6.0, 6.6, 1.8, 4.5},
+                                                  {6.6, 7.2, 0.5, 4.5},
+                                                  {7.2, 7.8, 0.5, 3.3},
+                                                  {7.8, 20.0, 0.5, 4.5}});
+  const ManagerOptions options;
+  const double half = 0.5 * options.robot_size + options.safety_margin;
+  const auto drive = [&](bool lateral_shift) {
+    ManagerOptions o = options;
+    o.lateral_shift = lateral_shift;
+    FormationManager m = manager(o);
+    std::vector<ManagerDecision> published;
+    Formation current = m.update(0, scattered(), &grid, nullptr)->formation;
+    EXPECT_EQ(current.columns, 3);
+    for (double t = 0.5; t <= 24.0; t += 0.5) {
+      const TimeNs now = from_seconds(t);
+      const Result<ManagerDecision> d =
+          m.update(now, on_slots(current, m.route(), now), &grid, nullptr);
+      EXPECT_TRUE(d) << "t = " << t << ": " << d.error().message;
+      if (!d) break;
+      if (d->formation.columns == 2) {
+        for (const FormationSlot& slot : d->formation.slots) {
+          EXPECT_GE(2.5 + slot.offset.y() - half, 1.8 - 0.03) << "t = " << t;
+          EXPECT_LE(2.5 + slot.offset.y() + half, 3.3 + 0.03) << "t = " << t;
+        }
+      }
+      if (d->publish) {
+        published.push_back(*d);
+        current = d->formation;
+      }
+    }
+    return published;
+  };
+
+  // Shifted above the first box, two columns through both, three again shifted below the second
+  // box, and back on the route.
+  const std::vector<ManagerDecision> aligned = drive(true);
+  const auto narrowed = std::find_if(aligned.begin(), aligned.end(), [](const ManagerDecision& d) {
+    return d.columns.change == formation::ColumnChange::kNarrow;
+  });
+  ASSERT_NE(narrowed, aligned.end());
+  EXPECT_EQ(narrowed->formation.columns, 2);
+  ASSERT_FALSE(aligned.empty());
+  EXPECT_EQ(aligned.back().formation.columns, 3);
+  EXPECT_EQ(aligned.back().shift, 0.0);
+  for (const ManagerDecision& d : aligned) EXPECT_GE(d.formation.columns, 2);
+
+  EXPECT_TRUE(drive(false).empty());
+}
+
 // Only what stands counts for the shift: a tracked obstacle driving slowly along the route ahead
 // of the formation leaves it centred (counted, it would shift it), a robot left out standing on
 // the route shifts the others beside it.

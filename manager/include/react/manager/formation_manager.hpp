@@ -85,8 +85,11 @@ struct ManagerOptions {
   // across the route as little as the width profile of the static structure allows with
   // shift_band to spare each side (or to the middle of a range narrower than that), the current
   // one again once it no longer fits, once it could stand more than shift_band nearer the route,
-  // or back on it once that fits with shift_band to spare. false: centred on the route.
-  // formation_manager_test AnObstacleOnTheRouteShiftsTheColumnsBesideIt.
+  // or back on it once that fits with shift_band to spare. Where no shift fits (a chicane: the
+  // free intervals, each wide enough, do not line up) the formation narrows to the most columns
+  // some shift fits, and widens once more fit with widening_band to spare. false: centred on the
+  // route, the columns from the widths alone. formation_manager_test
+  // AnObstacleOnTheRouteShiftsTheColumnsBesideIt, AChicaneNarrowsTheFormationToColumnsThatLineUp.
   bool lateral_shift = true;
   double shift_band = 0.15;     // [m], >= 0; default 0.15, a quarter of lateral_spacing
   NavigableWidthOptions width;  // how the width is measured
@@ -104,10 +107,12 @@ inline constexpr std::uint32_t kRobotObstacleId = 1'000'000;
 
 // What one update() decided.
 struct ManagerDecision {
-  bool publish = false;               // a new formation: publish `formation` on react/formation
-  Formation formation;                // the new one if publish, else the current one
-  formation::ColumnDecision columns;  // the selector's decision (kKeep on the first call)
-  double min_width = 0.0;             // narrowest width of the profile [m]
+  bool publish = false;  // a new formation: publish `formation` on react/formation
+  Formation formation;   // the new one if publish, else the current one
+  // The selector's decision, fewer columns where no shift fits the static width profile
+  // (aligned_columns); kKeep on the first call.
+  formation::ColumnDecision columns;
+  double min_width = 0.0;  // narrowest width of the profile [m]
   // Of the new formation's assignment (only when publish):
   int makespan = 0;
   int column_changes = 0;
@@ -186,13 +191,19 @@ class FormationManager {
   };
   WayToSlots way_to_slots(const Formation& formation, TimeNs now,
                           const std::map<RobotId, Eigen::Vector2d>& positions) const;
-  // The lateral shift for a formation of `columns` columns (lateral_shift); same: the current
-  // one's columns and robots, else a new formation.
-  // profile: the width profile of request with every obstacle (the column decision's).
-  Result<double> lateral_shift(const ProfileRequest& request,
-                               const std::vector<formation::WidthSample>& profile,
-                               const OccupancyGrid* grid, const TrackedObstacles* obstacles,
-                               int columns, bool same) const;
+  // The width profile of the static structure (lateral_shift): request's without the tracked
+  // obstacles; profile, request's with every obstacle, where there is none.
+  Result<std::vector<formation::WidthSample>> static_profile(
+      const ProfileRequest& request, const std::vector<formation::WidthSample>& profile,
+      const OccupancyGrid* grid, const TrackedObstacles* obstacles) const;
+  // At most `columns`, the most columns for which some lateral shift fits the static `profile`
+  // (formation::lateral_shift_range; more than current_columns with widening_band to spare).
+  int aligned_columns(const std::vector<formation::WidthSample>& profile, int columns,
+                      int current_columns) const;
+  // The lateral shift for a formation of `columns` columns in the static `profile`
+  // (lateral_shift); same: the current one's columns and robots, else a new formation.
+  double lateral_shift(const std::vector<formation::WidthSample>& profile, int columns,
+                       bool same) const;
   // Whether robots held off their slots need a new assignment (see reassign_after_s).
   bool held_off_slots(TimeNs now, const std::map<RobotId, Eigen::Vector2d>& positions);
 
