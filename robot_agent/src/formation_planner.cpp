@@ -77,6 +77,19 @@ void FormationPlanner::give_way(const formation::MovingFormation& f, std::size_t
   }
 }
 
+void FormationPlanner::wait_for_slot(planning::PlannerInput& input) const {
+  const planning::RobotPlannerOptions& o = planner_->options();
+  const Eigen::Vector2d facing(std::cos(input.heading), std::sin(input.heading));
+  const Eigen::Vector2d to_goal = input.goal_position - input.position;
+  const bool slot_comes = input.goal_velocity.norm() >= o.safety.curvature_min_speed &&
+                          to_goal.dot(input.goal_velocity) < 0.0;
+  if (!slot_comes || !(to_goal.dot(facing) < 0.0)) return;
+  // Where it stops braking at half the deceleration it may plan with: v |v| / a_max on.
+  input.goal_position =
+      input.position + input.velocity * (input.velocity.norm() / o.max_acceleration);
+  input.goal_velocity.setZero();
+}
+
 Result<planning::PlannerOutput> FormationPlanner::plan(const PlanningInputs& in) {
   if (!formation_) return Error{"agent: no formation yet"};
   const formation::MovingFormation& f = *formation_;
@@ -100,6 +113,7 @@ Result<planning::PlannerOutput> FormationPlanner::plan(const PlanningInputs& in)
   flat_derivatives(in.state, wheelbase_, input.velocity, input.acceleration);
   input.goal_position = f.slot_position(slot, goal_time);
   input.goal_velocity = f.slot_velocity(goal_time);
+  wait_for_slot(input);
   input.others = &others_;
   input.others_room = rooms_;
   input.static_points = in.static_points;

@@ -1,9 +1,12 @@
-// FormationPlanner's giving way: a robot at its slot makes room for one held off its own.
+// FormationPlanner's goal: a robot at its slot makes room for one held off its own, and one ahead
+// of its slot waits for it.
 #include "react/agent/formation_planner.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <utility>
 #include <vector>
 
@@ -13,6 +16,8 @@ namespace react::agent {
 namespace {
 
 constexpr double kStep = 0.05;  // [s], the 20 Hz planning cycle
+constexpr double kPi = std::numbers::pi;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Robot 1's slot at (0, 0), robot 2's at (0, 1), the reference at the end of its route (the
 // centre stands at the origin).
@@ -124,6 +129,60 @@ TEST(FormationPlanner, ARobotOffItsOwnSlotGivesNoRoom) {
   for (int k = 0; k <= held; ++k) {
     EXPECT_FALSE(rig.plan(at(k), me, standing({-0.05, 0.0}, 0)).goal_adjusted) << "cycle " << k;
   }
+}
+
+// Robot 1's slot 2 m behind the virtual centre, which drives along x at 0.25 m/s from the
+// origin at t = 0.
+Formation driving_formation() {
+  Formation f;
+  f.id = 1;
+  f.columns = 1;
+  f.slots = {{1, Eigen::Vector2d(-2.0, 0.0)}};
+  f.reference_path = {{0.0, 0.0}, {20.0, 0.0}};
+  f.reference_speed = 0.25;
+  return f;
+}
+
+// A car-like robot ahead of its slot does not back up to meet it: where the slot at the end of
+// the horizon is still behind the robot and coming at it, the robot stops (from rest: where it
+// stands) and lets the slot come. Backing up 1.6 m behind the robot, one reversed at the
+// controller's 0.3 m/s, turned round along its way and chased the slot in reverse for 20 s
+// (montecarlo narrowing 821676629, MonteCarlo.ARobotAheadOfItsSlotWaitsForIt). A slot behind
+// that stands, or one the robot faces, is driven to.
+TEST(FormationPlanner, ARobotAheadOfItsSlotWaitsForIt) {
+  const planning::RobotPlannerOptions o = options(1);
+  const double horizon = o.horizon_s;
+  Result<FormationPlanner> created = FormationPlanner::create(o, 0.15);
+  ASSERT_TRUE(created.ok()) << created.error().message;
+  FormationPlanner planner = std::move(created).value();
+  ASSERT_TRUE(planner.set_formation(driving_formation()).ok());
+  const auto goal_of = [&](const Eigen::Vector2d& position, double heading, double speed) {
+    PlanningInputs in;
+    in.now = 0;
+    in.state.pose.position = position;
+    in.state.pose.heading = heading;
+    in.state.speed = speed;
+    Result<planning::PlannerOutput> out = planner.plan(in);
+    EXPECT_TRUE(out.ok()) << out.error().message;
+    return out.ok() ? out->goal : Eigen::Vector2d(kNaN, kNaN);
+  };
+  const Eigen::Vector2d slot_at_horizon(-2.0 + 0.25 * horizon, 0.0);  // (-1, 0)
+  // At rest 1 m ahead of it, facing along the route: it waits where it stands.
+  EXPECT_NEAR((goal_of({0.0, 0.3}, 0.0, 0.0) - Eigen::Vector2d(0.0, 0.3)).norm(), 0.0, 1e-9);
+  // Driving on at 0.4 m/s: it stops ahead, v^2 / a_max on.
+  const double on = 0.4 * 0.4 / o.max_acceleration;
+  EXPECT_NEAR((goal_of({0.0, 0.3}, 0.0, 0.4) - Eigen::Vector2d(on, 0.3)).norm(), 0.0, 1e-9);
+  // Facing the slot (turned round): it drives to it.
+  EXPECT_NEAR((goal_of({0.0, 0.3}, kPi, 0.0) - slot_at_horizon).norm(), 0.0, 1e-9);
+  // Behind the slot's place at the end of the horizon: its slot.
+  EXPECT_NEAR((goal_of({-1.5, 0.3}, 0.0, 0.0) - slot_at_horizon).norm(), 0.0, 1e-9);
+  // A formation at its goal (its centre at the end of the path): the slot stands, and the robot
+  // beyond it backs up to it.
+  Formation arrived = driving_formation();
+  arrived.id = 2;
+  arrived.reference_arc_length = 20.0;
+  ASSERT_TRUE(planner.set_formation(arrived).ok());
+  EXPECT_NEAR((goal_of({19.0, 0.0}, 0.0, 0.0) - Eigen::Vector2d(18.0, 0.0)).norm(), 0.0, 1e-9);
 }
 
 TEST(FormationPlanner, RefusesBadGiveWayOptions) {

@@ -24,7 +24,12 @@
 //  - P_form over the slots of the formation, with the others' latest trajectories by slot;
 //  - after a new formation, the first cycle seeds the optimisation with the robot's TCF-R2T
 //    path (paper Sec. III);
-//  - a robot at its slot gives way to one held off its own (RobotPlannerOptions::give_way_*).
+//  - a robot at its slot gives way to one held off its own (RobotPlannerOptions::give_way_*);
+//  - a robot ahead of its slot waits for it rather than backing up to it: where the slot at the
+//    end of the horizon is still behind the robot (the robot facing away from it) and moving
+//    towards it, the goal is where the robot stops, at rest. A car-like robot that backs up a
+//    long way turns round on its path and ends up chasing its slot in reverse, at the
+//    controller's reverse speed (FormationPlanner.ARobotAheadOfItsSlotWaitsForIt).
 //
 // Pure: the caller passes time and inputs. Not thread-safe (one per robot).
 namespace react::agent {
@@ -74,6 +79,9 @@ class FormationPlanner {
   // (at rest off it for give_way_after_s, and not at it since), else 0.
   void give_way(const formation::MovingFormation& f, std::size_t slot,
                 const Eigen::Vector2d& position, TimeNs now);
+  // Replaces input's goal by where the robot stops where it is ahead of a slot coming at it
+  // (see above).
+  void wait_for_slot(planning::PlannerInput& input) const;
 
   std::unique_ptr<planning::RobotPlanner> planner_;  // held by pointer: not movable
   double wheelbase_;
