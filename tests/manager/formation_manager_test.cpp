@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <set>
@@ -51,6 +52,36 @@ Positions on_slots(const Formation& f, const RouteReference& r, TimeNs t) {
     p[slot.robot_id] = c.position + Eigen::Rotation2Dd(c.heading) * slot.offset;
   }
   return p;
+}
+
+// A published decision and when.
+struct Published {
+  double t;
+  ManagerDecision decision;
+};
+
+// A manager of `options` from the scattered starts, then every 0.5 s to `until` with the robots
+// on their slots in `grid`: the formations it publishes after the first. `each` sees every
+// decision.
+std::vector<Published> drive_on_slots(
+    const ManagerOptions& options, const OccupancyGrid& grid, double until,
+    const std::function<void(double, const ManagerDecision&)>& each = {}) {
+  FormationManager m = manager(options);
+  std::vector<Published> published;
+  Formation current = m.update(0, scattered(), &grid, nullptr)->formation;
+  for (double t = 0.5; t <= until; t += 0.5) {
+    const TimeNs now = from_seconds(t);
+    const Result<ManagerDecision> d =
+        m.update(now, on_slots(current, m.route(), now), &grid, nullptr);
+    EXPECT_TRUE(d) << "t = " << t << ": " << d.error().message;
+    if (!d) break;
+    if (each) each(t, *d);
+    if (d->publish) {
+      published.push_back({t, *d});
+      current = d->formation;
+    }
+  }
+  return published;
 }
 
 TEST(FormationManager, InitialFormationIsTheInterlacedLayoutWithConflictFreeSeeds) {
@@ -176,32 +207,15 @@ TEST(FormationManager, AnObstacleOnTheRouteShiftsTheColumnsBesideIt) {
       {{0.0, 6.0, 0.5, 4.5}, {6.0, 6.6, 0.5, 2.3}, {6.0, 6.6, 3.0, 4.5}, {6.6, 20.0, 0.5, 4.5}});
   const ManagerOptions options;
   const double half = 0.5 * options.robot_size + options.safety_margin;
-  struct Seen {
-    double t;
-    ManagerDecision decision;
-  };
   const auto drive = [&](bool lateral_shift) {
     ManagerOptions o = options;
     o.lateral_shift = lateral_shift;
-    FormationManager m = manager(o);
-    std::vector<Seen> published;
-    Formation current = m.update(0, scattered(), &grid, nullptr)->formation;
-    for (double t = 0.5; t <= 20.0; t += 0.5) {
-      const TimeNs now = from_seconds(t);
-      const Result<ManagerDecision> d =
-          m.update(now, on_slots(current, m.route(), now), &grid, nullptr);
-      EXPECT_TRUE(d) << "t = " << t << ": " << d.error().message;
-      if (!d) break;
-      EXPECT_EQ(d->formation.columns, 3) << "t = " << t;
-      if (d->publish) {
-        published.push_back({t, *d});
-        current = d->formation;
-      }
-    }
-    return published;
+    return drive_on_slots(o, grid, 20.0, [](double t, const ManagerDecision& d) {
+      EXPECT_EQ(d.formation.columns, 3) << "t = " << t;
+    });
   };
 
-  const std::vector<Seen> shifted = drive(true);
+  const std::vector<Published> shifted = drive(true);
   ASSERT_EQ(shifted.size(), 2u);
   // Off the route while the box is within the profile (the front's lookahead, 0.6 + 2.5 m ahead
   // of the centre, reaches x = 6 at centre x = 2.9; the back, 0.6 m behind it, leaves x = 6.6 at
@@ -249,45 +263,31 @@ TEST(FormationManager, AChicaneNarrowsTheFormationToColumnsThatLineUp) {
                                                   {7.8, 20.0, 0.5, 4.5}});
   const ManagerOptions options;
   const double half = 0.5 * options.robot_size + options.safety_margin;
+  // In two columns, inside the overlap.
+  const auto in_the_overlap = [&](double t, const ManagerDecision& d) {
+    if (d.formation.columns != 2) return;
+    for (const FormationSlot& slot : d.formation.slots) {
+      EXPECT_GE(2.5 + slot.offset.y() - half, 1.8 - 0.03) << "t = " << t;
+      EXPECT_LE(2.5 + slot.offset.y() + half, 3.3 + 0.03) << "t = " << t;
+    }
+  };
   const auto drive = [&](bool lateral_shift) {
     ManagerOptions o = options;
     o.lateral_shift = lateral_shift;
-    FormationManager m = manager(o);
-    std::vector<ManagerDecision> published;
-    Formation current = m.update(0, scattered(), &grid, nullptr)->formation;
-    EXPECT_EQ(current.columns, 3);
-    for (double t = 0.5; t <= 24.0; t += 0.5) {
-      const TimeNs now = from_seconds(t);
-      const Result<ManagerDecision> d =
-          m.update(now, on_slots(current, m.route(), now), &grid, nullptr);
-      EXPECT_TRUE(d) << "t = " << t << ": " << d.error().message;
-      if (!d) break;
-      if (d->formation.columns == 2) {
-        for (const FormationSlot& slot : d->formation.slots) {
-          EXPECT_GE(2.5 + slot.offset.y() - half, 1.8 - 0.03) << "t = " << t;
-          EXPECT_LE(2.5 + slot.offset.y() + half, 3.3 + 0.03) << "t = " << t;
-        }
-      }
-      if (d->publish) {
-        published.push_back(*d);
-        current = d->formation;
-      }
-    }
-    return published;
+    return drive_on_slots(o, grid, 24.0, in_the_overlap);
   };
 
   // Shifted above the first box, two columns through both, three again shifted below the second
   // box, and back on the route.
-  const std::vector<ManagerDecision> aligned = drive(true);
-  const auto narrowed = std::find_if(aligned.begin(), aligned.end(), [](const ManagerDecision& d) {
-    return d.columns.change == formation::ColumnChange::kNarrow;
+  const std::vector<Published> aligned = drive(true);
+  const auto narrowed = std::find_if(aligned.begin(), aligned.end(), [](const Published& p) {
+    return p.decision.columns.change == formation::ColumnChange::kNarrow;
   });
   ASSERT_NE(narrowed, aligned.end());
-  EXPECT_EQ(narrowed->formation.columns, 2);
-  ASSERT_FALSE(aligned.empty());
-  EXPECT_EQ(aligned.back().formation.columns, 3);
-  EXPECT_EQ(aligned.back().shift, 0.0);
-  for (const ManagerDecision& d : aligned) EXPECT_GE(d.formation.columns, 2);
+  EXPECT_EQ(narrowed->decision.formation.columns, 2);
+  EXPECT_EQ(aligned.back().decision.formation.columns, 3);
+  EXPECT_EQ(aligned.back().decision.shift, 0.0);
+  for (const Published& p : aligned) EXPECT_GE(p.decision.formation.columns, 2) << p.t;
 
   EXPECT_TRUE(drive(false).empty());
 }
