@@ -312,7 +312,7 @@ double FormationManager::lateral_shift(const std::vector<formation::WidthSample>
                                        int columns, bool same) const {
   const std::optional<formation::ShiftRange> range =
       formation::lateral_shift_range(profile, generator_.required_width(columns));
-  if (!range) return same ? shift_ : 0.0;  // one column wider than every interval: as it is
+  if (!range) return same ? shift_ : 0.0;  // no shift fits every sample: as it is, or centred
   // The shift nearest the route with shift_band to spare each side (the middle of a narrower
   // range): the profile moves with the formation, and a shift at the range's edge would no
   // longer fit a few centimetres on.
@@ -393,14 +393,17 @@ Result<ManagerDecision> FormationManager::update(
     if (!standing) return standing.error();
     // Fewer columns where the free intervals beside and ahead of the formation do not line up
     // for these (a chicane): the formation is rigid, and wide enough at every sample it would
-    // still drive a column into an obstacle. Not the first formation, the one the robots stand
-    // in (the selector decides from the next update on too).
+    // still drive a column into an obstacle. Not the first formation: the robots stand in it,
+    // and the selector decides from the next update on too (narrowed from the start grid at
+    // once, robots in a narrowing backed into each other for their new slots). The profile is
+    // the current formation's; one of fewer columns is longer, and the next update looks again.
     const int aligned =
         current_ ? aligned_columns(*standing, columns.columns, current_columns) : columns.columns;
     if (aligned < columns.columns) {
       columns.columns = aligned;
-      columns.change = aligned < current_columns ? formation::ColumnChange::kNarrow
-                                                 : formation::ColumnChange::kKeep;
+      columns.change = aligned < current_columns   ? formation::ColumnChange::kNarrow
+                       : aligned > current_columns ? formation::ColumnChange::kWiden
+                                                   : formation::ColumnChange::kKeep;
       same = columns.columns == current_columns && !regroup;
     }
     shift = lateral_shift(*standing, columns.columns, same);

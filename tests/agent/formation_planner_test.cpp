@@ -145,10 +145,8 @@ Formation driving_formation() {
 
 // A car-like robot ahead of its slot does not back up to meet it: where the slot at the end of
 // the horizon is still behind the robot and coming at it, the robot stops (from rest: where it
-// stands) and lets the slot come. Backing up 1.6 m behind the robot, one reversed at the
-// controller's 0.3 m/s, turned round along its way and chased the slot in reverse for 20 s
-// (montecarlo narrowing 821676629, MonteCarlo.ARobotAheadOfItsSlotWaitsForIt). A slot behind
-// that stands, or one the robot faces, is driven to.
+// stands) and lets the slot come (a whole run: MonteCarlo.ARobotAheadOfItsSlotWaitsForIt). A
+// slot behind that stands, or one the robot faces, is driven to.
 TEST(FormationPlanner, ARobotAheadOfItsSlotWaitsForIt) {
   const planning::RobotPlannerOptions o = options(1);
   const double horizon = o.horizon_s;
@@ -174,6 +172,9 @@ TEST(FormationPlanner, ARobotAheadOfItsSlotWaitsForIt) {
   EXPECT_NEAR((goal_of({0.0, 0.3}, 0.0, 0.4) - Eigen::Vector2d(on, 0.3)).norm(), 0.0, 1e-9);
   // Facing the slot (turned round): it drives to it.
   EXPECT_NEAR((goal_of({0.0, 0.3}, kPi, 0.0) - slot_at_horizon).norm(), 0.0, 1e-9);
+  // Backing up already at 0.2 m/s, facing along the route: it stops, v |v| / a_max back.
+  const double back = 0.2 * 0.2 / o.max_acceleration;
+  EXPECT_NEAR((goal_of({0.0, 0.3}, 0.0, -0.2) - Eigen::Vector2d(-back, 0.3)).norm(), 0.0, 1e-9);
   // Behind the slot's place at the end of the horizon: its slot.
   EXPECT_NEAR((goal_of({-1.5, 0.3}, 0.0, 0.0) - slot_at_horizon).norm(), 0.0, 1e-9);
   // A formation at its goal (its centre at the end of the path): the slot stands, and the robot

@@ -256,25 +256,25 @@ TEST(MonteCarlo, ARobotItsAebStoppedInAnObstaclesWayGetsOutOfIt) {
   EXPECT_GT(result->min_moving_obstacle_distance, o.planner.collision.d_thr_obs - 0.1);
 }
 
-// Found by the batch (montecarlo --runs 60 --seed 2): a column change gave robot 3 a slot 1.6 m
-// behind it while the formation stood. It backed up to it, turned round on the way, and chased
-// the slot, now moving, in reverse at the controller's 0.3 m/s for the rest of the run, 0.9 m
-// behind it. Ahead of a slot coming at it, a robot waits for the slot (FormationPlanner).
+// A column change gives robot 3 a slot 1.6 m behind it while the formation stands, its slot
+// moving towards it once the formation drives off. Backing up to it, the robot turns round on
+// the way and chases the slot in reverse at the controller's 0.3 m/s, 0.9 m behind it: stuck.
+// Ahead of a slot coming at it, a robot waits for the slot (FormationPlanner).
 TEST(MonteCarlo, ARobotAheadOfItsSlotWaitsForIt) {
   const Result<ExperimentResult> result = run_generated(Family::kNarrowing, 821676629, 12);
   ASSERT_TRUE(result.ok()) << result.error().message;
   expect_collision_free_and_live(*result);
 }
 
-// Found by the batch (montecarlo --runs 60 --seed 2): boxes below and then above the route, each
-// leaving room for three columns, which no shift of the formation fits both. Centred, the left
-// column drove into the second box, its front robot stood at its clearance, and the robot
-// behind it was boxed in there when an obstacle crossing from the left drove into it. The
-// formation narrows to two columns through it (FormationManager, aligned columns).
+// Boxes below and then above the route, each leaving room for three columns, which no shift of
+// the formation fits both. Centred, the left column drives at the second box, its front robot
+// stands at its clearance, and the robot boxed in behind it is hit by an obstacle crossing from
+// the left. The formation narrows to two columns through it (FormationManager, aligned columns).
 TEST(MonteCarlo, AChicaneNarrowsTheFormationAndNobodyIsHit) {
   const ExperimentOptions o = shipped_options();
   const Result<ExperimentResult> result = run_generated(Family::kMixed, 480079234, 15);
   ASSERT_TRUE(result.ok()) << result.error().message;
+  EXPECT_GE(result->column_changes, 1);  // through the chicane in two columns
   expect_collision_free_and_live(*result);
   EXPECT_GT(result->min_moving_obstacle_distance, o.planner.collision.d_thr_obs - 0.1);
 }

@@ -68,7 +68,10 @@ std::vector<Published> drive_on_slots(
     const std::function<void(double, const ManagerDecision&)>& each = {}) {
   FormationManager m = manager(options);
   std::vector<Published> published;
-  Formation current = m.update(0, scattered(), &grid, nullptr)->formation;
+  const Result<ManagerDecision> first = m.update(0, scattered(), &grid, nullptr);
+  EXPECT_TRUE(first) << first.error().message;
+  if (!first) return published;
+  Formation current = first->formation;
   for (double t = 0.5; t <= until; t += 0.5) {
     const TimeNs now = from_seconds(t);
     const Result<ManagerDecision> d =
@@ -285,6 +288,15 @@ TEST(FormationManager, AChicaneNarrowsTheFormationToColumnsThatLineUp) {
   });
   ASSERT_NE(narrowed, aligned.end());
   EXPECT_EQ(narrowed->decision.formation.columns, 2);
+  // Before the front (0.6 m + lookahead 2.5 m ahead of the centre) passes the first box.
+  EXPECT_LT(1.0 + 0.5 * narrowed->t + 0.6, 6.0);
+  // Once narrowed and once widened, no flapping.
+  int column_changes = 0;
+  for (std::size_t k = 1; k < aligned.size(); ++k) {
+    column_changes +=
+        aligned[k].decision.formation.columns != aligned[k - 1].decision.formation.columns;
+  }
+  EXPECT_EQ(column_changes + (aligned.front().decision.formation.columns != 3), 2);
   EXPECT_EQ(aligned.back().decision.formation.columns, 3);
   EXPECT_EQ(aligned.back().decision.shift, 0.0);
   for (const Published& p : aligned) EXPECT_GE(p.decision.formation.columns, 2) << p.t;

@@ -165,8 +165,9 @@ TEST(Aeb, ObjectsThatBrakingCannotEscapeAreNoThreat) {
 
 // A robot the AEB has stopped tracks its stop plan with commands of a few mm/s either way. An
 // obstacle coming at it from ahead and to the side reaches it at rest a few ms later than on
-// such a creeping arc: braking gains under one sample step there, no help, and the AEB lets the
-// robot go (its planner can then take it out of the way) instead of holding it where it is hit.
+// such a creeping arc: braking gains under one sample step there, no help, and the AEB does not
+// brake for it (held, it would release after its hold; its planner can take the robot out of
+// the way). Driving at the obstacle, braking gains far more than a step: a threat.
 TEST(Aeb, BrakingThatDelaysTheContactByLessThanAStepCannotHelp) {
   AebInputs in = inputs_for(ego(0, 0, 0.161, 0.0, -0.489));
   in.command.speed = -0.011;

@@ -196,8 +196,9 @@ class FormationManager {
   Result<std::vector<formation::WidthSample>> static_profile(
       const ProfileRequest& request, const std::vector<formation::WidthSample>& profile,
       const OccupancyGrid* grid, const TrackedObstacles* obstacles) const;
-  // At most `columns`, the most columns for which some lateral shift fits the static `profile`
-  // (formation::lateral_shift_range; more than current_columns with widening_band to spare).
+  // At most `columns` and at least 1, the most columns for which some lateral shift fits the
+  // static `profile` (formation::lateral_shift_range; more than current_columns with
+  // widening_band to spare); 1 where none does.
   int aligned_columns(const std::vector<formation::WidthSample>& profile, int columns,
                       int current_columns) const;
   // The lateral shift for a formation of `columns` columns in the static `profile`

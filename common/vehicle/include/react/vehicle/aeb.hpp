@@ -58,7 +58,9 @@
 // plan: braking gains it milliseconds, and holding it would keep its planner from taking it out
 // of the way (Aeb.BrakingThatDelaysTheContactByLessThanAStepCannotHelp). An object that comes
 // head-on, or that the robot drives into, reaches the robot at rest later (or never) and stays a
-// threat; static scan points never reach a robot at rest.
+// threat where that is more than a step later (a robot creeping at 3 cm/s at an obstacle
+// arriving at 1 m/s gains 15 ms by braking: no threat); static scan points never reach a robot
+// at rest.
 //
 // Collision test: the robot's body box (footprint.hpp) at the predicted pose against each
 // object, sampled every step_s up to horizon_s. An object is a threat at time t when its
@@ -136,8 +138,8 @@ struct TimeToCollision {
   std::size_t index = 0;    // its index in scan_points, obstacles or robots
   std::size_t ignored = 0;  // non-finite or non-physical inputs skipped
   std::size_t stale = 0;    // robot states and obstacles older than max_state_age_s (static)
-  // A moving object's threat was left out: it reaches the ego at rest no later than the moving
-  // ego, braking cannot help (see "Braking must help" above).
+  // A moving object's threat was left out: it reaches the ego at rest no more than step_s later
+  // than the moving ego, braking cannot help (see "Braking must help" above).
   bool braking_cannot_help = false;
 };
 
