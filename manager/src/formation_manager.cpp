@@ -385,11 +385,10 @@ Result<ManagerDecision> FormationManager::update(
     columns = *decided;
   }
   // Sec. II-B: the columns across the free interval, as near the route as it allows.
-  bool same = current_ && columns.columns == current_columns && !regroup;
   double shift = options_.lateral_shift ? shift_ : 0.0;
+  Result<std::vector<formation::WidthSample>> standing = *profile;
   if (options_.lateral_shift) {
-    const Result<std::vector<formation::WidthSample>> standing =
-        static_profile(request, *profile, grid, obstacles);
+    standing = static_profile(request, *profile, grid, obstacles);
     if (!standing) return standing.error();
     // Fewer columns where the free intervals beside and ahead of the formation do not line up
     // for these (a chicane): the formation is rigid, and wide enough at every sample it would
@@ -404,10 +403,10 @@ Result<ManagerDecision> FormationManager::update(
       columns.change = aligned < current_columns   ? formation::ColumnChange::kNarrow
                        : aligned > current_columns ? formation::ColumnChange::kWiden
                                                    : formation::ColumnChange::kKeep;
-      same = columns.columns == current_columns && !regroup;
     }
-    shift = lateral_shift(*standing, columns.columns, same);
   }
+  const bool same = current_ && columns.columns == current_columns && !regroup;
+  if (options_.lateral_shift) shift = lateral_shift(*standing, columns.columns, same);
   const bool shifted = same && shift != shift_;
   std::optional<ManagerDecision> reassigned;
   if (same && !shifted && held_off_slots(now, positions)) {
