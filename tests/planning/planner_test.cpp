@@ -388,6 +388,27 @@ TEST(RobotPlanner, AReplanGoesOnFromThePreviousPlansStateWhileTheRobotFollowsIt)
   EXPECT_THROW(RobotPlanner{bad}, std::invalid_argument);
 }
 
+// A robot that drives against its plan's direction does not follow it, however close the two
+// velocities are: a creeping robot whose tracking controller reversed to line up with a plan at
+// 28 deg to its heading kept that plan, ranked safe, while it backed into an obstacle coming up
+// from behind (Monte Carlo mixed 257156566).
+TEST(RobotPlanner, ARobotDrivingAgainstItsPlanDoesNotFollowIt) {
+  const Eigen::Vector2d here(0.0, 0.0), rest(0.0, 0.0), creep(0.1, 0.0);
+  const auto continued = [&](const Eigen::Vector2d& measured_velocity) {
+    RobotPlanner planner(test_options());
+    EXPECT_TRUE(planner.plan(road_input(0, here, creep, rest, 4.0)).ok());
+    const Eigen::Vector2d planned = planner.previous()->velocity_at(kCycle);
+    EXPECT_GT(planned.x(), planner.options().safety.curvature_min_speed);
+    EXPECT_LE((planned - measured_velocity).norm(), planner.options().continuity_tolerance);
+    const Result<PlannerOutput> second =
+        planner.plan(road_input(kCycle, here, measured_velocity, rest, 4.0));
+    EXPECT_TRUE(second.ok());
+    return second->continued_previous;
+  };
+  EXPECT_TRUE(continued(creep));
+  EXPECT_FALSE(continued(-creep));
+}
+
 // The previous plan is kept only while the robot follows it: a robot its AEB stopped in a moving
 // obstacle's way kept a plan that drove it out of the way, ranked safe, while it stood there
 // until the obstacle hit it (Monte Carlo head_on 3975797959). Here the robot is measured at
@@ -792,4 +813,46 @@ TEST(InitialGuess, HasAName) {
 }
 
 }  // namespace
+// A robot at rest facing 1 rad, its slot 1.2 m to its left (at 90 deg) and moving on at 0.3 m/s
+// along x. The candidate, free of the heading at rest, bends past the curvature limit (3.92
+// against 3.64); solved again with its start on the heading line, it passes and is taken: the
+// robot sets off along its heading.
+TEST(RobotPlanner, ACandidateFromRestStartsAlongTheHeading) {
+  const auto plan_from_rest = [](double rest_start_acceleration) {
+    RobotPlannerOptions options = test_options();
+    options.rest_start_acceleration = rest_start_acceleration;
+    RobotPlanner planner(options);
+    const Eigen::Vector2d zero(0.0, 0.0);
+    planner.set_previous(braking_trajectory(zero, zero, zero, 0, 2.0));
+    PlannerInput input;
+    input.now = kCycle;
+    input.heading = 1.0;
+    input.goal_position = Eigen::Vector2d(0.0, 1.2);
+    input.goal_velocity = Eigen::Vector2d(0.3, 0.0);
+    Result<PlannerOutput> out = planner.plan(input);
+    EXPECT_TRUE(out.ok()) << out.error().message;
+    return std::move(out).value();
+  };
+  const PlannerOutput off = plan_from_rest(0.0);
+  ASSERT_EQ(off.plan.candidate_report.violation, Violation::kCurvature);  // the situation
+  EXPECT_NE(off.plan.outcome, PlanOutcome::kAlongHeading);
+
+  const PlannerOutput on = plan_from_rest(0.5);
+  ASSERT_EQ(on.plan.candidate_report.violation, Violation::kCurvature);
+  ASSERT_EQ(on.plan.outcome, PlanOutcome::kAlongHeading);
+  const PlannedTrajectory& along = on.plan.trajectory;
+  const TimeNs now = kCycle;
+  EXPECT_TRUE(check_trajectory(along, now, {}, test_options().safety).ok());
+  EXPECT_LT(along.velocity_at(now).norm(), 1e-12);
+  const Eigen::Vector2d h(std::cos(1.0), std::sin(1.0));
+  const Eigen::Vector2d a0 = along.acceleration_at(now);
+  EXPECT_NEAR(a0.norm(), 0.5, 1e-9);
+  EXPECT_NEAR(std::abs(a0.dot(h)), 0.5, 1e-9);  // on the heading line, forward or backward
+  // Under way (at the check's curvature_min_speed) it still drives along its heading.
+  TimeNs t = now;
+  while (along.velocity_at(t).norm() < test_options().safety.curvature_min_speed) t += 1'000'000;
+  const Eigen::Vector2d v = along.velocity_at(t).normalized();
+  EXPECT_GT(std::abs(v.dot(h)), std::cos(0.1)) << "at +" << to_seconds(t - now) << " s";
+}
+
 }  // namespace react::planning

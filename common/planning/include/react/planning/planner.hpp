@@ -94,7 +94,9 @@ struct RobotPlannerOptions {
   // follow it (held by the AEB, or blocked) is planned from its measured state again, and the
   // previous trajectory is then not kept as the safety fallback either. Default
   // 0.3: above the drive's lag behind a reference accelerating at a_max (2 m/s^2 x its 0.1 s
-  // speed time constant).
+  // speed time constant). A robot driving against the previous trajectory's direction (both
+  // faster than safety.curvature_min_speed) does not follow it, however close the velocities
+  // (planner_test.cpp: RobotPlanner.ARobotDrivingAgainstItsPlanDoesNotFollowIt).
   double continuity_tolerance = 0.3;
   // Move a goal that lies within d_thr_obs + penalty_margin of an obstacle (static point, or a
   // dynamic obstacle predicted to the horizon) radially out of it: a goal inside an obstacle
@@ -129,6 +131,15 @@ struct RobotPlannerOptions {
   // cycle while it stood (planner_test.cpp:
   // RobotPlanner.ACandidateOverTheAccelerationLimitIsSlowedDown).
   double max_slow_down = 1.25;
+  // Starting along the heading: a candidate from rest (|v| under safety.curvature_min_speed)
+  // refused for the curvature limit is solved again with the start state on the robot's heading
+  // line, v0 projected onto it and a0 = rest_start_acceleration [m/s^2] (>= 0; 0: never) forward
+  // or backward, the way the refused candidate first goes (one more solve, capped like each of
+  // the yield's), and taken where that passes (unsafety zero). A plan from rest starts in the
+  // direction its jerk gives, free of the heading, and a car-like robot cannot move sideways: such
+  // a start bends far beyond the curvature limit as it gets going (planner_test.cpp:
+  // RobotPlanner.ACandidateFromRestStartsAlongTheHeading).
+  double rest_start_acceleration = 0.5;
   // Backing out: a robot at rest (|v| under safety.curvature_min_speed) whose candidates have
   // been refused for back_out_after_s [s] (0: never), with its heading known, backs straight up
   // by back_out_distance [m] at a peak speed of back_out_speed [m/s] (a rest-to-rest quintic,
@@ -345,6 +356,10 @@ class RobotPlanner {
   // max_slow_down: replaces output.plan by the candidate slowed down in time where that passes.
   void try_slowed_candidate(const PlannerInput& input, const Eigen::Vector2d& start_velocity,
                             const SafetyEnvironment& environment, PlannerOutput& output);
+  // rest_start_acceleration: replaces output.plan by the candidate solved again from rest along
+  // the heading where that passes.
+  void try_start_along_heading(const PlannerInput& input, const Eigen::Vector2d& start_velocity,
+                               const SafetyEnvironment& environment, PlannerOutput& output);
   // back_out_after_s: counts how long the robot has been held at rest, and takes (or goes on
   // with) the back-out into output.plan where it is safe.
   void try_back_out(const PlannerInput& input, const SafetyEnvironment& environment,
