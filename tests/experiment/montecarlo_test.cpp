@@ -279,12 +279,11 @@ TEST(MonteCarlo, AChicaneNarrowsTheFormationAndNobodyIsHit) {
   EXPECT_GT(result->min_moving_obstacle_distance, o.planner.collision.d_thr_obs - 0.1);
 }
 
-// Five robots from perturbed starts, robot 2 turned 64 deg off the route beside robot 5. Its
-// plans and robot 5's set off across their headings; robot 2's tracking controller reversed at
-// full lock to line up with its plan, towards robot 5, and the planner kept that plan, taken as
-// followed. Its AEB stopped it 52 times, both robots stood 3.5-3.7 m off their slots, and the
-// goal came at 59.8 s. With plans from rest that start along the heading, and no plan kept that
-// the robot drives against, they get going (RobotPlanner: rest_start_acceleration, continuity).
+// Five robots from perturbed starts, robot 2 turned 64 deg off the route beside robot 5: their
+// plans from rest set off across their headings, and robot 2's tracking controller reverses at
+// full lock towards robot 5 to line up with its plan. Planned from rest along their headings, and
+// no plan kept that a robot drives against, nobody is hit or stuck and the goal is reached
+// (RobotPlanner: rest_start_acceleration, continuity_tolerance).
 TEST(MonteCarlo, ARobotTurnedAcrossTheRouteGetsGoing) {
   const Result<ExperimentResult> result = run_generated(Family::kMixed, 1918594771, 5);
   ASSERT_TRUE(result.ok()) << result.error().message;

@@ -52,6 +52,11 @@ TEST(RobotPlanner, RejectsBadOptionsAndInput) {
   bad = RobotPlannerOptions{};
   bad.guide_cell = -0.1;
   EXPECT_THROW(RobotPlanner{bad}, std::invalid_argument);
+  for (const double a0 : {-0.1, 2.5, std::nan("")}) {  // [0, max_acceleration 2]
+    bad = RobotPlannerOptions{};
+    bad.rest_start_acceleration = a0;
+    EXPECT_THROW(RobotPlanner{bad}, std::invalid_argument) << a0;
+  }
   RobotPlanner planner(test_options());
   PlannerInput input = road_input(0, {0.0, 0.0}, {kSpeed, 0.0}, {0.0, 0.0}, 4.0);
   input.position.x() = std::nan("");
@@ -389,9 +394,9 @@ TEST(RobotPlanner, AReplanGoesOnFromThePreviousPlansStateWhileTheRobotFollowsIt)
 }
 
 // A robot that drives against its plan's direction does not follow it, however close the two
-// velocities are: a creeping robot whose tracking controller reversed to line up with a plan at
-// 28 deg to its heading kept that plan, ranked safe, while it backed into an obstacle coming up
-// from behind (Monte Carlo mixed 257156566).
+// velocities are (here 0.1 m/s forward planned, 0.1 m/s backward measured): a car-like robot's
+// tracking controller reverses to line up with a plan at an angle to its heading, and a plan
+// kept as followed is ranked by where it says the robot goes, not where it goes.
 TEST(RobotPlanner, ARobotDrivingAgainstItsPlanDoesNotFollowIt) {
   const Eigen::Vector2d here(0.0, 0.0), rest(0.0, 0.0), creep(0.1, 0.0);
   const auto continued = [&](const Eigen::Vector2d& measured_velocity) {
@@ -812,7 +817,6 @@ TEST(InitialGuess, HasAName) {
   EXPECT_EQ(to_string(InitialGuess::kRefusedCandidate), "the refused candidate");
 }
 
-}  // namespace
 // A robot at rest facing 1 rad, its slot 1.2 m to its left (at 90 deg) and moving on at 0.3 m/s
 // along x. The candidate, free of the heading at rest, bends past the curvature limit (3.92
 // against 3.64); solved again with its start on the heading line, it passes and is taken: the
@@ -847,12 +851,17 @@ TEST(RobotPlanner, ACandidateFromRestStartsAlongTheHeading) {
   const Eigen::Vector2d h(std::cos(1.0), std::sin(1.0));
   const Eigen::Vector2d a0 = along.acceleration_at(now);
   EXPECT_NEAR(a0.norm(), 0.5, 1e-9);
-  EXPECT_NEAR(std::abs(a0.dot(h)), 0.5, 1e-9);  // on the heading line, forward or backward
+  EXPECT_NEAR(a0.dot(h), 0.5, 1e-9);  // on the heading line, forward: the way the slot lies
   // Under way (at the check's curvature_min_speed) it still drives along its heading.
   TimeNs t = now;
-  while (along.velocity_at(t).norm() < test_options().safety.curvature_min_speed) t += 1'000'000;
+  while (t < along.end_time() &&
+         along.velocity_at(t).norm() < test_options().safety.curvature_min_speed) {
+    t += 1'000'000;
+  }
+  ASSERT_LT(t, along.end_time());
   const Eigen::Vector2d v = along.velocity_at(t).normalized();
-  EXPECT_GT(std::abs(v.dot(h)), std::cos(0.1)) << "at +" << to_seconds(t - now) << " s";
+  EXPECT_GT(v.dot(h), std::cos(0.1)) << "at +" << to_seconds(t - now) << " s";  // forward
 }
 
+}  // namespace
 }  // namespace react::planning

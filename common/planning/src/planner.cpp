@@ -135,7 +135,9 @@ const RobotPlannerOptions& validated(const RobotPlannerOptions& o) {
   if (!(std::isfinite(o.rest_start_acceleration) && o.rest_start_acceleration >= 0.0 &&
         o.rest_start_acceleration <= o.max_acceleration)) {
     throw std::invalid_argument(
-        "RobotPlanner: rest_start_acceleration must be finite, >= 0 and <= max_acceleration");
+        "RobotPlanner: rest_start_acceleration must be finite, >= 0 and <= "
+        "max_acceleration " +
+        std::to_string(o.max_acceleration) + ", got " + std::to_string(o.rest_start_acceleration));
   }
   if (!(std::isfinite(o.back_out_after_s) && o.back_out_after_s >= 0.0 &&
         std::isfinite(o.back_out_distance) && o.back_out_distance > 0.0 &&

@@ -120,7 +120,7 @@ struct RobotPlannerOptions {
   // unsafe of all (SafePlan::unsafety) is used. A robot in a moving obstacle's way plans out of
   // it, braking is the last resort (planner_test.cpp: AHeadOnObstacleIsYieldedToAndPassed). Each
   // of the four solves is capped at a quarter of solver.time_cap_s, so that a cycle takes at most
-  // twice the cap.
+  // twice the cap (2.25 times with rest_start_acceleration's solve).
   bool yield_to_obstacles = true;
   // Slowing down: a candidate from rest (|v| under safety.curvature_min_speed) refused for the
   // speed or acceleration limit is slowed down in time, by at most max_slow_down (>= 1; 1:
@@ -367,7 +367,7 @@ class RobotPlanner {
 
   RobotPlannerOptions options_;
   JstpSolver solver_;
-  JstpSolver yield_solver_;  // solver_'s options with a quarter of its time cap (try_yield)
+  JstpSolver yield_solver_;  // a quarter of solver_'s cap (try_yield, try_start_along_heading)
   ObstacleTerm obstacle_term_;
   InterRobotTerm inter_term_;
   DynamicsTerm dynamics_term_;
