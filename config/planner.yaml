@@ -68,9 +68,6 @@ recovery:                      # a robot held at rest
   back_out_distance_m: 0.2     # [m], > 0: by this much
   back_out_speed_mps: 0.2      # [m/s], in (0, 0.3]: at this peak speed (the controller reverses
                                #   at up to 0.3 m/s)
-  rest_start_acceleration_mps2: 0.5  # [m/s^2], in [0, max_acceleration] (0 = never): a candidate
-                               #   from rest refused for the curvature limit is solved again
-                               #   starting along the heading at this acceleration
 
 give_way:                      # a robot at its slot makes room for one held off its own
   distance_m: 0.3              # [m], > 0: a robot within this of its slot is at it

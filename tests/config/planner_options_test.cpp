@@ -50,7 +50,6 @@ void expect_same(const planning::RobotPlannerOptions& a, const planning::RobotPl
   EXPECT_DOUBLE_EQ(a.safety.severity_time_s, b.safety.severity_time_s);
   EXPECT_DOUBLE_EQ(a.continuity_tolerance, b.continuity_tolerance);
   EXPECT_DOUBLE_EQ(a.max_slow_down, b.max_slow_down);
-  EXPECT_DOUBLE_EQ(a.rest_start_acceleration, b.rest_start_acceleration);
   EXPECT_DOUBLE_EQ(a.back_out_after_s, b.back_out_after_s);
   EXPECT_DOUBLE_EQ(a.back_out_distance, b.back_out_distance);
   EXPECT_DOUBLE_EQ(a.back_out_speed, b.back_out_speed);
@@ -92,8 +91,8 @@ formation: {a: 2.0, laplacian: plain, neighbours: 4}
 solver: {max_iterations: 30, time_cap_ms: 15, function_tolerance: 1e-7, gradient_tolerance: 1e-8,
          lbfgs_memory: 5}
 safety: {check_step_s: 0.05}
-recovery: {max_slow_down: 1.5, rest_start_acceleration_mps2: 0.8, back_out_after_s: 2,
-           back_out_distance_m: 0.3, back_out_speed_mps: 0.1}
+recovery: {max_slow_down: 1.5, back_out_after_s: 2, back_out_distance_m: 0.3,
+           back_out_speed_mps: 0.1}
 give_way: {distance_m: 0.4, room_m: 0.1, after_s: 3}
 )",
                                               "p.yaml");
@@ -133,7 +132,6 @@ limits: {max_speed: 1.5, max_acceleration: 3.0, max_steering_angle: 0.4}
   EXPECT_DOUBLE_EQ(o.safety.max_curvature, std::tan(0.4) / 0.2);
   EXPECT_DOUBLE_EQ(o.safety.check_step_s, 0.05);
   EXPECT_DOUBLE_EQ(o.max_slow_down, 1.5);
-  EXPECT_DOUBLE_EQ(o.rest_start_acceleration, 0.8);
   EXPECT_DOUBLE_EQ(o.back_out_after_s, 2.0);
   EXPECT_DOUBLE_EQ(o.back_out_distance, 0.3);
   EXPECT_DOUBLE_EQ(o.back_out_speed, 0.1);

@@ -42,7 +42,6 @@ TEST(Planner, DefaultsFollowThePaper) {
   EXPECT_DOUBLE_EQ(planner.safety.severity_time_s, 0.5);
   EXPECT_DOUBLE_EQ(planner.continuity_tolerance_mps, 0.3);
   EXPECT_DOUBLE_EQ(planner.recovery.max_slow_down, 1.25);
-  EXPECT_DOUBLE_EQ(planner.recovery.rest_start_acceleration_mps2, 0.5);
   EXPECT_DOUBLE_EQ(planner.recovery.back_out_after_s, 1.0);
   EXPECT_DOUBLE_EQ(planner.recovery.back_out_distance_m, 0.2);
   EXPECT_DOUBLE_EQ(planner.recovery.back_out_speed_mps, 0.2);
@@ -216,9 +215,6 @@ TEST(Planner, Recovery) {
   EXPECT_EQ(planner_error("recovery: {max_slow_down: 0.9}\n"),
             "config/planner.yaml: recovery.max_slow_down: must be >= 1, got 0.9 (line 1, column "
             "27)");
-  EXPECT_EQ(planner_error("recovery: {rest_start_acceleration_mps2: -1}\n"),
-            "config/planner.yaml: recovery.rest_start_acceleration_mps2: must be >= 0, got -1 "
-            "(line 1, column 42)");
   EXPECT_EQ(planner_error("recovery: {back_out_after_s: -1}\n"),
             "config/planner.yaml: recovery.back_out_after_s: must be >= 0, got -1 (line 1, column "
             "30)");

@@ -279,11 +279,10 @@ TEST(MonteCarlo, AChicaneNarrowsTheFormationAndNobodyIsHit) {
   EXPECT_GT(result->min_moving_obstacle_distance, o.planner.collision.d_thr_obs - 0.1);
 }
 
-// Five robots from perturbed starts, robot 2 turned 64 deg off the route beside robot 5: their
-// plans from rest set off across their headings, and robot 2's tracking controller reverses at
-// full lock towards robot 5 to line up with its plan. Planned from rest along their headings, and
-// no plan kept that a robot drives against, nobody is hit or stuck and the goal is reached
-// (RobotPlanner: rest_start_acceleration, continuity_tolerance).
+// Five robots from perturbed starts, robot 2 turned 64 deg off the route beside robot 5: its plans
+// set off across its heading, and its tracking controller reverses at full lock towards robot 5
+// to line up with them. With no plan kept that a robot drives against (RobotPlanner,
+// continuity_tolerance), nobody is hit or stuck and the goal is reached.
 TEST(MonteCarlo, ARobotTurnedAcrossTheRouteGetsGoing) {
   const Result<ExperimentResult> result = run_generated(Family::kMixed, 1918594771, 5);
   ASSERT_TRUE(result.ok()) << result.error().message;

@@ -52,11 +52,6 @@ TEST(RobotPlanner, RejectsBadOptionsAndInput) {
   bad = RobotPlannerOptions{};
   bad.guide_cell = -0.1;
   EXPECT_THROW(RobotPlanner{bad}, std::invalid_argument);
-  for (const double a0 : {-0.1, 2.5, std::nan("")}) {  // [0, max_acceleration 2]
-    bad = RobotPlannerOptions{};
-    bad.rest_start_acceleration = a0;
-    EXPECT_THROW(RobotPlanner{bad}, std::invalid_argument) << a0;
-  }
   RobotPlanner planner(test_options());
   PlannerInput input = road_input(0, {0.0, 0.0}, {kSpeed, 0.0}, {0.0, 0.0}, 4.0);
   input.position.x() = std::nan("");
@@ -815,52 +810,6 @@ TEST(InitialGuess, HasAName) {
   EXPECT_EQ(to_string(InitialGuess::kStraightLine), "the straight line");
   EXPECT_EQ(to_string(InitialGuess::kGuidePath), "the guide path");
   EXPECT_EQ(to_string(InitialGuess::kRefusedCandidate), "the refused candidate");
-}
-
-// A robot at rest facing 1 rad, its slot 1.2 m to its left (at 90 deg) and moving on at 0.3 m/s
-// along x. The candidate, free of the heading at rest, bends past the curvature limit (3.92
-// against 3.64); solved again with its start on the heading line, it passes and is taken: the
-// robot sets off along its heading.
-TEST(RobotPlanner, ACandidateFromRestStartsAlongTheHeading) {
-  const auto plan_from_rest = [](double rest_start_acceleration) {
-    RobotPlannerOptions options = test_options();
-    options.rest_start_acceleration = rest_start_acceleration;
-    RobotPlanner planner(options);
-    const Eigen::Vector2d zero(0.0, 0.0);
-    planner.set_previous(braking_trajectory(zero, zero, zero, 0, 2.0));
-    PlannerInput input;
-    input.now = kCycle;
-    input.heading = 1.0;
-    input.goal_position = Eigen::Vector2d(0.0, 1.2);
-    input.goal_velocity = Eigen::Vector2d(0.3, 0.0);
-    Result<PlannerOutput> out = planner.plan(input);
-    EXPECT_TRUE(out.ok()) << out.error().message;
-    return std::move(out).value();
-  };
-  const PlannerOutput off = plan_from_rest(0.0);
-  ASSERT_EQ(off.plan.candidate_report.violation, Violation::kCurvature);  // the situation
-  EXPECT_NE(off.plan.outcome, PlanOutcome::kAlongHeading);
-
-  const PlannerOutput on = plan_from_rest(0.5);
-  ASSERT_EQ(on.plan.candidate_report.violation, Violation::kCurvature);
-  ASSERT_EQ(on.plan.outcome, PlanOutcome::kAlongHeading);
-  const PlannedTrajectory& along = on.plan.trajectory;
-  const TimeNs now = kCycle;
-  EXPECT_TRUE(check_trajectory(along, now, {}, test_options().safety).ok());
-  EXPECT_LT(along.velocity_at(now).norm(), 1e-12);
-  const Eigen::Vector2d h(std::cos(1.0), std::sin(1.0));
-  const Eigen::Vector2d a0 = along.acceleration_at(now);
-  EXPECT_NEAR(a0.norm(), 0.5, 1e-9);
-  EXPECT_NEAR(a0.dot(h), 0.5, 1e-9);  // on the heading line, forward: the way the slot lies
-  // Under way (at the check's curvature_min_speed) it still drives along its heading.
-  TimeNs t = now;
-  while (t < along.end_time() &&
-         along.velocity_at(t).norm() < test_options().safety.curvature_min_speed) {
-    t += 1'000'000;
-  }
-  ASSERT_LT(t, along.end_time());
-  const Eigen::Vector2d v = along.velocity_at(t).normalized();
-  EXPECT_GT(v.dot(h), std::cos(0.1)) << "at +" << to_seconds(t - now) << " s";  // forward
 }
 
 }  // namespace

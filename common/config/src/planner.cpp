@@ -65,8 +65,6 @@ PlannerConfig read_planner(const detail::Document& document) {
 
   MapReader recovery = root.optional_map("recovery");
   recovery.optional("max_slow_down", planner.recovery.max_slow_down, detail::at_least(1.0));
-  recovery.optional("rest_start_acceleration_mps2", planner.recovery.rest_start_acceleration_mps2,
-                    non_negative);
   recovery.optional("back_out_after_s", planner.recovery.back_out_after_s, non_negative);
   recovery.optional("back_out_distance_m", planner.recovery.back_out_distance_m, positive);
   recovery.optional("back_out_speed_mps", planner.recovery.back_out_speed_mps, positive);

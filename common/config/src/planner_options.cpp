@@ -46,7 +46,6 @@ planning::RobotPlannerOptions robot_planner_options(const PlannerConfig& planner
   options.safety.obstacle_horizon_s = planner.safety.obstacle_horizon_s;
   options.continuity_tolerance = planner.continuity_tolerance_mps;
   options.max_slow_down = planner.recovery.max_slow_down;
-  options.rest_start_acceleration = planner.recovery.rest_start_acceleration_mps2;
   options.back_out_after_s = planner.recovery.back_out_after_s;
   options.back_out_distance = planner.recovery.back_out_distance_m;
   options.back_out_speed = planner.recovery.back_out_speed_mps;

@@ -132,13 +132,6 @@ const RobotPlannerOptions& validated(const RobotPlannerOptions& o) {
   if (!(std::isfinite(o.max_slow_down) && o.max_slow_down >= 1.0)) {
     throw std::invalid_argument("RobotPlanner: max_slow_down must be finite and >= 1");
   }
-  if (!(std::isfinite(o.rest_start_acceleration) && o.rest_start_acceleration >= 0.0 &&
-        o.rest_start_acceleration <= o.max_acceleration)) {
-    throw std::invalid_argument(
-        "RobotPlanner: rest_start_acceleration must be finite, >= 0 and <= "
-        "max_acceleration " +
-        std::to_string(o.max_acceleration) + ", got " + std::to_string(o.rest_start_acceleration));
-  }
   if (!(std::isfinite(o.back_out_after_s) && o.back_out_after_s >= 0.0 &&
         std::isfinite(o.back_out_distance) && o.back_out_distance > 0.0 &&
         std::isfinite(o.back_out_speed) && o.back_out_speed > 0.0)) {
@@ -186,9 +179,6 @@ constexpr double kMinYieldObstacleSpeed = 0.02;
 // each slowed by what its first violation asks and this much more (the peak may lie elsewhere).
 constexpr int kSlowDownAttempts = 3;
 constexpr double kSlowDownSlack = 0.01;
-// How far ahead [s] the refused candidate shows which way (forward or backward) a robot at rest
-// starts along its heading (try_start_along_heading).
-constexpr double kAlongHeadingLookS = 0.3;
 
 // Linear interpolation of a polyline whose vertex k is at time k * step.
 Eigen::Vector2d interpolate(const std::vector<Eigen::Vector2d>& path, double step, double t) {
@@ -254,9 +244,6 @@ std::string describe_fallback(const PlannerOutput& output, TimeNs now) {
       break;
     case PlanOutcome::kSlowed:
       used = "the candidate slowed down";
-      break;
-    case PlanOutcome::kAlongHeading:
-      used = "the candidate started along the heading";
       break;
   }
   if (!output.solver_ok) return std::string(used) + ": failed to solve: " + output.solver_error;
@@ -828,43 +815,6 @@ void RobotPlanner::try_slowed_candidate(const PlannerInput& input,
   }
 }
 
-void RobotPlanner::try_start_along_heading(const PlannerInput& input,
-                                           const Eigen::Vector2d& start_velocity,
-                                           const SafetyEnvironment& environment,
-                                           PlannerOutput& output) {
-  if (options_.rest_start_acceleration <= 0.0 || !output.solver_ok ||
-      output.candidate.pieces.empty() ||
-      output.plan.candidate_report.violation != Violation::kCurvature ||
-      !std::isfinite(input.heading) ||
-      start_velocity.norm() >= options_.safety.curvature_min_speed) {
-    return;
-  }
-  const Eigen::Vector2d h(std::cos(input.heading), std::sin(input.heading));
-  // Forward or backward: the way the refused candidate has gone once it is under way.
-  const Eigen::Vector2d first =
-      output.candidate.position_at(input.now + from_seconds(kAlongHeadingLookS)) - input.position;
-  const double way = first.dot(h) < 0.0 ? -1.0 : 1.0;
-  const trajectory::BoundaryState head = problem_.head;
-  problem_.head.col(1) = start_velocity.dot(h) * h;
-  problem_.head.col(2) = way * options_.rest_start_acceleration * h;
-  problem_.initial_points = output.solver.points;
-  problem_.initial_durations = output.solver.durations;
-  Result<JstpResult> solved = yield_solver_.solve(problem_);
-  const bool generated = solved.ok() &&
-                         minco_.reset(problem_.head, problem_.tail, options_.pieces).ok() &&
-                         minco_.generate(solved->points, solved->durations).ok();
-  problem_.head = head;
-  if (!generated) return;
-  PlannedTrajectory along = output.candidate;  // its ids, number and times
-  minco_.to_pieces(along.pieces);
-  if (!check_trajectory(along, input.now, environment, options_.safety).ok()) return;
-  const Unsafety unsafe = unsafety(along, input.now, environment, options_.safety);
-  if (!unsafe.zero()) return;
-  output.plan.trajectory = std::move(along);
-  output.plan.outcome = PlanOutcome::kAlongHeading;
-  output.plan.unsafety = unsafe;
-}
-
 void RobotPlanner::try_back_out(const PlannerInput& input, const SafetyEnvironment& environment,
                                 PlannerOutput& output) {
   // A back-out in progress goes on to its end while the robot follows it and it stays safe.
@@ -1024,13 +974,8 @@ Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
   if (output.plan.outcome != PlanOutcome::kOptimized) {
     try_slowed_candidate(input, start_velocity, environment, output);
   }
-  if (output.plan.outcome != PlanOutcome::kOptimized &&
-      output.plan.outcome != PlanOutcome::kSlowed) {
-    try_start_along_heading(input, start_velocity, environment, output);
-  }
   if (options_.yield_to_obstacles && output.plan.outcome != PlanOutcome::kOptimized &&
-      output.plan.outcome != PlanOutcome::kSlowed &&
-      output.plan.outcome != PlanOutcome::kAlongHeading) {
+      output.plan.outcome != PlanOutcome::kSlowed) {
     if (const TrackedObstacle* obstacle = obstacle_coming_at(input)) {
       try_yield(input, *obstacle, environment, output);
     }

@@ -87,8 +87,7 @@ struct SafetyCheck {
   bool operator==(const SafetyCheck&) const = default;
 };
 
-// A robot held at rest (planner.yaml recovery; RobotPlannerOptions::max_slow_down,
-// rest_start_acceleration, back_out_*).
+// A robot held at rest (planner.yaml recovery; RobotPlannerOptions::max_slow_down, back_out_*).
 struct Recovery {
   double max_slow_down = 1.25;       // max_slow_down: a candidate from rest refused for the speed
                                      //   or acceleration limit is taken slowed down in time by up
@@ -99,10 +98,6 @@ struct Recovery {
   double back_out_distance_m = 0.2;  // back_out_distance_m: by this much [m], > 0; default 0.2
   double back_out_speed_mps = 0.2;   // back_out_speed_mps: at this peak speed [m/s], in (0,
                                      //   kMaxBackOutSpeed]; default 0.2
-  // rest_start_acceleration_mps2: a candidate from rest refused for the curvature limit is
-  // solved again starting along the heading at this acceleration [m/s^2], in [0,
-  // max_acceleration] (0: never); default 0.5
-  double rest_start_acceleration_mps2 = 0.5;
 
   bool operator==(const Recovery&) const = default;
 };

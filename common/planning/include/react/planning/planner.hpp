@@ -120,7 +120,7 @@ struct RobotPlannerOptions {
   // unsafe of all (SafePlan::unsafety) is used. A robot in a moving obstacle's way plans out of
   // it, braking is the last resort (planner_test.cpp: AHeadOnObstacleIsYieldedToAndPassed). Each
   // of the four solves is capped at a quarter of solver.time_cap_s, so that a cycle takes at most
-  // twice the cap (2.25 times with rest_start_acceleration's solve).
+  // twice the cap.
   bool yield_to_obstacles = true;
   // Slowing down: a candidate from rest (|v| under safety.curvature_min_speed) refused for the
   // speed or acceleration limit is slowed down in time, by at most max_slow_down (>= 1; 1:
@@ -131,15 +131,6 @@ struct RobotPlannerOptions {
   // cycle while it stood (planner_test.cpp:
   // RobotPlanner.ACandidateOverTheAccelerationLimitIsSlowedDown).
   double max_slow_down = 1.25;
-  // Starting along the heading: a candidate from rest (|v| under safety.curvature_min_speed)
-  // refused for the curvature limit is solved again with the start state on the robot's heading
-  // line, v0 projected onto it and a0 = rest_start_acceleration [m/s^2] (>= 0; 0: never) forward
-  // or backward, the way the refused candidate first goes (one more solve, capped like each of
-  // the yield's), and taken where that passes (unsafety zero). A plan from rest starts in the
-  // direction its jerk gives, free of the heading, and a car-like robot cannot move sideways: such
-  // a start bends far beyond the curvature limit as it gets going (planner_test.cpp:
-  // RobotPlanner.ACandidateFromRestStartsAlongTheHeading).
-  double rest_start_acceleration = 0.5;
   // Backing out: a robot at rest (|v| under safety.curvature_min_speed) whose candidates have
   // been refused for back_out_after_s [s] (0: never), with its heading known, backs straight up
   // by back_out_distance [m] at a peak speed of back_out_speed [m/s] (a rest-to-rest quintic,
@@ -356,10 +347,6 @@ class RobotPlanner {
   // max_slow_down: replaces output.plan by the candidate slowed down in time where that passes.
   void try_slowed_candidate(const PlannerInput& input, const Eigen::Vector2d& start_velocity,
                             const SafetyEnvironment& environment, PlannerOutput& output);
-  // rest_start_acceleration: replaces output.plan by the candidate solved again from rest along
-  // the heading where that passes.
-  void try_start_along_heading(const PlannerInput& input, const Eigen::Vector2d& start_velocity,
-                               const SafetyEnvironment& environment, PlannerOutput& output);
   // back_out_after_s: counts how long the robot has been held at rest, and takes (or goes on
   // with) the back-out into output.plan where it is safe.
   void try_back_out(const PlannerInput& input, const SafetyEnvironment& environment,
@@ -367,7 +354,7 @@ class RobotPlanner {
 
   RobotPlannerOptions options_;
   JstpSolver solver_;
-  JstpSolver yield_solver_;  // a quarter of solver_'s cap (try_yield, try_start_along_heading)
+  JstpSolver yield_solver_;  // solver_'s options with a quarter of its time cap (try_yield)
   ObstacleTerm obstacle_term_;
   InterRobotTerm inter_term_;
   DynamicsTerm dynamics_term_;

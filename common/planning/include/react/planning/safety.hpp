@@ -160,9 +160,6 @@ enum class PlanOutcome {
   kBackOut,
   // The candidate slowed down in time, which passes (RobotPlannerOptions::max_slow_down).
   kSlowed,
-  // The candidate solved again from rest along the robot's heading, which passes
-  // (RobotPlannerOptions::rest_start_acceleration).
-  kAlongHeading,
 };
 
 struct SafePlan {
