@@ -386,10 +386,12 @@ Result<ManagerDecision> FormationManager::update(
   }
   // Sec. II-B: the columns across the free interval, as near the route as it allows.
   double shift = options_.lateral_shift ? shift_ : 0.0;
-  Result<std::vector<formation::WidthSample>> standing = *profile;
+  std::vector<formation::WidthSample> standing;  // the static profile (lateral_shift only)
   if (options_.lateral_shift) {
-    standing = static_profile(request, *profile, grid, obstacles);
-    if (!standing) return standing.error();
+    Result<std::vector<formation::WidthSample>> static_only =
+        static_profile(request, *profile, grid, obstacles);
+    if (!static_only) return static_only.error();
+    standing = std::move(static_only).value();
     // Fewer columns where the free intervals beside and ahead of the formation do not line up
     // for these (a chicane): the formation is rigid, and wide enough at every sample it would
     // still drive a column into an obstacle. Not the first formation: the robots stand in it,
@@ -397,7 +399,7 @@ Result<ManagerDecision> FormationManager::update(
     // once, robots in a narrowing backed into each other for their new slots). The profile is
     // the current formation's; one of fewer columns is longer, and the next update looks again.
     const int aligned =
-        current_ ? aligned_columns(*standing, columns.columns, current_columns) : columns.columns;
+        current_ ? aligned_columns(standing, columns.columns, current_columns) : columns.columns;
     if (aligned < columns.columns) {
       columns.columns = aligned;
       columns.change = aligned < current_columns   ? formation::ColumnChange::kNarrow
@@ -406,7 +408,7 @@ Result<ManagerDecision> FormationManager::update(
     }
   }
   const bool same = current_ && columns.columns == current_columns && !regroup;
-  if (options_.lateral_shift) shift = lateral_shift(*standing, columns.columns, same);
+  if (options_.lateral_shift) shift = lateral_shift(standing, columns.columns, same);
   const bool shifted = same && shift != shift_;
   std::optional<ManagerDecision> reassigned;
   if (same && !shifted && held_off_slots(now, positions)) {
