@@ -59,7 +59,7 @@ publication:                   # which new plans go on react/trajectory (send on
   window_s: 1.5                # [s], > 0: how far ahead the two are compared
   max_interval_s: 0.15         # [s], in (0, 0.2): sent at least this often (trajectory deadline)
 
-recovery:                      # a robot held at rest
+recovery:                      # a robot held at rest or facing the wrong way
   max_slow_down: 1.25          # >= 1 (1 = never): a candidate from rest refused for the speed or
                                #   acceleration limit is taken slowed down in time by up to this
   back_out_after_s: 1.0        # [s], >= 0 (0 = never): a robot at rest, its candidates refused
@@ -68,6 +68,11 @@ recovery:                      # a robot held at rest
   back_out_distance_m: 0.2     # [m], > 0: by this much
   back_out_speed_mps: 0.2      # [m/s], in (0, 0.3]: at this peak speed (the controller reverses
                                #   at up to 0.3 m/s)
+  turn_around_distance_m: 1.0  # [m], >= 0 (0 = never): a robot reversing towards a goal farther
+                               #   behind it than this, moving away, brakes and turns round
+                               #   forward
+  turn_around_after_s: 1.0     # [s], > 0: once it has reversed this long
+  turn_around_speed_mps: 0.5   # [m/s], > 0: at this peak speed at most
 
 give_way:                      # a robot at its slot makes room for one held off its own
   distance_m: 0.3              # [m], > 0: a robot within this of its slot is at it

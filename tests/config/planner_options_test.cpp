@@ -53,6 +53,9 @@ void expect_same(const planning::RobotPlannerOptions& a, const planning::RobotPl
   EXPECT_DOUBLE_EQ(a.back_out_after_s, b.back_out_after_s);
   EXPECT_DOUBLE_EQ(a.back_out_distance, b.back_out_distance);
   EXPECT_DOUBLE_EQ(a.back_out_speed, b.back_out_speed);
+  EXPECT_DOUBLE_EQ(a.turn_around_distance, b.turn_around_distance);
+  EXPECT_DOUBLE_EQ(a.turn_around_after_s, b.turn_around_after_s);
+  EXPECT_DOUBLE_EQ(a.turn_around_speed, b.turn_around_speed);
   EXPECT_DOUBLE_EQ(a.give_way_distance, b.give_way_distance);
   EXPECT_DOUBLE_EQ(a.give_way_room, b.give_way_room);
   EXPECT_DOUBLE_EQ(a.give_way_after_s, b.give_way_after_s);
@@ -92,7 +95,8 @@ solver: {max_iterations: 30, time_cap_ms: 15, function_tolerance: 1e-7, gradient
          lbfgs_memory: 5}
 safety: {check_step_s: 0.05}
 recovery: {max_slow_down: 1.5, back_out_after_s: 2, back_out_distance_m: 0.3,
-           back_out_speed_mps: 0.1}
+           back_out_speed_mps: 0.1, turn_around_distance_m: 2, turn_around_after_s: 0.5,
+           turn_around_speed_mps: 0.3}
 give_way: {distance_m: 0.4, room_m: 0.1, after_s: 3}
 )",
                                               "p.yaml");
@@ -135,6 +139,9 @@ limits: {max_speed: 1.5, max_acceleration: 3.0, max_steering_angle: 0.4}
   EXPECT_DOUBLE_EQ(o.back_out_after_s, 2.0);
   EXPECT_DOUBLE_EQ(o.back_out_distance, 0.3);
   EXPECT_DOUBLE_EQ(o.back_out_speed, 0.1);
+  EXPECT_DOUBLE_EQ(o.turn_around_distance, 2.0);
+  EXPECT_DOUBLE_EQ(o.turn_around_after_s, 0.5);
+  EXPECT_DOUBLE_EQ(o.turn_around_speed, 0.3);
   EXPECT_DOUBLE_EQ(o.give_way_distance, 0.4);
   EXPECT_DOUBLE_EQ(o.give_way_room, 0.1);
   EXPECT_DOUBLE_EQ(o.give_way_after_s, 3.0);

@@ -45,6 +45,9 @@ TEST(Planner, DefaultsFollowThePaper) {
   EXPECT_DOUBLE_EQ(planner.recovery.back_out_after_s, 1.0);
   EXPECT_DOUBLE_EQ(planner.recovery.back_out_distance_m, 0.2);
   EXPECT_DOUBLE_EQ(planner.recovery.back_out_speed_mps, 0.2);
+  EXPECT_DOUBLE_EQ(planner.recovery.turn_around_distance_m, 1.0);
+  EXPECT_DOUBLE_EQ(planner.recovery.turn_around_after_s, 1.0);
+  EXPECT_DOUBLE_EQ(planner.recovery.turn_around_speed_mps, 0.5);
   EXPECT_DOUBLE_EQ(planner.give_way.distance_m, 0.3);
   EXPECT_DOUBLE_EQ(planner.give_way.room_m, 0.25);
   EXPECT_DOUBLE_EQ(planner.give_way.after_s, 2.0);
@@ -224,6 +227,15 @@ TEST(Planner, Recovery) {
   EXPECT_EQ(planner_error("recovery: {back_out_speed_mps: 0.5}\n"),
             "config/planner.yaml: recovery.back_out_speed_mps: must be <= the tracking "
             "controller's reverse speed 0.3 m/s, got 0.5 (line 1, column 32)");
+  EXPECT_EQ(planner_error("recovery: {turn_around_distance_m: -1}\n"),
+            "config/planner.yaml: recovery.turn_around_distance_m: must be >= 0, got -1 (line 1, "
+            "column 36)");
+  EXPECT_EQ(planner_error("recovery: {turn_around_after_s: 0}\n"),
+            "config/planner.yaml: recovery.turn_around_after_s: must be > 0, got 0 (line 1, "
+            "column 33)");
+  EXPECT_EQ(planner_error("recovery: {turn_around_speed_mps: 0}\n"),
+            "config/planner.yaml: recovery.turn_around_speed_mps: must be > 0, got 0 (line 1, "
+            "column 35)");
   EXPECT_EQ(planner_error("recovery: {back_up: 1}\n").substr(0, 40),
             "config/planner.yaml: recovery.back_up: u");
 }

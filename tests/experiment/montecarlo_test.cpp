@@ -289,5 +289,15 @@ TEST(MonteCarlo, ARobotTurnedAcrossTheRouteGetsGoing) {
   expect_collision_free_and_live(*result);
 }
 
+// Eight robots through a static field, robot 7 facing backwards after the first obstacles with
+// its slot ahead: its plans lie behind it, and the tracking controller reverses along the route
+// at its 0.3 m/s, falling behind the slot. Turning round (RobotPlanner, turn_around_distance),
+// it drives forwards to its slot, and nobody is hit or stuck.
+TEST(MonteCarlo, ARobotFacingBackwardsTurnsRoundAndKeepsUp) {
+  const Result<ExperimentResult> result = run_generated(Family::kField, 1035392071, 8);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  expect_collision_free_and_live(*result);
+}
+
 }  // namespace
 }  // namespace react::experiment

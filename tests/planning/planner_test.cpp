@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -409,6 +410,30 @@ TEST(RobotPlanner, ARobotDrivingAgainstItsPlanDoesNotFollowIt) {
   EXPECT_FALSE(continued(-creep));
 }
 
+// A start acceleration across the velocity beyond max_curvature |v|^2 is one a car-like robot
+// cannot have (a noisy measurement while turning, or the previous plan's at now where a plan out
+// of an obstacle's way was taken as the least unsafe): every plan from it would start over the
+// curvature limit and be refused. Its normal part is cut to the limit, its tangential part kept:
+// the candidate and a stop plan from the same state start within the limit.
+TEST(RobotPlanner, AStartAccelerationBeyondTheCurvatureLimitIsCutToIt) {
+  RobotPlanner planner(test_options());
+  const double kappa_max = planner.options().safety.max_curvature;
+  const Eigen::Vector2d here(0.0, 0.0), v(0.3, 0.0), sideways(0.3, 1.5);  // 16.7 1/m
+  const auto start_curvature = [](const PlannedTrajectory& t) {
+    const Eigen::Vector2d v0 = t.velocity_at(t.start_time), a0 = t.acceleration_at(t.start_time);
+    return std::abs(v0.x() * a0.y() - v0.y() * a0.x()) / std::pow(v0.norm(), 3);
+  };
+  const Result<PlannerOutput> out = planner.plan(road_input(0, here, v, sideways, 4.0));
+  ASSERT_TRUE(out.ok());
+  EXPECT_NEAR(start_curvature(out->candidate), kappa_max, 1e-9);
+  EXPECT_NEAR(out->candidate.acceleration_at(0).x(), sideways.x(), 1e-9);
+  EXPECT_EQ(out->plan.outcome, PlanOutcome::kOptimized) << out->plan.candidate_report.value;
+  const Result<PlannedTrajectory> stop =
+      planner.stop(here, v, sideways, 0, 0, planner.options().safety.max_acceleration);
+  ASSERT_TRUE(stop.ok());
+  EXPECT_NEAR(start_curvature(*stop), kappa_max, 1e-9);
+}
+
 // The previous plan is kept only while the robot follows it: a robot its AEB stopped in a moving
 // obstacle's way kept a plan that drove it out of the way, ranked safe, while it stood there
 // until the obstacle hit it (Monte Carlo head_on 3975797959). Here the robot is measured at
@@ -685,6 +710,83 @@ TEST(RobotPlanner, AHeadOnObstacleIsYieldedToAndPassed) {
       << "closest " << closest_standing << ", past " << past_standing;
 }
 
+// A robot facing backwards (-x) on the straight road, reversing at 0.3 m/s towards its goal
+// 2.5 m ahead (+x) and 0.5 m to the left of the road (the robot's right), follows the planner's
+// plans exactly, in the gear it is in (it reverses while a plan points behind it, as the tracking
+// controller does). Once it has reversed for turn_around_after_s it brakes and turns round
+// forward, towards the goal's side (+y), and ends up facing its goal and driving at it. With a
+// wall 0.45 m to the left of the road it turns the other way; it does not turn with
+// turn_around_distance 0, nor between walls 0.45 m to either side, where either arc hits one.
+TEST(RobotPlanner, ARobotReversingTowardsAFarGoalTurnsRound) {
+  struct Run {
+    int first_turn = -1;  // the cycle of the first kTurnAround
+    double heading = 0.0;
+    Eigen::Vector2d velocity;
+    double min_y = 0.0, max_y = 0.0;
+  };
+  const auto run = [](double turn_around_distance, const std::vector<Eigen::Vector2d>& walls) {
+    RobotPlannerOptions options = test_options();
+    options.turn_around_distance = turn_around_distance;
+    RobotPlanner planner(options);
+    Eigen::Vector2d p(0.0, 0.0), v(0.3, 0.0), a(0.0, 0.0);
+    Run result;
+    result.heading = std::numbers::pi;
+    for (int cycle = 0; cycle < 200; ++cycle) {
+      PlannerInput input = road_input(cycle * kCycle, p, v, a, options.horizon_s);
+      input.heading = result.heading;
+      input.goal_position += Eigen::Vector2d(0.5, 0.5);
+      if (!walls.empty()) input.static_points = &walls;
+      const Result<PlannerOutput> out = planner.plan(input);
+      EXPECT_TRUE(out.ok());
+      if (!out.ok()) break;
+      if (out->plan.outcome == PlanOutcome::kTurnAround && result.first_turn < 0) {
+        result.first_turn = cycle;
+      }
+      const PlannedTrajectory& t = *planner.previous();
+      const TimeNs next = input.now + kCycle;
+      p = t.position_at(next);
+      v = t.velocity_at(next);
+      a = t.acceleration_at(next);
+      result.min_y = std::min(result.min_y, p.y());
+      result.max_y = std::max(result.max_y, p.y());
+      if (v.norm() > 0.01) {
+        const double along = std::atan2(v.y(), v.x());
+        const bool reversing = std::cos(along - result.heading) < 0.0;
+        result.heading = reversing ? along + std::numbers::pi : along;
+      }
+    }
+    result.velocity = v;
+    return result;
+  };
+  const auto wall_at = [](std::initializer_list<double> ys) {
+    std::vector<Eigen::Vector2d> walls;
+    for (double x = -4.0; x <= 12.0; x += 0.05) {
+      for (const double y : ys) walls.emplace_back(x, y);
+    }
+    return walls;
+  };
+  const auto expect_turned = [](const Run& r) {
+    const int after = static_cast<int>(test_options().turn_around_after_s / to_seconds(kCycle));
+    EXPECT_GE(r.first_turn, after);
+    EXPECT_LE(r.first_turn, after + 2);
+    const Eigen::Vector2d facing(std::cos(r.heading), std::sin(r.heading));
+    EXPECT_GT(facing.x(), std::cos(std::numbers::pi / 4.0)) << "heading " << r.heading;
+    EXPECT_GT(r.velocity.dot(facing), 0.1) << "forward, not reversing";
+  };
+  const Run towards_goal = run(1.0, {});
+  expect_turned(towards_goal);
+  EXPECT_GT(towards_goal.max_y, 0.3);
+  EXPECT_GT(towards_goal.min_y, -0.05);
+  const Run other_way = run(1.0, wall_at({0.45}));
+  expect_turned(other_way);
+  EXPECT_LT(other_way.min_y, -0.3);
+
+  const Run never = run(0.0, {});
+  EXPECT_EQ(never.first_turn, -1);
+  EXPECT_LT(std::cos(never.heading), 0.0) << "still facing backwards";
+  EXPECT_EQ(run(1.0, wall_at({0.45, -0.45})).first_turn, -1);
+}
+
 // A robot at rest at the end of a blind alley 0.5 m wide, facing its end wall: both are inside
 // d_thr_obs (0.25 m from the robot), the road's goal lies beyond the end wall, and every
 // candidate comes closer to a wall (on the alley's axis, by symmetry, on into the end wall).
@@ -787,6 +889,9 @@ TEST(DescribeFallback, NamesThePlanUsedAndWhyNotTheCandidate) {
   output.plan.candidate_report = SafetyReport{};  // a back-out driven on past a good candidate
   EXPECT_EQ(describe_fallback(output, 0),
             "backing out: on to the back-out's end (the candidate passes the check)");
+  output.plan.outcome = PlanOutcome::kTurnAround;  // a turn driven on, the goal not yet ahead
+  EXPECT_EQ(describe_fallback(output, 0),
+            "turning round: on with the turn (the candidate passes the check)");
 }
 
 // The same reasons in a few words (the Monte Carlo's stuck robots count them).
@@ -796,6 +901,9 @@ TEST(DescribeFallback, RefusalReasonIsTheShortForm) {
   EXPECT_EQ(refusal_reason(output), "");
   output.plan.outcome = PlanOutcome::kKeptPrevious;
   EXPECT_EQ(refusal_reason(output), "a tracked obstacle over the obstacle horizon");
+  output.plan.outcome = PlanOutcome::kTurnAround;
+  EXPECT_EQ(refusal_reason(output), "a manoeuvre in progress");
+  output.plan.outcome = PlanOutcome::kKeptPrevious;
   output.plan.candidate_report =
       SafetyReport{Violation::kMovingObstacleClearance, from_seconds(1.0), 0.25, 0.3};
   EXPECT_EQ(refusal_reason(output), "too close to a moving obstacle");

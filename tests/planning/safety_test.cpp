@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 namespace react::planning {
 namespace {
@@ -183,6 +184,49 @@ TEST(BrakingTrajectory, StopsFromTheCurrentStateWithinTheDeceleration) {
   for (TimeNs t = now; t <= end; t += from_seconds(0.01)) {
     EXPECT_LE(braking.acceleration_at(t).norm(), 2.0 + 1e-9);
     EXPECT_GE(braking.velocity_at(t).x(), -1e-9) << "never reverses";
+  }
+}
+
+// From rest at (1, 2) facing +y, a left turn of 150 degrees on a 0.32 m circle over 4 s: on the
+// circle to within a millimetre all the way, its curvature within 3 % of 1 / radius wherever the
+// safety check measures it (from 0.05 m/s), rest at both ends, facing 240 degrees at the end,
+// and at the quintic profile's peak speed; a right turn mirrors it.
+TEST(ArcTrajectory, FollowsTheCircleFromRestToRest) {
+  const Eigen::Vector2d from(1.0, 2.0);
+  const double heading = std::numbers::pi / 2.0, radius = 0.32, duration = 4.0;
+  for (const double side : {1.0, -1.0}) {
+    const double turn = side * 150.0 * std::numbers::pi / 180.0;
+    const TimeNs now = from_seconds(3.0);
+    const PlannedTrajectory arc = arc_trajectory(from, heading, radius, turn, duration, now);
+    ASSERT_EQ(arc.pieces.size(), 8u);
+    EXPECT_EQ(arc.start_time, now);
+    EXPECT_NEAR(to_seconds(arc.end_time() - now), duration, 1e-9);
+    const Eigen::Vector2d centre = from + side * radius * Eigen::Vector2d(-1.0, 0.0);
+    double peak = 0.0;
+    for (TimeNs t = now; t <= arc.end_time(); t += from_seconds(0.01)) {
+      EXPECT_NEAR((arc.position_at(t) - centre).norm(), radius, 1e-3);
+      const Eigen::Vector2d v = arc.velocity_at(t), a = arc.acceleration_at(t);
+      peak = std::max(peak, v.norm());
+      if (v.norm() >= 0.05) {
+        const double kappa = (v.x() * a.y() - v.y() * a.x()) / std::pow(v.norm(), 3);
+        EXPECT_NEAR(kappa, side / radius, 0.03 / radius) << "at " << to_seconds(t - now) << " s";
+      }
+    }
+    EXPECT_NEAR(peak, 1.875 * std::abs(turn) * radius / duration, 1e-3);
+    EXPECT_TRUE(arc.position_at(now).isApprox(from, 1e-12));
+    for (const TimeNs t : {now, arc.end_time()}) {
+      EXPECT_LT(arc.velocity_at(t).norm(), 1e-12);
+      EXPECT_LT(arc.acceleration_at(t).norm(), 1e-12);
+    }
+    const Eigen::Vector2d end = arc.position_at(arc.end_time());
+    const double end_heading = heading + turn;
+    const Eigen::Vector2d expected =
+        centre +
+        radius * Eigen::Vector2d(side * std::sin(end_heading), -side * std::cos(end_heading));
+    EXPECT_TRUE(end.isApprox(expected, 1e-9)) << end.transpose();
+    const Eigen::Vector2d late = arc.velocity_at(arc.end_time() - from_seconds(0.5)).normalized();
+    EXPECT_NEAR(late.x(), std::cos(end_heading), 0.05);
+    EXPECT_NEAR(late.y(), std::sin(end_heading), 0.05);
   }
 }
 

@@ -73,6 +73,10 @@ PlannerConfig read_planner(const detail::Document& document) {
                                                format_number(kMaxBackOutSpeed) + " m/s, got " +
                                                format_number(planner.recovery.back_out_speed_mps));
   }
+  recovery.optional("turn_around_distance_m", planner.recovery.turn_around_distance_m,
+                    non_negative);
+  recovery.optional("turn_around_after_s", planner.recovery.turn_around_after_s, positive);
+  recovery.optional("turn_around_speed_mps", planner.recovery.turn_around_speed_mps, positive);
   recovery.finish();
 
   MapReader give_way = root.optional_map("give_way");

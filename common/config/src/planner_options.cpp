@@ -49,6 +49,9 @@ planning::RobotPlannerOptions robot_planner_options(const PlannerConfig& planner
   options.back_out_after_s = planner.recovery.back_out_after_s;
   options.back_out_distance = planner.recovery.back_out_distance_m;
   options.back_out_speed = planner.recovery.back_out_speed_mps;
+  options.turn_around_distance = planner.recovery.turn_around_distance_m;
+  options.turn_around_after_s = planner.recovery.turn_around_after_s;
+  options.turn_around_speed = planner.recovery.turn_around_speed_mps;
   options.give_way_distance = planner.give_way.distance_m;
   options.give_way_room = planner.give_way.room_m;
   options.give_way_after_s = planner.give_way.after_s;

@@ -139,6 +139,13 @@ const RobotPlannerOptions& validated(const RobotPlannerOptions& o) {
         "RobotPlanner: back_out_after_s must be finite and >= 0, back_out_distance and "
         "back_out_speed finite and > 0");
   }
+  if (!(std::isfinite(o.turn_around_distance) && o.turn_around_distance >= 0.0 &&
+        std::isfinite(o.turn_around_after_s) && o.turn_around_after_s > 0.0 &&
+        std::isfinite(o.turn_around_speed) && o.turn_around_speed > 0.0)) {
+    throw std::invalid_argument(
+        "RobotPlanner: turn_around_distance must be finite and >= 0, turn_around_after_s and "
+        "turn_around_speed finite and > 0");
+  }
   if (!(std::isfinite(o.give_way_distance) && o.give_way_distance > 0.0 &&
         std::isfinite(o.give_way_room) && o.give_way_room >= 0.0 &&
         std::isfinite(o.give_way_after_s) && o.give_way_after_s >= 0.0)) {
@@ -179,6 +186,17 @@ constexpr double kMinYieldObstacleSpeed = 0.02;
 // each slowed by what its first violation asks and this much more (the peak may lie elsewhere).
 constexpr int kSlowDownAttempts = 3;
 constexpr double kSlowDownSlack = 0.01;
+// How long a turn round stands between braking from the reverse and driving off forward [s]:
+// three of the drive's 0.1 s speed time constants, so that the robot has stopped and follows it.
+constexpr double kTurnAroundSettleS = 0.3;
+// A robot turning round faces its goal once its heading is within 45 degrees of it.
+constexpr double kTurnedRound = std::numbers::sqrt2 / 2.0;  // cos(pi / 4)
+
+// The duration of a rest-to-rest quintic over `length` [m] with peak speed at most `speed` and
+// peak acceleration at most `acceleration`: its peaks are 1.875 L / T and 5.774 L / T^2.
+double rest_to_rest_duration(double length, double speed, double acceleration) {
+  return std::max(1.875 * length / speed, std::sqrt(5.774 * length / acceleration));
+}
 
 // Linear interpolation of a polyline whose vertex k is at time k * step.
 Eigen::Vector2d interpolate(const std::vector<Eigen::Vector2d>& path, double step, double t) {
@@ -245,11 +263,17 @@ std::string describe_fallback(const PlannerOutput& output, TimeNs now) {
     case PlanOutcome::kSlowed:
       used = "the candidate slowed down";
       break;
+    case PlanOutcome::kTurnAround:
+      used = "turning round";
+      break;
   }
   if (!output.solver_ok) return std::string(used) + ": failed to solve: " + output.solver_error;
   const SafetyReport& why = safe.candidate_report;
   if (why.ok() && safe.outcome == PlanOutcome::kBackOut) {
     return std::string(used) + ": on to the back-out's end (the candidate passes the check)";
+  }
+  if (why.ok() && safe.outcome == PlanOutcome::kTurnAround) {
+    return std::string(used) + ": on with the turn (the candidate passes the check)";
   }
   if (why.ok()) {
     return std::string(used) +
@@ -265,6 +289,11 @@ std::string describe_fallback(const PlannerOutput& output, TimeNs now) {
 std::string_view refusal_reason(const PlannerOutput& output) {
   if (output.plan.outcome == PlanOutcome::kOptimized) return "";
   if (!output.solver_ok) return "the solver failed";
+  const PlanOutcome used = output.plan.outcome;
+  if (output.plan.candidate_report.ok() &&
+      (used == PlanOutcome::kBackOut || used == PlanOutcome::kTurnAround)) {
+    return "a manoeuvre in progress";
+  }
   if (output.plan.candidate_report.ok()) return "a tracked obstacle over the obstacle horizon";
   return to_string(output.plan.candidate_report.violation);
 }
@@ -615,8 +644,9 @@ Result<PlannedTrajectory> RobotPlanner::stop(const Eigen::Vector2d& position,
     return Error{"RobotPlanner::stop: the deceleration must be finite and > 0"};
   }
   const double hold_s = options_.safety.check_horizon_s + to_seconds(now - at);
-  PlannedTrajectory stop = braking_trajectory(
-      position, velocity, feasible_start_acceleration(acceleration), at, deceleration, hold_s);
+  PlannedTrajectory stop =
+      braking_trajectory(position, velocity, feasible_start_acceleration(velocity, acceleration),
+                         at, deceleration, hold_s);
   stop.robot_id = options_.robot_id;
   stop.formation_id = options_.formation_id;
   stop.seq = ++seq_;
@@ -625,14 +655,28 @@ Result<PlannedTrajectory> RobotPlanner::stop(const Eigen::Vector2d& position,
   refused_.reset();
   refusals_in_a_row_ = 0;
   held_since_.reset();
-  back_out_end_.reset();
+  reversing_since_.reset();
+  manoeuvre_end_.reset();
   return stop;
 }
 
-Eigen::Vector2d RobotPlanner::feasible_start_acceleration(const Eigen::Vector2d& a) const {
-  const double norm = a.norm();
-  return norm > options_.max_acceleration ? Eigen::Vector2d(a * (options_.max_acceleration / norm))
-                                          : a;
+Eigen::Vector2d RobotPlanner::feasible_start_acceleration(const Eigen::Vector2d& v,
+                                                          const Eigen::Vector2d& a) const {
+  Eigen::Vector2d out = a;
+  const double speed = v.norm();
+  if (speed >= options_.safety.curvature_min_speed) {
+    // The normal part |v x a| / |v| within max_curvature |v|^2 (curvature |v x a| / |v|^3).
+    const Eigen::Vector2d normal_direction(-v.y() / speed, v.x() / speed);
+    const double normal = out.dot(normal_direction);
+    const double max_normal = options_.safety.max_curvature * speed * speed;
+    if (std::abs(normal) > max_normal) {
+      out -= (normal - std::copysign(max_normal, normal)) * normal_direction;
+    }
+  }
+  const double norm = out.norm();
+  return norm > options_.max_acceleration
+             ? Eigen::Vector2d(out * (options_.max_acceleration / norm))
+             : out;
 }
 
 void RobotPlanner::add_swept_disc(const TrackedObstacle& obstacle, double t_obs) {
@@ -815,19 +859,32 @@ void RobotPlanner::try_slowed_candidate(const PlannerInput& input,
   }
 }
 
-void RobotPlanner::try_back_out(const PlannerInput& input, const SafetyEnvironment& environment,
-                                PlannerOutput& output) {
-  // A back-out in progress goes on to its end while the robot follows it and it stays safe.
-  if (back_out_end_ && input.now < *back_out_end_ && output.continued_previous && previous_) {
+bool RobotPlanner::go_on_with_manoeuvre(const PlannerInput& input,
+                                        const SafetyEnvironment& environment,
+                                        PlannerOutput& output) {
+  // A turn round ends early once the robot faces its goal and the candidate passes: the arc's
+  // last part only slows it down.
+  const Eigen::Vector2d facing(std::cos(input.heading), std::sin(input.heading));
+  const Eigen::Vector2d to_goal = output.goal - input.position;
+  const bool turned = manoeuvre_ == PlanOutcome::kTurnAround &&
+                      output.plan.outcome == PlanOutcome::kOptimized &&
+                      facing.dot(to_goal) >= kTurnedRound * to_goal.norm();
+  if (manoeuvre_end_ && input.now < *manoeuvre_end_ && output.continued_previous && previous_ &&
+      !turned) {
     const Unsafety unsafe = unsafety(*previous_, input.now, environment, options_.safety);
     if (unsafe.zero()) {
       output.plan.trajectory = *previous_;
-      output.plan.outcome = PlanOutcome::kBackOut;
+      output.plan.outcome = manoeuvre_;
       output.plan.unsafety = unsafe;
-      return;
+      return true;
     }
   }
-  back_out_end_.reset();
+  manoeuvre_end_.reset();
+  return false;
+}
+
+void RobotPlanner::try_back_out(const PlannerInput& input, const SafetyEnvironment& environment,
+                                PlannerOutput& output) {
   const bool at_rest = input.velocity.norm() < options_.safety.curvature_min_speed;
   if (output.plan.outcome == PlanOutcome::kOptimized || !at_rest) {
     held_since_.reset();
@@ -840,10 +897,9 @@ void RobotPlanner::try_back_out(const PlannerInput& input, const SafetyEnvironme
       why != Violation::kObstacleClearance) {
     return;
   }
-  // Peak speed 1.875 d / T and peak acceleration 5.774 d / T^2 of the rest-to-rest quintic.
   const double d = options_.back_out_distance;
   const double a = (1.0 - options_.dynamics_margin) * options_.max_acceleration;
-  const double duration = std::max(1.875 * d / options_.back_out_speed, std::sqrt(5.774 * d / a));
+  const double duration = rest_to_rest_duration(d, options_.back_out_speed, a);
   const Eigen::Vector2d back(-std::cos(input.heading), -std::sin(input.heading));
   PlannedTrajectory back_out =
       rest_to_rest_trajectory(input.position, input.position + d * back, duration, input.now,
@@ -856,8 +912,76 @@ void RobotPlanner::try_back_out(const PlannerInput& input, const SafetyEnvironme
   output.plan.trajectory = std::move(back_out);
   output.plan.outcome = PlanOutcome::kBackOut;
   output.plan.unsafety = unsafe;
-  back_out_end_ = input.now + from_seconds(duration);
+  manoeuvre_ = PlanOutcome::kBackOut;
+  manoeuvre_end_ = input.now + from_seconds(duration);
   held_since_.reset();
+}
+
+bool RobotPlanner::try_turn_around(const PlannerInput& input, const SafetyEnvironment& environment,
+                                   PlannerOutput& output) {
+  const Eigen::Vector2d facing(std::cos(input.heading), std::sin(input.heading));
+  const Eigen::Vector2d to_goal = output.goal - input.position;
+  const bool reversing = input.velocity.dot(facing) <= -options_.safety.curvature_min_speed;
+  // The goal far behind the robot and moving away from it: reversing, the robot falls behind.
+  const bool falling_behind = to_goal.dot(facing) < 0.0 &&
+                              to_goal.norm() > options_.turn_around_distance &&
+                              input.goal_velocity.dot(to_goal) > 0.0;
+  if (options_.turn_around_distance <= 0.0 || !std::isfinite(input.heading) || !reversing ||
+      !falling_behind) {
+    reversing_since_.reset();
+    return false;
+  }
+  if (!reversing_since_) reversing_since_ = input.now;
+  if (input.now - *reversing_since_ < from_seconds(options_.turn_around_after_s)) return false;
+  reversing_since_ = input.now;  // taken or not, the next try after turn_around_after_s more
+
+  // Braking to rest along the reverse, standing while the drive settles, then the arc, at a peak
+  // speed whose centripetal acceleration on the arc stays within the limit too.
+  const double a = (1.0 - options_.dynamics_margin) * options_.max_acceleration;
+  const double kappa = (1.0 - options_.dynamics_margin) * options_.max_curvature;
+  const double radius = 1.0 / kappa;
+  const double speed = std::min({options_.turn_around_speed, std::sqrt(0.5 * a / kappa),
+                                 (1.0 - options_.dynamics_margin) * options_.max_speed});
+  PlannedTrajectory turn = braking_trajectory(
+      input.position, input.velocity, Eigen::Vector2d::Zero(), input.now, a, kTurnAroundSettleS);
+  const Eigen::Vector2d stop = turn.position_at(turn.end_time());
+  const Eigen::Vector2d to_goal_after = output.goal - stop;
+  const double goal_side = facing.x() * to_goal_after.y() - facing.y() * to_goal_after.x();
+  const double angle = std::atan2(std::abs(goal_side), facing.dot(to_goal_after));  // [0, pi]
+  const std::size_t braking_pieces = turn.pieces.size();
+  // The whole turn is checked at its start, not only the check horizon: one that runs into a
+  // wall it can see would leave the robot across the road.
+  SafetyLimits whole_turn = options_.safety;
+  whole_turn.check_horizon_s = 0.0;
+  for (const double sign : {goal_side >= 0.0 ? 1.0 : -1.0, goal_side >= 0.0 ? -1.0 : 1.0}) {
+    const double sweep = sign * (sign * goal_side >= 0.0 ? angle : 2.0 * std::numbers::pi - angle);
+    const double length = std::abs(sweep) * radius;
+    if (!(length > 0.0)) continue;
+    const double duration = rest_to_rest_duration(length, speed, a);
+    const PlannedTrajectory arc =
+        arc_trajectory(stop, input.heading, radius, sweep, duration, turn.end_time());
+    turn.pieces.resize(braking_pieces);
+    turn.pieces.insert(turn.pieces.end(), arc.pieces.begin(), arc.pieces.end());
+    QuinticPiece hold;
+    hold.duration = std::max(options_.safety.check_horizon_s, kTurnAroundSettleS);
+    hold.coefficients.setZero();
+    hold.coefficients.col(0) = arc.position_at(arc.end_time());
+    turn.pieces.push_back(hold);
+    const Unsafety unsafe = unsafety(turn, input.now, environment, whole_turn);
+    if (!unsafe.zero()) continue;
+    turn.robot_id = options_.robot_id;
+    turn.formation_id = options_.formation_id;
+    turn.seq = output.candidate.seq;
+    manoeuvre_ = PlanOutcome::kTurnAround;
+    manoeuvre_end_ = arc.end_time();
+    output.plan.trajectory = std::move(turn);
+    output.plan.outcome = PlanOutcome::kTurnAround;
+    output.plan.unsafety = unsafe;
+    reversing_since_.reset();
+    held_since_.reset();
+    return true;
+  }
+  return false;
 }
 
 Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
@@ -902,7 +1026,7 @@ Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
       output.continued_previous = true;
     }
   }
-  start_acceleration = feasible_start_acceleration(start_acceleration);
+  start_acceleration = feasible_start_acceleration(start_velocity, start_acceleration);
   problem_.head.col(0) = input.position;
   problem_.head.col(1) = start_velocity;
   problem_.head.col(2) = start_acceleration;
@@ -980,7 +1104,10 @@ Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
       try_yield(input, *obstacle, environment, output);
     }
   }
-  try_back_out(input, environment, output);
+  if (!go_on_with_manoeuvre(input, environment, output) &&
+      !try_turn_around(input, environment, output)) {
+    try_back_out(input, environment, output);
+  }
   previous_ = output.plan.trajectory;
   // A refusal is counted while it repeats: the same violation, its value and time ahead within
   // kSameRefusal of the last cycle's. That is a robot standing on its kept plan with nothing

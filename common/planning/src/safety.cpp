@@ -300,27 +300,37 @@ Unsafety unsafety(const PlannedTrajectory& trajectory, TimeNs from,
 
 namespace {
 
+// The quintic with p, p', p'' = (p0, v0, a0) at 0 and (p1, v1, a1) at h, per dimension.
+QuinticPiece hermite_quintic(const Eigen::Vector2d& p0, const Eigen::Vector2d& v0,
+                             const Eigen::Vector2d& a0, const Eigen::Vector2d& p1,
+                             const Eigen::Vector2d& v1, const Eigen::Vector2d& a1, double h) {
+  QuinticPiece piece;
+  piece.duration = h;
+  const double h2 = h * h, h3 = h2 * h, h4 = h3 * h, h5 = h4 * h;
+  for (int d = 0; d < 2; ++d) {
+    const double dp = p1(d) - p0(d);
+    piece.coefficients(d, 0) = p0(d);
+    piece.coefficients(d, 1) = v0(d);
+    piece.coefficients(d, 2) = a0(d) / 2.0;
+    piece.coefficients(d, 3) =
+        (20.0 * dp - (8.0 * v1(d) + 12.0 * v0(d)) * h - (3.0 * a0(d) - a1(d)) * h2) / (2.0 * h3);
+    piece.coefficients(d, 4) =
+        (-30.0 * dp + (14.0 * v1(d) + 16.0 * v0(d)) * h + (3.0 * a0(d) - 2.0 * a1(d)) * h2) /
+        (2.0 * h4);
+    piece.coefficients(d, 5) =
+        (12.0 * dp - 6.0 * (v1(d) + v0(d)) * h - (a0(d) - a1(d)) * h2) / (2.0 * h5);
+  }
+  return piece;
+}
+
 // The quintic for p(0) = p0, p'(0) = v0, p''(0) = a0, p(T) = p1, p'(T) = 0, p''(T) = 0, per
 // dimension (closed form of the boundary-value problem), and, with hold_s > 0, a second piece
 // standing at p1 for hold_s.
 PlannedTrajectory quintic_to_rest(const Eigen::Vector2d& p0, const Eigen::Vector2d& v0,
                                   const Eigen::Vector2d& a0, const Eigen::Vector2d& p1, double T,
                                   TimeNs now, double hold_s) {
-  QuinticPiece piece;
-  piece.duration = T;
-  const double T2 = T * T;
-  const double T3 = T2 * T;
-  const double T4 = T3 * T;
-  const double T5 = T4 * T;
-  for (int d = 0; d < 2; ++d) {
-    const double h = p1(d) - p0(d);
-    piece.coefficients(d, 0) = p0(d);
-    piece.coefficients(d, 1) = v0(d);
-    piece.coefficients(d, 2) = a0(d) / 2.0;
-    piece.coefficients(d, 3) = (20.0 * h - 12.0 * v0(d) * T - 3.0 * a0(d) * T2) / (2.0 * T3);
-    piece.coefficients(d, 4) = (-30.0 * h + 16.0 * v0(d) * T + 3.0 * a0(d) * T2) / (2.0 * T4);
-    piece.coefficients(d, 5) = (12.0 * h - 6.0 * v0(d) * T - a0(d) * T2) / (2.0 * T5);
-  }
+  const QuinticPiece piece =
+      hermite_quintic(p0, v0, a0, p1, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), T);
   PlannedTrajectory trajectory;
   trajectory.start_time = now;
   trajectory.stamp = now;
@@ -341,6 +351,42 @@ PlannedTrajectory rest_to_rest_trajectory(const Eigen::Vector2d& from, const Eig
                                           double duration, TimeNs now, double hold_s) {
   return quintic_to_rest(from, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), to, duration, now,
                          hold_s);
+}
+
+PlannedTrajectory arc_trajectory(const Eigen::Vector2d& from, double heading, double radius,
+                                 double turn, double duration, TimeNs now, int pieces) {
+  PlannedTrajectory trajectory;
+  trajectory.start_time = now;
+  trajectory.stamp = now;
+  pieces = std::clamp(pieces, 1, 32);
+  const double side = turn >= 0.0 ? 1.0 : -1.0;  // +1 left, -1 right
+  const Eigen::Vector2d centre =
+      from + side * radius * Eigen::Vector2d(-std::sin(heading), std::cos(heading));
+  const double length = std::abs(turn) * radius;
+  // s(t) = L (10 u^3 - 15 u^4 + 6 u^5), u = t / T; the state on the circle at arc length s.
+  const auto state = [&](double t, Eigen::Vector2d& p, Eigen::Vector2d& v, Eigen::Vector2d& a) {
+    const double u = t / duration;
+    const double s = length * u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
+    const double ds = length * u * u * (30.0 + u * (-60.0 + 30.0 * u)) / duration;
+    const double dds = length * u * (60.0 + u * (-180.0 + 120.0 * u)) / (duration * duration);
+    const double psi = heading + side * s / radius;
+    const Eigen::Vector2d tangent(std::cos(psi), std::sin(psi));
+    const Eigen::Vector2d inward = side * Eigen::Vector2d(-tangent.y(), tangent.x());
+    p = centre - radius * inward;
+    v = ds * tangent;
+    a = dds * tangent + (ds * ds / radius) * inward;
+  };
+  Eigen::Vector2d p0, v0, a0, p1, v1, a1;
+  state(0.0, p0, v0, a0);
+  const double h = duration / pieces;
+  for (int k = 1; k <= pieces; ++k) {
+    state(k * h, p1, v1, a1);
+    trajectory.pieces.push_back(hermite_quintic(p0, v0, a0, p1, v1, a1, h));
+    p0 = p1;
+    v0 = v1;
+    a0 = a1;
+  }
+  return trajectory;
 }
 
 PlannedTrajectory braking_trajectory(const Eigen::Vector2d& position,

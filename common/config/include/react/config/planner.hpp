@@ -87,7 +87,8 @@ struct SafetyCheck {
   bool operator==(const SafetyCheck&) const = default;
 };
 
-// A robot held at rest (planner.yaml recovery; RobotPlannerOptions::max_slow_down, back_out_*).
+// A robot held at rest or facing the wrong way (planner.yaml recovery;
+// RobotPlannerOptions::max_slow_down, back_out_*, turn_around_*).
 struct Recovery {
   double max_slow_down = 1.25;       // max_slow_down: a candidate from rest refused for the speed
                                      //   or acceleration limit is taken slowed down in time by up
@@ -98,6 +99,13 @@ struct Recovery {
   double back_out_distance_m = 0.2;  // back_out_distance_m: by this much [m], > 0; default 0.2
   double back_out_speed_mps = 0.2;   // back_out_speed_mps: at this peak speed [m/s], in (0,
                                      //   kMaxBackOutSpeed]; default 0.2
+  double turn_around_distance_m = 1.0;  // turn_around_distance_m: a robot reversing towards a
+                                        //   goal farther behind it than this turns round
+                                        //   forward [m], >= 0 (0: never); default 1.0
+  double turn_around_after_s = 1.0;     // turn_around_after_s: once it has reversed this long
+                                        //   [s], > 0; default 1.0
+  double turn_around_speed_mps = 0.5;   // turn_around_speed_mps: at this peak speed [m/s], > 0;
+                                        //   default 0.5
 
   bool operator==(const Recovery&) const = default;
 };

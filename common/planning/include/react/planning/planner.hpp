@@ -144,6 +144,24 @@ struct RobotPlannerOptions {
   double back_out_after_s = 1.0;
   double back_out_distance = 0.2;
   double back_out_speed = 0.2;
+  // Turning round: a robot with its heading known that has driven in reverse (faster than
+  // safety.curvature_min_speed against its heading) for turn_around_after_s [s] (> 0), its goal
+  // behind it, farther than turn_around_distance [m] (0: never) and moving away from it, brakes
+  // to rest, stands kTurnAroundSettleS (0.3 s, planner.cpp), and turns round forward on an arc
+  // of radius 1 / ((1 - dynamics_margin) max_curvature) until it faces the goal: towards the
+  // goal's side, else the other way, where the whole turn is safe (unsafety zero to its end). Its
+  // peak speed is turn_around_speed [m/s] (> 0), at most (1 - dynamics_margin) max_speed and the
+  // speed at which the arc's centripetal acceleration is half of (1 - dynamics_margin)
+  // max_acceleration. It is driven while it stays safe, to its end or until the robot faces the
+  // goal (to within 45 degrees) with the candidate passing the check; a turn not taken is tried
+  // again after turn_around_after_s. The tracking controller reverses to a plan behind the robot,
+  // and reversing lines the robot's rear up with the plan: a robot that once faced backwards
+  // would reverse along the route at the controller's reverse speed and fall behind its slot
+  // (planner_test.cpp: RobotPlanner.ARobotReversingTowardsAFarGoalTurnsRound; montecarlo_test.cpp:
+  // MonteCarlo.ARobotFacingBackwardsTurnsRoundAndKeepsUp).
+  double turn_around_distance = 1.0;
+  double turn_around_after_s = 1.0;
+  double turn_around_speed = 0.5;
   // Giving way (agent::FormationPlanner, PlannerInput::others_room): a robot within
   // give_way_distance [m] (> 0) of its slot keeps give_way_room [m] (>= 0; 0: never) more than
   // d_thr_wmr from each robot held off its own slot (standing farther than give_way_distance
@@ -239,7 +257,7 @@ struct PlannerOutput {
 // One line on a cycle's safety fallback for the logs: what was used instead of the candidate
 // and why the candidate failed, e.g. "braking: the candidate too close to an obstacle: 0.291
 // against 0.300 at +1.42 s" (or the solver's error, or a tracked obstacle over the obstacle
-// horizon for a candidate that passes the check, or a back-out driven on to its end past one);
+// horizon for a candidate that passes the check, or a back-out or turn driven on past one);
 // "" when the candidate was used (planner_test.cpp: DescribeFallback.*).
 std::string describe_fallback(const PlannerOutput& output, TimeNs now);
 
@@ -302,7 +320,8 @@ class RobotPlanner {
     refused_.reset();
     refusals_in_a_row_ = 0;
     held_since_.reset();
-    back_out_end_.reset();
+    reversing_since_.reset();
+    manoeuvre_end_.reset();
   }
 
   const RobotPlannerOptions& options() const { return options_; }
@@ -331,11 +350,15 @@ class RobotPlanner {
   void add_swept_disc(const TrackedObstacle& obstacle, double t_obs);
   Result<bool> prepare_formation(const PlannerInput& input);
   Eigen::Vector2d adjusted_goal(const PlannerInput& input) const;
-  // The start acceleration MINCO and the fallbacks use: the measured one, scaled back to
-  // max_acceleration if it is beyond. A drive ramping at its full acceleration is measured at
-  // or (by noise) over the limit, and a start beyond it makes every candidate fail the safety
-  // check in its first instants.
-  Eigen::Vector2d feasible_start_acceleration(const Eigen::Vector2d& a) const;
+  // The start acceleration MINCO and the fallbacks use at velocity v: a's part normal to v cut
+  // to safety.max_curvature |v|^2 (from safety.curvature_min_speed on), then the whole scaled
+  // back to max_acceleration if it is beyond. A drive ramping at its full acceleration is
+  // measured at or (by noise) over the limit, a plan taken as the least unsafe may turn sharper
+  // than the robot can, and a start beyond either makes every candidate fail the safety check in
+  // its first instants (planner_test.cpp:
+  // RobotPlanner.AStartAccelerationBeyondTheCurvatureLimitIsCutToIt).
+  Eigen::Vector2d feasible_start_acceleration(const Eigen::Vector2d& v,
+                                              const Eigen::Vector2d& a) const;
   PlannerTermValues term_values(const JstpResult& result);
   // The tracked obstacle that would break the clearance of the robot standing at `input`'s
   // position soonest within safety.obstacle_horizon_s, if any.
@@ -347,10 +370,18 @@ class RobotPlanner {
   // max_slow_down: replaces output.plan by the candidate slowed down in time where that passes.
   void try_slowed_candidate(const PlannerInput& input, const Eigen::Vector2d& start_velocity,
                             const SafetyEnvironment& environment, PlannerOutput& output);
-  // back_out_after_s: counts how long the robot has been held at rest, and takes (or goes on
-  // with) the back-out into output.plan where it is safe.
+  // A back-out or turn in progress (manoeuvre_end_) goes on into output.plan while the robot
+  // follows it and it stays safe; returns whether it does.
+  bool go_on_with_manoeuvre(const PlannerInput& input, const SafetyEnvironment& environment,
+                            PlannerOutput& output);
+  // back_out_after_s: counts how long the robot has been held at rest, and takes the back-out
+  // into output.plan where it is safe.
   void try_back_out(const PlannerInput& input, const SafetyEnvironment& environment,
                     PlannerOutput& output);
+  // turn_around_distance: counts how long the robot has reversed with its goal far behind it,
+  // and takes the turn into output.plan where it is safe; returns whether it does.
+  bool try_turn_around(const PlannerInput& input, const SafetyEnvironment& environment,
+                       PlannerOutput& output);
 
   RobotPlannerOptions options_;
   JstpSolver solver_;
@@ -385,9 +416,11 @@ class RobotPlanner {
   std::optional<PlannedTrajectory> refused_;
   SafetyReport last_refusal_;  // why refused_ was refused
   int refusals_in_a_row_ = 0;  // cycles in a row that refused the same candidate (planner.cpp)
-  std::optional<TimeNs> held_since_;    // at rest with no candidate taken since (try_back_out)
-  std::optional<TimeNs> back_out_end_;  // the back-out in progress ends then (try_back_out)
-  Eigen::VectorXd best_durations_;      // the durations of best_points_'s guess
+  std::optional<TimeNs> held_since_;       // at rest with no candidate taken since (try_back_out)
+  std::optional<TimeNs> reversing_since_;  // reversing, the goal far behind (try_turn_around)
+  std::optional<TimeNs> manoeuvre_end_;    // the back-out or turn in progress ends then
+  PlanOutcome manoeuvre_ = PlanOutcome::kBackOut;  // which of the two
+  Eigen::VectorXd best_durations_;                 // the durations of best_points_'s guess
   std::uint64_t seq_ = 0;
 };
 

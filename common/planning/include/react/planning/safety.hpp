@@ -132,6 +132,15 @@ Unsafety unsafety(const PlannedTrajectory& trajectory, TimeNs from,
 PlannedTrajectory rest_to_rest_trajectory(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
                                           double duration, TimeNs now, double hold_s = 0.0);
 
+// From rest at `from` facing `heading`, forward on the circular arc of `radius` [m] (> 0) turning
+// left (turn > 0) or right (turn < 0) by |turn| [rad], rest to rest with a quintic arc-length
+// profile over `duration` [s] (> 0): peak speed 1.875 |turn| radius / duration, tangential
+// acceleration at most 5.774 |turn| radius / duration^2. `pieces` (in [1, 32]) quintics match
+// the arc's position, velocity and acceleration at their ends (safety_test.cpp:
+// ArcTrajectory.FollowsTheCircleFromRestToRest).
+PlannedTrajectory arc_trajectory(const Eigen::Vector2d& from, double heading, double radius,
+                                 double turn, double duration, TimeNs now, int pieces = 8);
+
 // A single quintic from the current state (p, v, a) to rest, straight along the current
 // velocity, decelerating within max_deceleration: the fallback when nothing else is safe. With
 // hold_s > 0 a second piece stands still there for hold_s [s], so that checks, and the other
@@ -160,6 +169,9 @@ enum class PlanOutcome {
   kBackOut,
   // The candidate slowed down in time, which passes (RobotPlannerOptions::max_slow_down).
   kSlowed,
+  // Braking, then turning round forward to face the goal behind the robot
+  // (RobotPlannerOptions::turn_around_distance).
+  kTurnAround,
 };
 
 struct SafePlan {
