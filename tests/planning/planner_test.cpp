@@ -410,30 +410,6 @@ TEST(RobotPlanner, ARobotDrivingAgainstItsPlanDoesNotFollowIt) {
   EXPECT_FALSE(continued(-creep));
 }
 
-// A start acceleration across the velocity beyond max_curvature |v|^2 is one a car-like robot
-// cannot have (a noisy measurement while turning, or the previous plan's at now where a plan out
-// of an obstacle's way was taken as the least unsafe): every plan from it would start over the
-// curvature limit and be refused. Its normal part is cut to the limit, its tangential part kept:
-// the candidate and a stop plan from the same state start within the limit.
-TEST(RobotPlanner, AStartAccelerationBeyondTheCurvatureLimitIsCutToIt) {
-  RobotPlanner planner(test_options());
-  const double kappa_max = planner.options().safety.max_curvature;
-  const Eigen::Vector2d here(0.0, 0.0), v(0.3, 0.0), sideways(0.3, 1.5);  // 16.7 1/m
-  const auto start_curvature = [](const PlannedTrajectory& t) {
-    const Eigen::Vector2d v0 = t.velocity_at(t.start_time), a0 = t.acceleration_at(t.start_time);
-    return std::abs(v0.x() * a0.y() - v0.y() * a0.x()) / std::pow(v0.norm(), 3);
-  };
-  const Result<PlannerOutput> out = planner.plan(road_input(0, here, v, sideways, 4.0));
-  ASSERT_TRUE(out.ok());
-  EXPECT_NEAR(start_curvature(out->candidate), kappa_max, 1e-9);
-  EXPECT_NEAR(out->candidate.acceleration_at(0).x(), sideways.x(), 1e-9);
-  EXPECT_EQ(out->plan.outcome, PlanOutcome::kOptimized) << out->plan.candidate_report.value;
-  const Result<PlannedTrajectory> stop =
-      planner.stop(here, v, sideways, 0, 0, planner.options().safety.max_acceleration);
-  ASSERT_TRUE(stop.ok());
-  EXPECT_NEAR(start_curvature(*stop), kappa_max, 1e-9);
-}
-
 // The previous plan is kept only while the robot follows it: a robot its AEB stopped in a moving
 // obstacle's way kept a plan that drove it out of the way, ranked safe, while it stood there
 // until the obstacle hit it (Monte Carlo head_on 3975797959). Here the robot is measured at

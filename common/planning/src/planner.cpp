@@ -644,9 +644,8 @@ Result<PlannedTrajectory> RobotPlanner::stop(const Eigen::Vector2d& position,
     return Error{"RobotPlanner::stop: the deceleration must be finite and > 0"};
   }
   const double hold_s = options_.safety.check_horizon_s + to_seconds(now - at);
-  PlannedTrajectory stop =
-      braking_trajectory(position, velocity, feasible_start_acceleration(velocity, acceleration),
-                         at, deceleration, hold_s);
+  PlannedTrajectory stop = braking_trajectory(
+      position, velocity, feasible_start_acceleration(acceleration), at, deceleration, hold_s);
   stop.robot_id = options_.robot_id;
   stop.formation_id = options_.formation_id;
   stop.seq = ++seq_;
@@ -660,23 +659,10 @@ Result<PlannedTrajectory> RobotPlanner::stop(const Eigen::Vector2d& position,
   return stop;
 }
 
-Eigen::Vector2d RobotPlanner::feasible_start_acceleration(const Eigen::Vector2d& v,
-                                                          const Eigen::Vector2d& a) const {
-  Eigen::Vector2d out = a;
-  const double speed = v.norm();
-  if (speed >= options_.safety.curvature_min_speed) {
-    // The normal part |v x a| / |v| within max_curvature |v|^2 (curvature |v x a| / |v|^3).
-    const Eigen::Vector2d normal_direction(-v.y() / speed, v.x() / speed);
-    const double normal = out.dot(normal_direction);
-    const double max_normal = options_.safety.max_curvature * speed * speed;
-    if (std::abs(normal) > max_normal) {
-      out -= (normal - std::copysign(max_normal, normal)) * normal_direction;
-    }
-  }
-  const double norm = out.norm();
-  return norm > options_.max_acceleration
-             ? Eigen::Vector2d(out * (options_.max_acceleration / norm))
-             : out;
+Eigen::Vector2d RobotPlanner::feasible_start_acceleration(const Eigen::Vector2d& a) const {
+  const double norm = a.norm();
+  return norm > options_.max_acceleration ? Eigen::Vector2d(a * (options_.max_acceleration / norm))
+                                          : a;
 }
 
 void RobotPlanner::add_swept_disc(const TrackedObstacle& obstacle, double t_obs) {
@@ -1026,7 +1012,7 @@ Result<PlannerOutput> RobotPlanner::plan(const PlannerInput& input) {
       output.continued_previous = true;
     }
   }
-  start_acceleration = feasible_start_acceleration(start_velocity, start_acceleration);
+  start_acceleration = feasible_start_acceleration(start_acceleration);
   problem_.head.col(0) = input.position;
   problem_.head.col(1) = start_velocity;
   problem_.head.col(2) = start_acceleration;

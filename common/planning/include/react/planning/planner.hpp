@@ -350,15 +350,11 @@ class RobotPlanner {
   void add_swept_disc(const TrackedObstacle& obstacle, double t_obs);
   Result<bool> prepare_formation(const PlannerInput& input);
   Eigen::Vector2d adjusted_goal(const PlannerInput& input) const;
-  // The start acceleration MINCO and the fallbacks use at velocity v: a's part normal to v cut
-  // to safety.max_curvature |v|^2 (from safety.curvature_min_speed on), then the whole scaled
-  // back to max_acceleration if it is beyond. A drive ramping at its full acceleration is
-  // measured at or (by noise) over the limit, a plan taken as the least unsafe may turn sharper
-  // than the robot can, and a start beyond either makes every candidate fail the safety check in
-  // its first instants (planner_test.cpp:
-  // RobotPlanner.AStartAccelerationBeyondTheCurvatureLimitIsCutToIt).
-  Eigen::Vector2d feasible_start_acceleration(const Eigen::Vector2d& v,
-                                              const Eigen::Vector2d& a) const;
+  // The start acceleration MINCO and the fallbacks use: the measured one, scaled back to
+  // max_acceleration if it is beyond. A drive ramping at its full acceleration is measured at
+  // or (by noise) over the limit, and a start beyond it makes every candidate fail the safety
+  // check in its first instants.
+  Eigen::Vector2d feasible_start_acceleration(const Eigen::Vector2d& a) const;
   PlannerTermValues term_values(const JstpResult& result);
   // The tracked obstacle that would break the clearance of the robot standing at `input`'s
   // position soonest within safety.obstacle_horizon_s, if any.
