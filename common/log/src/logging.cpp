@@ -1,11 +1,60 @@
 #include "react/log/logging.hpp"
 
+#include <glog/logging.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <memory>
+#include <mutex>
+#include <string>
 
 namespace react::log {
+namespace {
+
+// glog's severity as a spdlog level, one below: a solver's warning (Ceres' line search) is a
+// debug line to whoever runs the robots, its errors a warning.
+spdlog::level::level_enum level_of(google::LogSeverity severity) {
+  switch (severity) {
+    case google::GLOG_INFO:
+      return spdlog::level::trace;
+    case google::GLOG_WARNING:
+      return spdlog::level::debug;
+    case google::GLOG_ERROR:
+      return spdlog::level::warn;
+    default:
+      return spdlog::level::critical;
+  }
+}
+
+// Ceres logs through glog: its lines go to the default spdlog logger, not to stderr or files.
+class GlogToSpdlog final : public google::LogSink {
+ public:
+  using google::LogSink::send;
+  void send(google::LogSeverity severity, const char* /*full_filename*/, const char* base_filename,
+            int line, const google::LogMessageTime& /*time*/, const char* message,
+            std::size_t message_len) override {
+    spdlog::log(level_of(severity), "{}:{}: {}", base_filename, line,
+                std::string_view(message, message_len));
+  }
+};
+
+void route_glog(std::string_view process_name) {
+  static GlogToSpdlog sink;
+  static std::once_flag once;
+  static std::string name;
+  std::call_once(once, [process_name] {
+    name = process_name.empty() ? std::string("react") : std::string(process_name);
+    if (!google::IsGoogleLoggingInitialized()) google::InitGoogleLogging(name.c_str());
+    for (int severity = google::GLOG_INFO; severity < google::NUM_SEVERITIES; ++severity) {
+      google::SetLogDestination(severity, "");  // no log files
+    }
+    FLAGS_logtostderr = false;
+    FLAGS_stderrthreshold = google::NUM_SEVERITIES;  // nothing straight to stderr
+    google::AddLogSink(&sink);
+  });
+}
+
+}  // namespace
 
 bool configure(std::string_view level_name, std::string_view process_name) {
   const spdlog::level::level_enum level = spdlog::level::from_str(std::string(level_name));
@@ -22,6 +71,7 @@ bool configure(std::string_view level_name, std::string_view process_name) {
   }
   pattern.append("%v");
   spdlog::set_pattern(pattern);
+  route_glog(process_name);
   return true;
 }
 

@@ -15,7 +15,9 @@ namespace react::log {
 inline constexpr std::string_view kLevelNames = "trace, debug, info, warn, error, critical, off";
 
 // Makes the default logger write to stderr (stdout carries results), sets its level from its
-// name (one of kLevelNames) and a pattern that names the process. Returns false (and leaves the
+// name (one of kLevelNames) and a pattern that names the process. glog's lines (Ceres') go to it
+// one level below theirs (a WARNING is a debug line), not to stderr or log files
+// (log_test.cpp: Configure.GlogLinesGoToTheLoggerOneLevelDown). Returns false (and leaves the
 // logger as it was) if the name is unknown.
 bool configure(std::string_view level_name, std::string_view process_name = {});
 
