@@ -763,6 +763,50 @@ TEST(RobotPlanner, ARobotReversingTowardsAFarGoalTurnsRound) {
   EXPECT_EQ(run(1.0, wall_at({0.45, -0.45})).first_turn, -1);
 }
 
+// A turn round in progress is driven on while the robot follows it, and ends with reset() and
+// with a stop plan (RobotPlanner::stop, an agent's fault): the next plan is no turn.
+TEST(RobotPlanner, AResetOrAStopEndsATurnRound) {
+  for (const bool by_stop : {false, true}) {
+    RobotPlanner planner(test_options());
+    Eigen::Vector2d p(0.0, 0.0), v(0.3, 0.0), a(0.0, 0.0);
+    const auto input_at = [&](int cycle) {
+      PlannerInput input = road_input(cycle * kCycle, p, v, a, 4.0);
+      input.heading = std::numbers::pi;  // facing backwards, reversing towards the goal
+      input.goal_position.x() += 0.5;
+      return input;
+    };
+    const auto follow = [&](TimeNs next) {
+      const PlannedTrajectory& t = *planner.previous();
+      p = t.position_at(next);
+      v = t.velocity_at(next);
+      a = t.acceleration_at(next);
+    };
+    int cycle = 0;
+    PlanOutcome outcome = PlanOutcome::kOptimized;
+    for (; cycle < 40 && outcome != PlanOutcome::kTurnAround; ++cycle) {
+      const Result<PlannerOutput> out = planner.plan(input_at(cycle));
+      ASSERT_TRUE(out.ok());
+      outcome = out->plan.outcome;
+      follow((cycle + 1) * kCycle);
+    }
+    ASSERT_EQ(outcome, PlanOutcome::kTurnAround);
+    const Result<PlannerOutput> on = planner.plan(input_at(cycle));
+    ASSERT_TRUE(on.ok());
+    EXPECT_EQ(on->plan.outcome, PlanOutcome::kTurnAround) << "driven on";
+    follow((cycle + 1) * kCycle);
+    ++cycle;
+    if (by_stop) {
+      const TimeNs now = cycle * kCycle;
+      ASSERT_TRUE(planner.stop(p, v, a, now, now, 2.0).ok());
+    } else {
+      planner.reset();
+    }
+    const Result<PlannerOutput> after = planner.plan(input_at(cycle));
+    ASSERT_TRUE(after.ok());
+    EXPECT_NE(after->plan.outcome, PlanOutcome::kTurnAround) << (by_stop ? "stop" : "reset");
+  }
+}
+
 // A robot at rest at the end of a blind alley 0.5 m wide, facing its end wall: both are inside
 // d_thr_obs (0.25 m from the robot), the road's goal lies beyond the end wall, and every
 // candidate comes closer to a wall (on the alley's axis, by symmetry, on into the end wall).
