@@ -944,22 +944,19 @@ bool RobotPlanner::try_turn_around(const PlannerInput& input, const SafetyEnviro
     const double length = std::abs(sweep) * radius;
     if (!(length > 0.0)) continue;
     const double duration = rest_to_rest_duration(length, speed, a);
+    const TimeNs arc_start = turn.end_time();
     const PlannedTrajectory arc =
-        arc_trajectory(stop, input.heading, radius, sweep, duration, turn.end_time());
+        arc_trajectory(stop, input.heading, radius, sweep, duration, arc_start,
+                       std::max(options_.safety.check_horizon_s, kTurnAroundSettleS));
     turn.pieces.resize(braking_pieces);
     turn.pieces.insert(turn.pieces.end(), arc.pieces.begin(), arc.pieces.end());
-    QuinticPiece hold;
-    hold.duration = std::max(options_.safety.check_horizon_s, kTurnAroundSettleS);
-    hold.coefficients.setZero();
-    hold.coefficients.col(0) = arc.position_at(arc.end_time());
-    turn.pieces.push_back(hold);
     const Unsafety unsafe = unsafety(turn, input.now, environment, whole_turn);
     if (!unsafe.zero()) continue;
     turn.robot_id = options_.robot_id;
     turn.formation_id = options_.formation_id;
     turn.seq = output.candidate.seq;
     manoeuvre_ = PlanOutcome::kTurnAround;
-    manoeuvre_end_ = arc.end_time();
+    manoeuvre_end_ = arc_start + from_seconds(duration);
     output.plan.trajectory = std::move(turn);
     output.plan.outcome = PlanOutcome::kTurnAround;
     output.plan.unsafety = unsafe;

@@ -323,6 +323,16 @@ QuinticPiece hermite_quintic(const Eigen::Vector2d& p0, const Eigen::Vector2d& v
   return piece;
 }
 
+// With hold_s > 0 (and finite), a last piece standing at `at` for hold_s.
+void append_hold(PlannedTrajectory& trajectory, const Eigen::Vector2d& at, double hold_s) {
+  if (!(hold_s > 0.0 && std::isfinite(hold_s))) return;
+  QuinticPiece hold;
+  hold.duration = hold_s;
+  hold.coefficients.setZero();
+  hold.coefficients.col(0) = at;
+  trajectory.pieces.push_back(hold);
+}
+
 // The quintic for p(0) = p0, p'(0) = v0, p''(0) = a0, p(T) = p1, p'(T) = 0, p''(T) = 0, per
 // dimension (closed form of the boundary-value problem), and, with hold_s > 0, a second piece
 // standing at p1 for hold_s.
@@ -335,13 +345,7 @@ PlannedTrajectory quintic_to_rest(const Eigen::Vector2d& p0, const Eigen::Vector
   trajectory.start_time = now;
   trajectory.stamp = now;
   trajectory.pieces = {piece};
-  if (hold_s > 0.0 && std::isfinite(hold_s)) {
-    QuinticPiece hold;
-    hold.duration = hold_s;
-    hold.coefficients.setZero();
-    hold.coefficients.col(0) = p1;
-    trajectory.pieces.push_back(hold);
-  }
+  append_hold(trajectory, p1, hold_s);
   return trajectory;
 }
 
@@ -354,7 +358,8 @@ PlannedTrajectory rest_to_rest_trajectory(const Eigen::Vector2d& from, const Eig
 }
 
 PlannedTrajectory arc_trajectory(const Eigen::Vector2d& from, double heading, double radius,
-                                 double turn, double duration, TimeNs now, int pieces) {
+                                 double turn, double duration, TimeNs now, double hold_s,
+                                 int pieces) {
   PlannedTrajectory trajectory;
   trajectory.start_time = now;
   trajectory.stamp = now;
@@ -386,6 +391,7 @@ PlannedTrajectory arc_trajectory(const Eigen::Vector2d& from, double heading, do
     v0 = v1;
     a0 = a1;
   }
+  append_hold(trajectory, trajectory.position_at(trajectory.end_time()), hold_s);
   return trajectory;
 }
 

@@ -135,11 +135,12 @@ PlannedTrajectory rest_to_rest_trajectory(const Eigen::Vector2d& from, const Eig
 // From rest at `from` facing `heading`, forward on the circular arc of `radius` [m] (> 0) turning
 // left (turn > 0) or right (turn < 0) by |turn| [rad], rest to rest with a quintic arc-length
 // profile over `duration` [s] (> 0): peak speed 1.875 |turn| radius / duration, tangential
-// acceleration at most 5.774 |turn| radius / duration^2. `pieces` (in [1, 32]) quintics match
-// the arc's position, velocity and acceleration at their ends (safety_test.cpp:
-// ArcTrajectory.FollowsTheCircleFromRestToRest).
+// acceleration at most 5.774 |turn| radius / duration^2, then standing at its end for hold_s [s]
+// (if > 0). `pieces` (in [1, 32]) quintics match the arc's position, velocity and acceleration
+// at their ends (safety_test.cpp: ArcTrajectory.FollowsTheCircleFromRestToRest).
 PlannedTrajectory arc_trajectory(const Eigen::Vector2d& from, double heading, double radius,
-                                 double turn, double duration, TimeNs now, int pieces = 8);
+                                 double turn, double duration, TimeNs now, double hold_s = 0.0,
+                                 int pieces = 8);
 
 // A single quintic from the current state (p, v, a) to rest, straight along the current
 // velocity, decelerating within max_deceleration: the fallback when nothing else is safe. With
