@@ -276,22 +276,39 @@ bool FormationManager::held_off_slots(TimeNs now,
   return held;
 }
 
-Result<std::vector<formation::WidthSample>> FormationManager::static_profile(
+bool FormationManager::drives_along_route(const TrackedObstacle& o, double length) const {
+  const Eigen::Vector2d t = route_.tangent_at(route_.closest_arc_length(o.position));
+  const double along = o.velocity.dot(t);
+  const double across = std::abs(t.x() * o.velocity.y() - t.y() * o.velocity.x());
+  // The time the formation takes to pass it, at most the time it takes to drive its profile's
+  // length (the reference speed for the formation's, as for the profile).
+  const double speed = route_.speed();
+  const double span = (options_.lookahead + length) / speed;
+  const double closing = std::abs(speed - along);
+  const double passing =
+      closing * span > length + 2.0 * o.radius ? (length + 2.0 * o.radius) / closing : span;
+  return std::abs(along) * passing > options_.shift_band && across * passing <= options_.shift_band;
+}
+
+Result<std::vector<formation::WidthSample>> FormationManager::lasting_profile(
     const ProfileRequest& request, const std::vector<formation::WidthSample>& profile,
     const OccupancyGrid* grid, const TrackedObstacles* obstacles) const {
-  // The map, the static discs and the robots left out. A tracked obstacle moves on (one that
-  // waits may start any time), and the robots' planners make way for it: shifted away from one,
-  // the formation would drive its robots across and back. `profile` (with every obstacle)
-  // serves where there is no tracked obstacle.
-  TrackedObstacles standing;
+  // The map, the static discs, the robots left out and the tracked obstacles that drive along
+  // the route (drives_along_route): each stays on its side of the formation while it passes.
+  // Any other tracked obstacle moves on (one that waits may start any time), and the robots'
+  // planners make way for it: shifted away from one, the formation would drive its robots
+  // across and back. `profile` (with every obstacle) serves where all count.
+  TrackedObstacles lasting;
   if (obstacles != nullptr) {
-    standing.stamp = obstacles->stamp;
+    lasting.stamp = obstacles->stamp;
     for (const TrackedObstacle& o : obstacles->obstacles) {
-      if (o.id >= kRobotObstacleId) standing.obstacles.push_back(o);
+      if (o.id >= kRobotObstacleId || drives_along_route(o, -request.from)) {
+        lasting.obstacles.push_back(o);
+      }
     }
   }
-  if (obstacles != nullptr && standing.obstacles.size() < obstacles->obstacles.size()) {
-    return width_.profile(request, grid, &standing);
+  if (obstacles != nullptr && lasting.obstacles.size() < obstacles->obstacles.size()) {
+    return width_.profile(request, grid, &lasting);
   }
   return profile;
 }
@@ -309,7 +326,7 @@ int FormationManager::aligned_columns(const std::vector<formation::WidthSample>&
 }
 
 double FormationManager::lateral_shift(const std::vector<formation::WidthSample>& profile,
-                                       int columns, bool same) const {
+                                       int columns, bool same, double route_left) const {
   const std::optional<formation::ShiftRange> range =
       formation::lateral_shift_range(profile, generator_.required_width(columns));
   if (!range) return same ? shift_ : 0.0;  // no shift fits every sample: as it is, or centred
@@ -320,8 +337,15 @@ double FormationManager::lateral_shift(const std::vector<formation::WidthSample>
   const double spare = std::min(band, 0.5 * (range->hi - range->lo));
   const double wanted = formation::ShiftRange{range->lo + spare, range->hi - spare}.nearest(0.0);
   if (!same) return wanted;
-  // The current shift while it fits, unless the wanted one is the route itself or shift_band
-  // nearer it.
+  // The current shift while it fits where less of the route is left than the larger of the
+  // lookahead and the move across: a formation of car-like robots arriving at its goal, or standing
+  // there, moves across only by a manoeuvre back and forth of each robot.
+  if (range->contains(shift_) &&
+      route_left < std::max(options_.lookahead, std::abs(wanted - shift_))) {
+    return shift_;
+  }
+  // Else the current shift while it fits, unless the wanted one is the route itself or
+  // shift_band nearer it.
   if (wanted == 0.0 || !range->contains(shift_) || std::abs(wanted - shift_) > band) return wanted;
   return shift_;
 }
@@ -386,12 +410,12 @@ Result<ManagerDecision> FormationManager::update(
   }
   // Sec. II-B: the columns across the free interval, as near the route as it allows.
   double shift = options_.lateral_shift ? shift_ : 0.0;
-  std::vector<formation::WidthSample> standing;  // the static profile (lateral_shift only)
+  std::vector<formation::WidthSample> lasting;  // lasting_profile (lateral_shift only)
   if (options_.lateral_shift) {
-    Result<std::vector<formation::WidthSample>> static_only =
-        static_profile(request, *profile, grid, obstacles);
-    if (!static_only) return static_only.error();
-    standing = std::move(static_only).value();
+    Result<std::vector<formation::WidthSample>> lasting_only =
+        lasting_profile(request, *profile, grid, obstacles);
+    if (!lasting_only) return lasting_only.error();
+    lasting = std::move(lasting_only).value();
     // Fewer columns where the free intervals beside and ahead of the formation do not line up
     // for these (a chicane): the formation is rigid, and wide enough at every sample it would
     // still drive a column into an obstacle. Not the first formation: the robots stand in it,
@@ -399,7 +423,7 @@ Result<ManagerDecision> FormationManager::update(
     // once, robots in a narrowing backed into each other for their new slots). The profile is
     // the current formation's; one of fewer columns is longer, and the next update looks again.
     const int aligned =
-        current_ ? aligned_columns(standing, columns.columns, current_columns) : columns.columns;
+        current_ ? aligned_columns(lasting, columns.columns, current_columns) : columns.columns;
     if (aligned < columns.columns) {
       columns.columns = aligned;
       columns.change = aligned < current_columns   ? formation::ColumnChange::kNarrow
@@ -408,7 +432,10 @@ Result<ManagerDecision> FormationManager::update(
     }
   }
   const bool same = current_ && columns.columns == current_columns && !regroup;
-  if (options_.lateral_shift) shift = lateral_shift(standing, columns.columns, same);
+  if (options_.lateral_shift) {
+    shift =
+        lateral_shift(lasting, columns.columns, same, route_.length() - route_.arc_length_at(now));
+  }
   const bool shifted = same && shift != shift_;
   std::optional<ManagerDecision> reassigned;
   if (same && !shifted && held_off_slots(now, positions)) {

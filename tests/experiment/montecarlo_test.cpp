@@ -214,6 +214,21 @@ TEST(MonteCarlo, HeadOnIntoElevenRobotsNobodyIsHit) {
   EXPECT_GT(result->min_moving_obstacle_distance, o.planner.collision.d_thr_obs - 0.1);
 }
 
+// Found by the batch (montecarlo --family head_on --runs 80 --seed 11): an obstacle driving
+// head-on at 0.1-0.3 m/s just beside the right column of eight robots. The formation stayed on the
+// route, the column's front robot swerved towards the middle column, its AEB stopped it for a
+// robot there, and the obstacle drove into it and into the robot behind. The manager shifts the
+// formation away from an obstacle driving along the route until it is past (FormationManager,
+// drives_along_route), and nobody is hit.
+TEST(MonteCarlo, AHeadOnObstacleBesideAColumnShiftsTheFormationAndNobodyIsHit) {
+  const ExperimentOptions o = shipped_options();
+  const Result<ExperimentResult> result = run_generated(Family::kHeadOn, 1391501156, 8);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  EXPECT_GT(result->formation_changes, result->column_changes);  // shifted away from it
+  expect_collision_free_and_live(*result);
+  EXPECT_GT(result->min_moving_obstacle_distance, o.planner.collision.d_thr_obs - 0.1);
+}
+
 // Found by the batch (montecarlo --seed 1): two robots of one column start 0.3 m apart, the
 // front one ahead of its slot. Its plans backed up a little, then drove off ahead; the tracking
 // controller, deciding forwards or backwards from its held reference heading, which the creeping

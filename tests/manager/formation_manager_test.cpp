@@ -8,7 +8,9 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <set>
+#include <utility>
 
 #include "corridor.hpp"
 #include "react/config/scenario.hpp"
@@ -304,26 +306,104 @@ TEST(FormationManager, AChicaneNarrowsTheFormationToColumnsThatLineUp) {
   EXPECT_TRUE(drive(false).empty());
 }
 
-// Only what stands counts for the shift: a tracked obstacle driving slowly along the route ahead
-// of the formation leaves it centred (counted, it would shift it), a robot left out standing on
-// the route shifts the others beside it.
-TEST(FormationManager, ARobotLeftOutOnTheRouteShiftsTheFormationAMovingObstacleDoesNot) {
+// What lasts across the route counts for the shift: an obstacle meeting the formation head-on
+// shifts it away from its lane until it is behind it (near the route's end, to the goal), one
+// overtaken on the route's other side shifts it the other way, one crossing the route leaves it
+// centred (it moves on: shifted away from it the formation would drive its robots across and
+// back), and a robot left out standing on the route shifts the others beside it.
+TEST(FormationManager, AnObstacleDrivingAlongTheRouteShiftsTheFormationOneCrossingItDoesNot) {
   const OccupancyGrid grid = test::corridor_grid(20.0, 5.0, 0.05, {{0.0, 20.0, 0.5, 4.5}});
+  const ManagerOptions options;
+  const double half = 0.5 * options.robot_size + options.safety_margin;
+  // Every 0.5 s to `until` with the robots on their slots and obstacle 1 (radius 0.2) driving
+  // from `from` at `velocity`: the decisions and the obstacle's position at each.
+  struct Seen {
+    double t;
+    ManagerDecision decision;
+    Eigen::Vector2d obstacle;
+  };
+  const auto drive = [&](Eigen::Vector2d from, Eigen::Vector2d velocity, double until) {
+    FormationManager m = manager(options);
+    Formation current = m.update(0, scattered(), &grid, nullptr)->formation;
+    std::vector<Seen> seen;
+    TrackedObstacles moving;
+    moving.obstacles.push_back({1, from, velocity, 0.2});
+    for (double t = 0.5; t <= until; t += 0.5) {
+      const TimeNs now = from_seconds(t);
+      moving.stamp = now;
+      moving.obstacles.front().position = from + velocity * t;
+      const Result<ManagerDecision> d =
+          m.update(now, on_slots(current, m.route(), now), &grid, &moving);
+      EXPECT_TRUE(d) << "t = " << t << ": " << d.error().message;
+      if (!d) break;
+      EXPECT_EQ(d->formation.columns, 3) << "t = " << t;
+      current = d->formation;
+      seen.push_back({t, *d, moving.obstacles.front().position});
+    }
+    return seen;
+  };
+  // While the obstacle is beside the formation (whose centre is at x = 1 + 0.5 t, its front and
+  // back 0.6 m ahead and behind), the formation is shifted to the `side` (+1 left, -1 right)
+  // and each slot's robot, half its size and the safety margin around it, clear of the
+  // obstacle's lane (y within 0.2 of `lane`). At least three such decisions.
+  const auto shifted_away_beside = [&](const std::vector<Seen>& seen, double lane, double side) {
+    int beside = 0;
+    for (const Seen& s : seen) {
+      if (std::abs(s.obstacle.x() - (1.0 + 0.5 * s.t)) >= 0.8) continue;
+      ++beside;
+      EXPECT_GT(side * s.decision.shift, 0.0) << "t = " << s.t;
+      for (const FormationSlot& slot : s.decision.formation.slots) {
+        EXPECT_GE(std::abs(2.5 + slot.offset.y() - lane) - half, 0.2 - 1e-9)
+            << "t = " << s.t << ", robot " << slot.robot_id;
+      }
+    }
+    EXPECT_GE(beside, 3);
+  };
+
+  // Head-on at 0.2 m/s, 0.4 m right of the route: they meet at t = 10.6 s, beside it for
+  // t = 10.5 to 12.5 s.
+  const std::vector<Seen> head_on = drive({9.0, 2.1}, {-0.2, 0.0}, 16.0);
+  shifted_away_beside(head_on, 2.1, 1.0);
+  // Two shift-only formations: away from it well before they meet (the obstacle enters the
+  // profile's 2.5 m lookahead at about t = 5.5 s), and back once it is behind.
+  int shifts = 0;
+  std::optional<double> first_shift;
+  for (const Seen& s : head_on) {
+    shifts += s.decision.shifted;
+    if (s.decision.shifted && !first_shift) first_shift = s.t;
+  }
+  EXPECT_EQ(shifts, 2);
+  ASSERT_TRUE(first_shift);
+  EXPECT_LE(*first_shift, 7.0);
+  EXPECT_EQ(head_on.back().decision.shift, 0.0);
+
+  // Met near the route's end (x = 19 at t = 36 s): past the formation with less of the route
+  // left than the lookahead, the formation stays shifted to its goal.
+  const std::vector<Seen> near_the_end = drive({24.0, 2.1}, {-0.2, 0.0}, 40.0);
+  shifts = 0;
+  for (const Seen& s : near_the_end) shifts += s.decision.shifted;
+  EXPECT_EQ(shifts, 1);
+  EXPECT_GT(near_the_end.back().decision.shift, 0.0);
+
+  // Overtaken at 0.15 m/s, 0.4 m left of the route: shifted right while beside it.
+  shifted_away_beside(drive({4.0, 2.9}, {0.15, 0.0}, 16.0), 2.9, -1.0);
+
+  // Crossing the route at 0.3 m/s, or diagonally at 0.2 m/s (45 degrees, across it by more than
+  // shift_band while the formation passes): never shifted.
+  for (const auto& [from, velocity] :
+       {std::pair{Eigen::Vector2d(6.0, 0.7), Eigen::Vector2d(0.0, 0.3)},
+        std::pair{Eigen::Vector2d(9.0, 0.9), Eigen::Vector2d(-0.14, 0.14)}}) {
+    const std::vector<Seen> crossing = drive(from, velocity, 16.0);
+    ASSERT_EQ(crossing.size(), 32u);
+    for (const Seen& s : crossing) {
+      EXPECT_FALSE(s.decision.shifted) << "t = " << s.t << ", velocity " << velocity.transpose();
+      EXPECT_EQ(s.decision.shift, 0.0) << "t = " << s.t << ", velocity " << velocity.transpose();
+    }
+  }
+
   FormationManager m = manager();
   const Formation first = m.update(0, scattered(), &grid, nullptr)->formation;
-  TrackedObstacles moving;
-  moving.obstacles.push_back({7, {4.0, 2.5}, {0.1, 0.0}, 0.3});
-  for (double t = 0.5; t <= 4.0; t += 0.5) {
-    const TimeNs now = from_seconds(t);
-    moving.stamp = now;
-    moving.obstacles.front().position = {4.0 + 0.1 * t, 2.5};
-    const Result<ManagerDecision> d =
-        m.update(now, on_slots(first, m.route(), now), &grid, &moving);
-    ASSERT_TRUE(d) << d.error().message;
-    EXPECT_FALSE(d->shifted) << "t = " << t;
-    EXPECT_EQ(d->shift, 0.0) << "t = " << t;
-  }
-  // Robot 7 left out where the obstacle was: the six others beside it, clear of its disc.
+  // Robot 7 left out on the route ahead: the six others beside it, clear of its disc.
   const TimeNs now = from_seconds(4.5);
   Positions positions = on_slots(first, m.route(), now);
   positions[7] = {m.route().pose_at(now).position.x() + 1.5, 2.5};
@@ -331,7 +411,6 @@ TEST(FormationManager, ARobotLeftOutOnTheRouteShiftsTheFormationAMovingObstacleD
   ASSERT_TRUE(d) << d.error().message;
   ASSERT_TRUE(d->publish);
   EXPECT_GT(std::abs(d->shift), 0.3);
-  const double half = 0.5 * m.options().robot_size + m.options().safety_margin;
   for (const FormationSlot& slot : d->formation.slots) {
     EXPECT_GE(std::abs(slot.offset.y()) - half, 0.5 * m.options().robot_size - 0.03)
         << "robot " << slot.robot_id;

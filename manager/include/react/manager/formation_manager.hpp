@@ -80,16 +80,21 @@ struct ManagerOptions {
   // formation_manager_test RobotsHeldOffTheirSlots..., ARobotLeftBehindInItsColumn...
   double reassign_distance = 0.3;  // [m], > 0
   double reassign_after_s = 5.0;   // [s], > 0
-  // The columns spread across the free interval, which a static obstacle on or beside the route
-  // moves off it (paper Sec. II-B; formation::lateral_shift_range): a new formation is shifted
-  // across the route as little as the width profile of the static structure allows with
+  // The columns spread across the free interval, which a static obstacle on or beside the route,
+  // or one driving along it, moves off it (paper Sec. II-B; formation::lateral_shift_range): a
+  // new formation is shifted across the route as little as the width profile of what lasts
+  // there (the static structure, robots left out, obstacles driving along the route) allows with
   // shift_band to spare each side (or to the middle of a range narrower than that), the current
   // one again once it no longer fits, once it could stand more than shift_band nearer the route,
-  // or back on it once that fits with shift_band to spare. Where no shift fits (a chicane: the
-  // free intervals, each wide enough, do not line up) the formation narrows to the most columns
-  // some shift fits, and widens once more fit with widening_band to spare. false: centred on the
-  // route, the columns from the widths alone. formation_manager_test
-  // AnObstacleOnTheRouteShiftsTheColumnsBesideIt, AChicaneNarrowsTheFormationToColumnsThatLineUp.
+  // or back on it once that fits with shift_band to spare; but the current one while it fits
+  // where less of the route is left than the larger of the lookahead and the move across
+  // (arriving at the goal). Where no shift fits (a chicane: the free intervals, each wide enough,
+  // do not line up; an obstacle driving along a passage with room for fewer columns beside it)
+  // the formation narrows to the most columns some shift fits, and widens once more fit with
+  // widening_band to spare. false: centred on the route, the columns from the widths alone.
+  // formation_manager_test AnObstacleOnTheRouteShiftsTheColumnsBesideIt,
+  // AChicaneNarrowsTheFormationToColumnsThatLineUp,
+  // AnObstacleDrivingAlongTheRouteShiftsTheFormationOneCrossingItDoesNot.
   bool lateral_shift = true;
   double shift_band = 0.15;     // [m], >= 0; default 0.15, a quarter of lateral_spacing
   NavigableWidthOptions width;  // how the width is measured
@@ -109,7 +114,7 @@ inline constexpr std::uint32_t kRobotObstacleId = 1'000'000;
 struct ManagerDecision {
   bool publish = false;  // a new formation: publish `formation` on react/formation
   Formation formation;   // the new one if publish, else the current one
-  // The selector's decision, fewer columns where no shift fits the static width profile
+  // The selector's decision, fewer columns where no shift fits the lasting width profile
   // (aligned_columns); kKeep on the first call.
   formation::ColumnDecision columns;
   double min_width = 0.0;  // narrowest width of the profile [m]
@@ -191,20 +196,29 @@ class FormationManager {
   };
   WayToSlots way_to_slots(const Formation& formation, TimeNs now,
                           const std::map<RobotId, Eigen::Vector2d>& positions) const;
-  // The width profile of the static structure (lateral_shift): request's without the tracked
-  // obstacles; profile, request's with every obstacle, where there is none.
-  Result<std::vector<formation::WidthSample>> static_profile(
+  // Whether tracked obstacle `o` drives along the route, the formation `length` long: while the
+  // formation passes it (its length and o's diameter at their speed difference along the route,
+  // at most the time it takes to drive the profile's length) it moves along the route by more
+  // than shift_band and across it by no more, so a shift away from it still holds beside it (a
+  // formation meeting one head-on or overtaking one). formation_manager_test
+  // AnObstacleDrivingAlongTheRouteShiftsTheFormationOneCrossingItDoesNot.
+  bool drives_along_route(const TrackedObstacle& o, double length) const;
+  // The width profile of what lasts across the route while the formation passes (lateral_shift):
+  // request's with the robots left out and the tracked obstacles that drive along the route,
+  // without the other tracked obstacles; profile, request's with every obstacle, where all count.
+  Result<std::vector<formation::WidthSample>> lasting_profile(
       const ProfileRequest& request, const std::vector<formation::WidthSample>& profile,
       const OccupancyGrid* grid, const TrackedObstacles* obstacles) const;
   // At most `columns` and at least 1, the most columns for which some lateral shift fits the
-  // static `profile` (formation::lateral_shift_range; more than current_columns with
+  // lasting `profile` (formation::lateral_shift_range; more than current_columns with
   // widening_band to spare); 1 where none does.
   int aligned_columns(const std::vector<formation::WidthSample>& profile, int columns,
                       int current_columns) const;
-  // The lateral shift for a formation of `columns` columns in the static `profile`
-  // (lateral_shift); same: the current one's columns and robots, else a new formation.
-  double lateral_shift(const std::vector<formation::WidthSample>& profile, int columns,
-                       bool same) const;
+  // The lateral shift for a formation of `columns` columns in the lasting `profile`
+  // (lateral_shift); same: the current one's columns and robots, else a new formation;
+  // route_left: the route ahead of the virtual centre [m].
+  double lateral_shift(const std::vector<formation::WidthSample>& profile, int columns, bool same,
+                       double route_left) const;
   // Whether robots held off their slots need a new assignment (see reassign_after_s).
   bool held_off_slots(TimeNs now, const std::map<RobotId, Eigen::Vector2d>& positions);
 
