@@ -380,7 +380,8 @@ Result<ManagerDecision> FormationManager::update(
   const formation::Result<double> length = generator_.length(n, current_columns);
   if (!length) return from_formation(length.error());
   ProfileRequest request;
-  request.front = route_.arc_length_at(now) + 0.5 * *length;
+  const double centre_s = route_.arc_length_at(now);  // the virtual centre's arc length
+  request.front = centre_s + 0.5 * *length;
   request.from = -*length;
   request.to = options_.lookahead;
   request.step = options_.sampling_step;
@@ -433,8 +434,7 @@ Result<ManagerDecision> FormationManager::update(
   }
   const bool same = current_ && columns.columns == current_columns && !regroup;
   if (options_.lateral_shift) {
-    shift =
-        lateral_shift(lasting, columns.columns, same, route_.length() - route_.arc_length_at(now));
+    shift = lateral_shift(lasting, columns.columns, same, route_.length() - centre_s);
   }
   const bool shifted = same && shift != shift_;
   std::optional<ManagerDecision> reassigned;

@@ -63,11 +63,12 @@ struct Published {
 };
 
 // A manager of `options` from the scattered starts, then every 0.5 s to `until` with the robots
-// on their slots in `grid`: the formations it publishes after the first. `each` sees every
-// decision.
+// on their slots in `grid` and the tracked obstacles `obstacles_at` gives for t (none without
+// it): the formations it publishes after the first. `each` sees every decision.
 std::vector<Published> drive_on_slots(
     const ManagerOptions& options, const OccupancyGrid& grid, double until,
-    const std::function<void(double, const ManagerDecision&)>& each = {}) {
+    const std::function<void(double, const ManagerDecision&)>& each = {},
+    const std::function<TrackedObstacles(double)>& obstacles_at = {}) {
   FormationManager m = manager(options);
   std::vector<Published> published;
   const Result<ManagerDecision> first = m.update(0, scattered(), &grid, nullptr);
@@ -76,8 +77,10 @@ std::vector<Published> drive_on_slots(
   Formation current = first->formation;
   for (double t = 0.5; t <= until; t += 0.5) {
     const TimeNs now = from_seconds(t);
+    const std::optional<TrackedObstacles> obstacles =
+        obstacles_at ? std::optional(obstacles_at(t)) : std::nullopt;
     const Result<ManagerDecision> d =
-        m.update(now, on_slots(current, m.route(), now), &grid, nullptr);
+        m.update(now, on_slots(current, m.route(), now), &grid, obstacles ? &*obstacles : nullptr);
     EXPECT_TRUE(d) << "t = " << t << ": " << d.error().message;
     if (!d) break;
     if (each) each(t, *d);
@@ -323,23 +326,18 @@ TEST(FormationManager, AnObstacleDrivingAlongTheRouteShiftsTheFormationOneCrossi
     Eigen::Vector2d obstacle;
   };
   const auto drive = [&](Eigen::Vector2d from, Eigen::Vector2d velocity, double until) {
-    FormationManager m = manager(options);
-    Formation current = m.update(0, scattered(), &grid, nullptr)->formation;
     std::vector<Seen> seen;
-    TrackedObstacles moving;
-    moving.obstacles.push_back({1, from, velocity, 0.2});
-    for (double t = 0.5; t <= until; t += 0.5) {
-      const TimeNs now = from_seconds(t);
-      moving.stamp = now;
-      moving.obstacles.front().position = from + velocity * t;
-      const Result<ManagerDecision> d =
-          m.update(now, on_slots(current, m.route(), now), &grid, &moving);
-      EXPECT_TRUE(d) << "t = " << t << ": " << d.error().message;
-      if (!d) break;
-      EXPECT_EQ(d->formation.columns, 3) << "t = " << t;
-      current = d->formation;
-      seen.push_back({t, *d, moving.obstacles.front().position});
-    }
+    const auto record = [&](double t, const ManagerDecision& d) {
+      EXPECT_EQ(d.formation.columns, 3) << "t = " << t;
+      seen.push_back({t, d, from + velocity * t});
+    };
+    const auto moving = [&](double t) {
+      TrackedObstacles o;
+      o.stamp = from_seconds(t);
+      o.obstacles.push_back({1, from + velocity * t, velocity, 0.2});
+      return o;
+    };
+    drive_on_slots(options, grid, until, record, moving);
     return seen;
   };
   // While the obstacle is beside the formation (whose centre is at x = 1 + 0.5 t, its front and
