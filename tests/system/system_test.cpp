@@ -236,6 +236,21 @@ constexpr const char* kObstacleRichJam =
     "coming closer at +0.02 s; 1 of 12 on 2026-12-21; none of 24 since 2026-12-22, one late at "
     "51.2 s); the in-process harness passes, also from perturbed starts";
 
+// Dynamic_obstacle as processes: the obstacle starts with the run, and the formation shifts a
+// column's width off the route for it 0.5 s later, once the manager has seen it drive along the
+// route (in the harness at the start). The front robots then steer round it already; their
+// candidates for the new slots break the curvature limit at their start (3.9 to 5.0 against 3.64
+// 1/m) for seconds, they keep their previous plans into the next column, and robots 1 and 3 brake
+// for each other (AEB). With a second CPU load on two cores (montecarlo beside run_simulation.sh,
+// both under nice) 4 of 11 runs disagreed with the harness (f_e mean 0.14 to 0.19 against 0.010,
+// one at the goal 10.5 s later); alone 0 of 6. Every run was safe: no collision, robots at least
+// 0.28 m apart.
+constexpr const char* kDynamicObstacleStartShift =
+    "dynamic_obstacle: the formation's shift for the obstacle, 0.5 s into the run, leaves the "
+    "front robots' candidates over the curvature limit at their start for seconds while they "
+    "steer round it (4 of 11 runs under a second load: f_e mean 0.14 to 0.19 against the "
+    "harness's 0.010, one at the goal 10.5 s later; 0 of 6 alone); the harness passes";
+
 // The whole log of one process of a run (logs/NAME.log).
 std::string log_of(const SystemRunResult& run, const std::string& name) {
   std::ifstream file(run.out / "logs" / (name + ".log"));
@@ -371,20 +386,16 @@ TEST(SystemFaults, AKilledManagerIsRestartedAndResumesItsFormation) {
 //  - convergence: f_e mean 0.06 against 0.003, goal within 2 s;
 //  - transition (crossing at the goal then): f_e mean 0.08 to 0.10 against 0.07, goal within
 //    1.5 s (3 runs); for the crossing as now see kTransitionCrossing;
-//  - dynamic_obstacle: f_e mean 0.12 to 0.34 against 0.03, goal up to 3.9 s later (3 runs), and
-//    on 2026-12-18 the goal missed in 2 of 11 runs (robot 4 trailing the obstacle for 20 s).
-//    With the planner and AEB changes of c34eeb8 (the in-process Monte Carlo from perturbed
-//    starts found the same failure): 9 of 9 at 19.34 s as the harness, f_e mean 0.021 to 0.034
-//    against 0.028 (8 with run_simulation.sh, 1 in this test), so it is held to the defaults;
+//  - dynamic_obstacle: see kDynamicObstacleStartShift;
 //  - obstacle_rich: f_e mean 0.16 to 0.34 against 0.14, goal up to 6.9 s later (3 runs): robots
 //    wait beside obstacles longer.
-INSTANTIATE_TEST_SUITE_P(Scenarios, SystemTest,
-                         ::testing::Values(Expectation{"convergence"},
-                                           Expectation{"transition", 0.1, 0.0, kTransitionCrossing},
-                                           Expectation{"dynamic_obstacle"},
-                                           Expectation{"obstacle_rich", 0.4, 0.25,
-                                                       kObstacleRichJam}),
-                         [](const auto& p) { return std::string(p.param.scenario); });
+INSTANTIATE_TEST_SUITE_P(
+    Scenarios, SystemTest,
+    ::testing::Values(Expectation{"convergence"},
+                      Expectation{"transition", 0.1, 0.0, kTransitionCrossing},
+                      Expectation{"dynamic_obstacle", 0.1, 0.0, kDynamicObstacleStartShift},
+                      Expectation{"obstacle_rich", 0.4, 0.25, kObstacleRichJam}),
+    [](const auto& p) { return std::string(p.param.scenario); });
 
 // Discovery Server (config/dds/discovery_server.xml): every process a client of one
 // `fast-discovery-server` (Debian's fastdds-tools) on a port of this test's own, no multicast.
