@@ -319,7 +319,7 @@ int FormationManager::aligned_columns(const std::vector<formation::WidthSample>&
   // range that only just exists would be gone again a sample on.
   const auto fits = [&](int c) {
     const double band = c > current_columns ? selector_.options().widening_band : 0.0;
-    return formation::lateral_shift_range(profile, generator_.required_width(c) + band).has_value();
+    return !formation::lateral_shift_ranges(profile, generator_.required_width(c) + band).empty();
   };
   while (columns > 1 && !fits(columns)) --columns;
   return columns;
@@ -327,26 +327,37 @@ int FormationManager::aligned_columns(const std::vector<formation::WidthSample>&
 
 double FormationManager::lateral_shift(const std::vector<formation::WidthSample>& profile,
                                        int columns, bool same, double route_left) const {
-  const std::optional<formation::ShiftRange> range =
-      formation::lateral_shift_range(profile, generator_.required_width(columns));
-  if (!range) return same ? shift_ : 0.0;  // no shift fits every sample: as it is, or centred
+  const std::vector<formation::ShiftRange> ranges =
+      formation::lateral_shift_ranges(profile, generator_.required_width(columns));
+  // No shift fits every sample: as it is, or centred.
+  if (ranges.empty()) return same ? shift_ : 0.0;
+  // The range the formation is in, else the nearest: moving to another one would drive it
+  // through what separates them (an obstacle on the route with room each side).
+  const auto away = [this](const formation::ShiftRange& r) {
+    return std::abs(r.nearest(shift_) - shift_);
+  };
+  const formation::ShiftRange range =
+      *std::min_element(ranges.begin(), ranges.end(),
+                        [&](const formation::ShiftRange& a, const formation::ShiftRange& b) {
+                          return away(a) < away(b);
+                        });
   // The shift nearest the route with shift_band to spare each side (the middle of a narrower
   // range): the profile moves with the formation, and a shift at the range's edge would no
   // longer fit a few centimetres on.
   const double band = options_.shift_band;
-  const double spare = std::min(band, 0.5 * (range->hi - range->lo));
-  const double wanted = formation::ShiftRange{range->lo + spare, range->hi - spare}.nearest(0.0);
+  const double spare = std::min(band, 0.5 * (range.hi - range.lo));
+  const double wanted = formation::ShiftRange{range.lo + spare, range.hi - spare}.nearest(0.0);
   if (!same) return wanted;
   // The current shift while it fits where less of the route is left than the larger of the
   // lookahead and the move across: a formation of car-like robots arriving at its goal, or standing
   // there, moves across only by a manoeuvre back and forth of each robot.
-  if (range->contains(shift_) &&
+  if (range.contains(shift_) &&
       route_left < std::max(options_.lookahead, std::abs(wanted - shift_))) {
     return shift_;
   }
   // Else the current shift while it fits, unless the wanted one is the route itself or
   // shift_band nearer it.
-  if (wanted == 0.0 || !range->contains(shift_) || std::abs(wanted - shift_) > band) return wanted;
+  if (wanted == 0.0 || !range.contains(shift_) || std::abs(wanted - shift_) > band) return wanted;
   return shift_;
 }
 

@@ -116,35 +116,30 @@ Result<WidthAt> NavigableWidth::at(double s, TimeNs when, const OccupancyGrid* g
     }
     blocked[static_cast<std::size_t>(i + n)] = b ? 1 : 0;
   }
-  // The free run [lo, hi] (sample indices -n..n): around 0, or the widest one.
-  int lo = 0;
-  int hi = -1;  // empty
-  auto is_free = [&](int i) { return blocked[static_cast<std::size_t>(i + n)] == 0; };
-  if (is_free(0)) {
-    lo = 0;
-    hi = 0;
-    while (lo - 1 >= -n && is_free(lo - 1)) --lo;
-    while (hi + 1 <= n && is_free(hi + 1)) ++hi;
-  } else {
-    for (int i = -n; i <= n;) {
-      if (!is_free(i)) {
-        ++i;
-        continue;
-      }
-      int j = i;
-      while (j + 1 <= n && is_free(j + 1)) ++j;
-      const bool wider = j - i > hi - lo;
-      const bool as_wide_closer =
-          j - i == hi - lo && std::abs(i + j) < std::abs(lo + hi);  // ties: nearer the route
-      if (wider || as_wide_closer) {
-        lo = i;
-        hi = j;
-      }
-      i = j + 1;
-    }
-  }
+  // Every free run [i, j] (sample indices -n..n), right to left; the one around 0, else the
+  // widest (ties: nearer the route) is the interval.
   WidthAt result;
   result.s = s;
+  int lo = 0;
+  int hi = -1;  // none yet
+  auto is_free = [&](int i) { return blocked[static_cast<std::size_t>(i + n)] == 0; };
+  for (int i = -n; i <= n;) {
+    if (!is_free(i)) {
+      ++i;
+      continue;
+    }
+    int j = i;
+    while (j + 1 <= n && is_free(j + 1)) ++j;
+    result.free.push_back({std::max(-h, (i - 0.5) * step), std::min(h, (j + 0.5) * step)});
+    const bool around = i <= 0 && 0 <= j;
+    const bool wider = j - i > hi - lo;
+    const bool as_wide_closer = j - i == hi - lo && std::abs(i + j) < std::abs(lo + hi);
+    if (around || (!(lo <= 0 && 0 <= hi) && (wider || as_wide_closer))) {
+      lo = i;
+      hi = j;
+    }
+    i = j + 1;
+  }
   if (hi >= lo) {
     result.left = std::min(h, (hi + 0.5) * step);
     result.right = std::min(h, (-lo + 0.5) * step);
@@ -183,6 +178,7 @@ Result<std::vector<formation::WidthSample>> NavigableWidth::profile(
     sample.s = rel;
     sample.width = w->width;
     sample.center = w->center_offset;
+    sample.free = w->free;
     if (!samples.empty() && !(sample.s > samples.back().s)) continue;
     samples.push_back(sample);
   }

@@ -229,6 +229,20 @@ TEST(MonteCarlo, AHeadOnObstacleBesideAColumnShiftsTheFormationAndNobodyIsHit) {
   EXPECT_GT(result->min_moving_obstacle_distance, o.planner.collision.d_thr_obs - 0.1);
 }
 
+// Found by the long batch (montecarlo --runs 500 --seed 1): 14 robots in one column meet a
+// head-on obstacle just left of the route, with boxes on the right. Each sample of the width
+// profile took its own free run (the one around the route point, right of the obstacle, too
+// narrow beside the boxes), no shift fitted, and the column drove centred into the obstacle,
+// which hit robot 5 while three robots jammed beside it. The shift now keeps the side that
+// holds every sample (formation::lateral_shift_ranges): left of the obstacle, nobody is hit.
+TEST(MonteCarlo, AHeadOnObstacleWithBoxesOnItsOtherSideIsPassedOnTheFreeSide) {
+  const ExperimentOptions o = shipped_options();
+  const Result<ExperimentResult> result = run_generated(Family::kMixed, 1459552012, 14);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  expect_collision_free_and_live(*result);
+  EXPECT_GT(result->min_moving_obstacle_distance, o.planner.collision.d_thr_obs - 0.1);
+}
+
 // Found by the batch (montecarlo --seed 1): two robots of one column start 0.3 m apart, the
 // front one ahead of its slot. Its plans backed up a little, then drove off ahead; the tracking
 // controller, deciding forwards or backwards from its held reference heading, which the creeping

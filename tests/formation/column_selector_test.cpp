@@ -248,32 +248,87 @@ TEST(ColumnSelector, BadInputIsAClearError) {
 // The shifts at which a formation 1 m wide stays inside every sample's free interval: around
 // the route where the intervals are, off it where one lies to a side, none where they do not
 // overlap by 1 m.
-TEST(LateralShiftRange, FitsTheFormationInsideEveryFreeInterval) {
+TEST(LateralShiftRanges, FitTheFormationInsideEveryFreeInterval) {
   const std::vector<WidthSample> centred{{0.0, 3.0, 0.0}, {0.5, 2.0, 0.0}};
-  const std::optional<ShiftRange> around = lateral_shift_range(centred, 1.0);
-  ASSERT_TRUE(around.has_value());
-  EXPECT_DOUBLE_EQ(around->lo, -0.5);
-  EXPECT_DOUBLE_EQ(around->hi, 0.5);
-  EXPECT_DOUBLE_EQ(around->nearest(0.0), 0.0);
+  const std::vector<ShiftRange> around = lateral_shift_ranges(centred, 1.0);
+  ASSERT_EQ(around.size(), 1u);
+  EXPECT_DOUBLE_EQ(around[0].lo, -0.5);
+  EXPECT_DOUBLE_EQ(around[0].hi, 0.5);
+  EXPECT_DOUBLE_EQ(around[0].nearest(0.0), 0.0);
 
   // An obstacle on the route: the free interval 1.2 m wide, its centre 0.9 m to the right.
   const std::vector<WidthSample> beside{{0.0, 3.0, 0.0}, {0.5, 1.2, -0.9}, {1.0, 3.0, 0.0}};
-  const std::optional<ShiftRange> right = lateral_shift_range(beside, 1.0);
-  ASSERT_TRUE(right.has_value());
-  EXPECT_DOUBLE_EQ(right->lo, -1.0);
-  EXPECT_DOUBLE_EQ(right->hi, -0.8);
-  EXPECT_FALSE(right->contains(0.0));
-  EXPECT_DOUBLE_EQ(right->nearest(0.0), -0.8);
-  EXPECT_DOUBLE_EQ(right->nearest(-2.0), -1.0);
+  const std::vector<ShiftRange> right = lateral_shift_ranges(beside, 1.0);
+  ASSERT_EQ(right.size(), 1u);
+  EXPECT_DOUBLE_EQ(right[0].lo, -1.0);
+  EXPECT_DOUBLE_EQ(right[0].hi, -0.8);
+  EXPECT_FALSE(right[0].contains(0.0));
+  EXPECT_DOUBLE_EQ(right[0].nearest(0.0), -0.8);
+  EXPECT_DOUBLE_EQ(right[0].nearest(-2.0), -1.0);
 
   // Free intervals to either side that no one 1 m formation fits.
   const std::vector<WidthSample> zigzag{{0.0, 1.2, -0.9}, {0.5, 1.2, 0.9}};
-  EXPECT_FALSE(lateral_shift_range(zigzag, 1.0).has_value());
-  EXPECT_FALSE(lateral_shift_range(centred, 3.5).has_value());  // wider than the narrowest
-  EXPECT_FALSE(lateral_shift_range({}, 1.0).has_value());
+  EXPECT_TRUE(lateral_shift_ranges(zigzag, 1.0).empty());
+  EXPECT_TRUE(lateral_shift_ranges(centred, 3.5).empty());  // wider than the narrowest
+  EXPECT_TRUE(lateral_shift_ranges({}, 1.0).empty());
   const std::vector<WidthSample> bad{{0.0, 3.0, std::nan("")}};
-  EXPECT_FALSE(lateral_shift_range(bad, 1.0).has_value());
-  EXPECT_FALSE(lateral_shift_range(centred, std::nan("")).has_value());
+  EXPECT_TRUE(lateral_shift_ranges(bad, 1.0).empty());
+  EXPECT_TRUE(lateral_shift_ranges(centred, std::nan("")).empty());
+}
+
+// An obstacle on the route with room each side (free runs [-1.5, -0.2] and [0.3, 1.5]) and,
+// further on, a box on the right (free [-0.4, 1.5]): the side that holds the formation at every
+// sample, not the run each sample would take on its own (the one around the route, then the
+// wider). Between the two sides at the obstacle nothing fits: two ranges, or one past the box.
+TEST(LateralShiftRanges, KeepTheSideOfAnObstacleOnTheRouteThatHoldsEverySample) {
+  WidthSample obstacle{0.0, 1.3, -0.85};
+  obstacle.free = {{-1.5, -0.2}, {0.3, 1.5}};
+  const WidthSample box{0.5, 1.9, 0.55};
+  const std::vector<WidthSample> profile{obstacle, box};
+  const std::vector<ShiftRange> one = lateral_shift_ranges(profile, 0.5);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_DOUBLE_EQ(one[0].lo, 0.55);  // left of the obstacle: 0.3 + 0.25
+  EXPECT_DOUBLE_EQ(one[0].hi, 1.25);
+  // The obstacle's interval alone (its wider run, right of it) and the box's do not line up.
+  EXPECT_TRUE(lateral_shift_ranges(std::vector<WidthSample>{{0.0, 1.3, -0.85}, box}, 0.5).empty());
+
+  // Coming up to the obstacle (free [-1.5, 1.5] before it): a range each side of it.
+  const WidthSample before{-0.5, 3.0, 0.0};
+  const std::vector<ShiftRange> each_side =
+      lateral_shift_ranges(std::vector{before, obstacle}, 0.5);
+  ASSERT_EQ(each_side.size(), 2u);
+  EXPECT_DOUBLE_EQ(each_side[0].lo, -1.25);
+  EXPECT_DOUBLE_EQ(each_side[0].hi, -0.45);
+  EXPECT_DOUBLE_EQ(each_side[1].lo, 0.55);
+  EXPECT_DOUBLE_EQ(each_side[1].hi, 1.25);
+  WidthSample non_finite = obstacle;
+  non_finite.free[1].hi = std::nan("");
+  EXPECT_TRUE(lateral_shift_ranges(std::vector{before, non_finite}, 0.5).empty());
+  // On its own the obstacle's sample says nothing of how the formation gets round it: the
+  // interval's side alone.
+  ASSERT_EQ(lateral_shift_ranges(std::vector{obstacle}, 0.5).size(), 1u);
+  EXPECT_DOUBLE_EQ(lateral_shift_ranges(std::vector{obstacle}, 0.5)[0].hi, -0.45);
+}
+
+// A corridor beside the route behind a wall (free [1.0, 2.5] at every sample), the route's own
+// narrowing to 0.8 m ahead: the formation 1 m wide fits the corridor at every sample but never
+// gets there, so no shift fits (it narrows instead of being shifted through the wall). Through
+// an opening in the wall, seen ahead or behind, it does get there.
+TEST(LateralShiftRanges, ARunBehindAWallIsNotGotTo) {
+  const std::vector<WidthSample> beside_a_wall{{0.0, 2.0, -0.5, {{-1.5, 0.5}, {1.0, 2.5}}},
+                                               {0.5, 0.8, 0.1, {{-0.3, 0.5}, {1.0, 2.5}}}};
+  EXPECT_TRUE(lateral_shift_ranges(beside_a_wall, 1.0).empty());
+  for (const std::vector<WidthSample>& opening :
+       {std::vector<WidthSample>{{0.0, 2.0, -0.5, {{-1.5, 0.5}, {1.0, 2.5}}},
+                                 {0.5, 3.5, 0.25, {{-1.5, 2.0}}},
+                                 {1.0, 0.8, 0.1, {{-0.3, 0.5}, {1.0, 2.5}}}},
+        std::vector<WidthSample>{{0.0, 3.5, 0.25, {{-1.5, 2.0}}},
+                                 {0.5, 0.8, 0.1, {{-0.3, 0.5}, {1.0, 2.5}}}}}) {
+    const std::vector<ShiftRange> through = lateral_shift_ranges(opening, 1.0);
+    ASSERT_EQ(through.size(), 1u);
+    EXPECT_DOUBLE_EQ(through[0].lo, 1.5);
+    EXPECT_DOUBLE_EQ(through[0].hi, 1.5);
+  }
 }
 
 }  // namespace

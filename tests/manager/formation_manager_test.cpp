@@ -309,6 +309,44 @@ TEST(FormationManager, AChicaneNarrowsTheFormationToColumnsThatLineUp) {
   EXPECT_TRUE(drive(false).empty());
 }
 
+// A post just left of the route (free runs beside it: right of it 2.1 m, left of it 1.5 m) and,
+// 2 m on, a box on the right (free from 0.33 m right of the route). The wider run, right of
+// the post, holds three columns, but no shift that does also clears the box: the formation
+// passes left of the post, as many columns as fit there (two), every slot clear of both. With
+// one run per sample (the one around the route at the post) no shift fitted, and slots on the
+// route passed 0.3 m from the post's centre.
+TEST(FormationManager, AnObstacleOnTheRouteIsPassedOnTheSideThatClearsWhatFollows) {
+  const OccupancyGrid grid = test::corridor_grid(
+      20.0, 5.0, 0.05, {{0.0, 9.0, 0.5, 4.5}, {9.0, 9.6, 2.17, 4.5}, {9.6, 20.0, 0.5, 4.5}});
+  ManagerOptions options;
+  options.width.static_obstacles.push_back({{7.0, 2.8}, 0.2});
+  const double half = 0.5 * options.robot_size + options.safety_margin;
+  int decisions_beside_the_post = 0;
+  const auto clear = [&](double t, const ManagerDecision& d) {
+    const Pose2 centre = route().pose_at(from_seconds(t));
+    for (const FormationSlot& slot : d.formation.slots) {
+      const Eigen::Vector2d p = centre.position + slot.offset;
+      if (std::abs(p.x() - 7.0) < 0.2 + half) {
+        EXPECT_GE(std::abs(p.y() - 2.8), 0.2 + half - 0.03)
+            << "t = " << t << ", robot " << slot.robot_id;
+      }
+      if (p.x() > 9.0 - half && p.x() < 9.6 + half) {
+        EXPECT_GE(p.y() - half, 2.17 - 0.03) << "t = " << t << ", robot " << slot.robot_id;
+      }
+    }
+    if (std::abs(centre.position.x() - 7.0) < 0.3) {
+      ++decisions_beside_the_post;
+      EXPECT_EQ(d.formation.columns, 2) << "t = " << t;
+      EXPECT_GT(d.shift, 0.5) << "t = " << t;
+    }
+  };
+  const std::vector<Published> published = drive_on_slots(options, grid, 30.0, clear);
+  EXPECT_GE(decisions_beside_the_post, 2);
+  ASSERT_FALSE(published.empty());
+  EXPECT_EQ(published.back().decision.formation.columns, 3);  // widened again behind the box
+  EXPECT_EQ(published.back().decision.shift, 0.0);
+}
+
 // What lasts across the route counts for the shift: an obstacle meeting the formation head-on
 // shifts it away from its lane until it is behind it (near the route's end, to the goal), one
 // overtaken on the route's other side shifts it the other way, one crossing the route leaves it

@@ -79,6 +79,15 @@ TEST(NavigableWidth, MovingDiscEntersTheCorridor) {
   const WidthAt blocked = width.at(4.5, from_seconds(3.0), &grid, &disc).value();
   EXPECT_NEAR(blocked.width, 0.7, kCell);
   EXPECT_NEAR(blocked.center_offset, 0.55, kCell);
+  // Both free runs, right of the disc (y in [1.3, 1.8]) and left of it (the interval).
+  ASSERT_EQ(blocked.free.size(), 2u);
+  EXPECT_NEAR(blocked.free[0].lo, -0.7, kCell);
+  EXPECT_NEAR(blocked.free[0].hi, -0.2, kCell);
+  EXPECT_NEAR(blocked.free[1].lo, 0.2, kCell);
+  EXPECT_NEAR(blocked.free[1].hi, 0.9, kCell);
+  ASSERT_EQ(half.free.size(), 1u);  // one run, the interval
+  EXPECT_NEAR(half.free.front().lo, -half.right, 1e-12);
+  EXPECT_NEAR(half.free.front().hi, half.left, 1e-12);
   // A static disc does the same without moving.
   NavigableWidthOptions with_static;
   DiscObstacle post;
@@ -116,6 +125,7 @@ TEST(NavigableWidth, ProfileAheadPredictsObstaclesToArrival) {
   const TrackedObstacles disc = entering_disc();
   const auto moving = width.profile(request, &grid, &disc).value();
   EXPECT_NEAR(moving.back().width, 0.7, kCell);
+  EXPECT_EQ(moving.back().free, (width.at(4.5, from_seconds(3.0), &grid, &disc)->free));
   // Bad requests are refused.
   request.step = 0.0;
   EXPECT_FALSE(width.profile(request, &grid, nullptr));

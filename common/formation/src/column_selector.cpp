@@ -146,22 +146,69 @@ Result<ColumnDecision> ColumnSelector::decide(int current_columns, int num_robot
   return ColumnDecision{current, ColumnChange::kKeep};
 }
 
-std::optional<ShiftRange> lateral_shift_range(std::span<const WidthSample> profile,
-                                              double required) {
-  if (profile.empty() || !std::isfinite(required) || required < 0.0) return std::nullopt;
-  ShiftRange range{-std::numeric_limits<double>::infinity(),
-                   std::numeric_limits<double>::infinity()};
-  for (const WidthSample& sample : profile) {
+std::vector<ShiftRange> lateral_shift_ranges(std::span<const WidthSample> profile,
+                                             double required) {
+  if (profile.empty() || !std::isfinite(required) || required < 0.0) return {};
+  // Each sample's runs, and which of them the formation gets to: the one holding the sample's
+  // interval, and those that overlap one got to at the sample before or after by `required`
+  // (one sweep ahead, one back; a run behind a wall beside the route overlaps none).
+  const std::size_t n = profile.size();
+  std::vector<std::vector<LateralInterval>> runs(n);
+  std::vector<std::vector<char>> reached(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const WidthSample& sample = profile[k];
     if (!std::isfinite(sample.width) || sample.width < 0.0 || !std::isfinite(sample.center)) {
-      return std::nullopt;
+      return {};
     }
-    // The formation [shift - required / 2, shift + required / 2] inside the free interval.
-    const double slack = 0.5 * (sample.width - required);
-    range.lo = std::max(range.lo, sample.center - slack);
-    range.hi = std::min(range.hi, sample.center + slack);
+    runs[k] = sample.free;
+    if (runs[k].empty()) {
+      runs[k].push_back({sample.center - 0.5 * sample.width, sample.center + 0.5 * sample.width});
+    }
+    for (const LateralInterval& run : runs[k]) {
+      if (!std::isfinite(run.lo) || !std::isfinite(run.hi)) return {};
+      reached[k].push_back(run.contains(sample.center) ? 1 : 0);
+    }
   }
-  if (!(range.lo <= range.hi)) return std::nullopt;
-  return range;
+  const auto spread = [&](std::size_t from, std::size_t to) {
+    for (std::size_t i = 0; i < runs[to].size(); ++i) {
+      for (std::size_t j = 0; !reached[to][i] && j < runs[from].size(); ++j) {
+        const LateralInterval& a = runs[to][i];
+        const LateralInterval& b = runs[from][j];
+        if (reached[from][j] && std::min(a.hi, b.hi) - std::max(a.lo, b.lo) >= required) {
+          reached[to][i] = 1;
+        }
+      }
+    }
+  };
+  for (std::size_t k = 1; k < n; ++k) spread(k - 1, k);
+  for (std::size_t k = n - 1; k > 0; --k) spread(k, k - 1);
+
+  // The formation [shift - required / 2, shift + required / 2] inside a run got to, at every
+  // sample: ranges and each sample's fits are ascending and disjoint, intersected in one merge.
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<ShiftRange> ranges{{-kInf, kInf}};
+  std::vector<ShiftRange> both;
+  for (std::size_t k = 0; k < n && !ranges.empty(); ++k) {
+    both.clear();
+    std::size_t a = 0;
+    for (std::size_t i = 0; i < runs[k].size() && a < ranges.size();) {
+      if (!reached[k][i]) {
+        ++i;
+        continue;
+      }
+      const ShiftRange fit{runs[k][i].lo + 0.5 * required, runs[k][i].hi - 0.5 * required};
+      const double lo = std::max(ranges[a].lo, fit.lo);
+      const double hi = std::min(ranges[a].hi, fit.hi);
+      if (lo <= hi) both.push_back({lo, hi});
+      if (ranges[a].hi < fit.hi) {
+        ++a;
+      } else {
+        ++i;
+      }
+    }
+    ranges.swap(both);
+  }
+  return ranges;
 }
 
 }  // namespace react::formation

@@ -80,18 +80,20 @@ struct ManagerOptions {
   // formation_manager_test RobotsHeldOffTheirSlots..., ARobotLeftBehindInItsColumn...
   double reassign_distance = 0.3;  // [m], > 0
   double reassign_after_s = 5.0;   // [s], > 0
-  // The columns spread across the free interval, which a static obstacle on or beside the route,
-  // or one driving along it, moves off it (paper Sec. II-B; formation::lateral_shift_range): a
-  // new formation is shifted across the route as little as the width profile of what lasts
-  // there (the static structure, robots left out, obstacles driving along the route) allows with
-  // shift_band to spare each side (or to the middle of a range narrower than that), the current
-  // one again once it no longer fits, once it could stand more than shift_band nearer the route,
-  // or back on it once that fits with shift_band to spare; but the current one while it fits
-  // where less of the route is left than the larger of the lookahead and the move across
-  // (arriving at the goal). Where no shift fits (a chicane: the free intervals, each wide enough,
-  // do not line up; an obstacle driving along a passage with room for fewer columns beside it)
-  // the formation narrows to the most columns some shift fits, and widens once more fit with
-  // widening_band to spare. false: centred on the route, the columns from the widths alone.
+  // The columns spread across the free interval, which a static obstacle on or beside the route, or
+  // one driving along it, moves off it (paper Sec. II-B; formation::lateral_shift_ranges): a new
+  // formation is shifted across the route as little as the width profile of what lasts there (the
+  // static structure, robots left out, obstacles driving along the route) allows with shift_band to
+  // spare each side (or to the middle of a range narrower than that), the current one again once it
+  // no longer fits, once it could stand more than shift_band nearer the route, or back on it once
+  // that fits with shift_band to spare; but the current one while it fits where less of the route
+  // is left than the larger of the lookahead and the move across (arriving at the goal). Where an
+  // obstacle on the route leaves room each side, the side of it the formation is on, or the
+  // nearest, stays (AnObstacleOnTheRouteIsPassedOnTheSide...). Where no shift fits (a chicane: the
+  // free intervals, each wide enough, do not line up; an obstacle driving along a passage with room
+  // for fewer columns beside it) the formation narrows to the most columns some shift fits, and
+  // widens once more fit with widening_band to spare. false: centred on the route, the columns from
+  // the widths alone.
   // formation_manager_test AnObstacleOnTheRouteShiftsTheColumnsBesideIt,
   // AChicaneNarrowsTheFormationToColumnsThatLineUp,
   // AnObstacleDrivingAlongTheRouteShiftsTheFormationOneCrossingItDoesNot.
@@ -210,7 +212,7 @@ class FormationManager {
       const ProfileRequest& request, const std::vector<formation::WidthSample>& profile,
       const OccupancyGrid* grid, const TrackedObstacles* obstacles) const;
   // At most `columns` and at least 1, the most columns for which some lateral shift fits the
-  // lasting `profile` (formation::lateral_shift_range; more than current_columns with
+  // lasting `profile` (formation::lateral_shift_ranges; more than current_columns with
   // widening_band to spare); 1 where none does.
   int aligned_columns(const std::vector<formation::WidthSample>& profile, int columns,
                       int current_columns) const;

@@ -19,8 +19,9 @@
 // count as occupied unless told otherwise), in a tracked obstacle's disc predicted with constant
 // velocity to the time the formation gets there, or in a static disc. The free interval is the
 // run of free samples around the route point; if the route point itself is blocked, the widest
-// free run on the line (so that an obstacle on the centre line leaves the wider side). Its
-// bounds lie half a sample beyond the last free samples, so the width is exact to one sample.
+// free run on the line (so that an obstacle on the centre line leaves the wider side); every
+// free run is given too (WidthAt::free), for the side of an obstacle that suits what follows.
+// Bounds lie half a sample beyond the last free samples, so the width is exact to one sample.
 namespace react::manager {
 
 // The formation reference lives with the formation (the agents and the simulator read it from
@@ -50,6 +51,8 @@ struct WidthAt {
                                //   the route point is blocked and the free run lies right) [m]
   double right = 0.0;          // free extent to the right (likewise) [m]
   double center_offset = 0.0;  // lateral offset of the interval's centre, positive left [m]
+  // Every free run on the line, ascending, bounds as left and right (the interval among them).
+  std::vector<formation::LateralInterval> free;
 };
 
 // What profile() samples: relative arc lengths from `from` to `to` every `step`, relative to
@@ -78,7 +81,8 @@ class NavigableWidth {
                      const TrackedObstacles* obstacles) const;
 
   // WidthSample list (s relative to the front, as formation::ColumnSelector expects; the free
-  // interval's width and center_offset, for formation::lateral_shift_range). The last
+  // interval's width and center_offset, and every free run, for
+  // formation::lateral_shift_ranges). The last
   // sample is at exactly `to`. Arc lengths beyond the route's ends are measured at the end
   // points (the formation waits before the start and stops at the end). Errors: those of at(), bad
   // request.

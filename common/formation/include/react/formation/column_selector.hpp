@@ -4,6 +4,8 @@
 #include <optional>
 #include <span>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "react/formation/interlaced.hpp"
 #include "react/formation/result.hpp"
@@ -25,14 +27,33 @@
 // the lower count; the window makes a width that alternates along the route do the same.
 namespace react::formation {
 
+// An interval across the route [lo, hi], positive left [m].
+struct LateralInterval {
+  double lo = 0.0;
+  double hi = 0.0;  // >= lo
+  bool contains(double x) const { return lo <= x && x <= hi; }
+  // The point of the interval nearest x.
+  double nearest(double x) const { return x < lo ? lo : (x > hi ? hi : x); }
+
+  bool operator==(const LateralInterval&) const = default;
+};
+
 // The navigable width at arc length s along the reference path; s = 0 at the formation's front,
 // increasing ahead. Samples at s < 0 (beside the formation) are allowed and count like the
 // others. The width between samples is taken as unknown beyond the two samples around it: a
 // window [.., s_end] includes every sample with s <= s_end and the first one after it.
 struct WidthSample {
+  WidthSample() = default;
+  WidthSample(double s_m, double width_m, double center_m = 0.0,
+              std::vector<LateralInterval> runs = {})
+      : s(s_m), width(width_m), center(center_m), free(std::move(runs)) {}
+
   double s = 0.0;       // [m], finite, strictly increasing along the profile
   double width = 0.0;   // [m], finite, >= 0
   double center = 0.0;  // lateral offset of the free interval's centre, positive left [m]
+  // Every free run across the route at s, ascending and disjoint, the one of width and center
+  // among them (an obstacle on the route leaves one each side); empty: that one alone.
+  std::vector<LateralInterval> free;
 
   bool operator==(const WidthSample&) const = default;
 };
@@ -67,21 +88,17 @@ struct ColumnDecision {
   bool operator==(const ColumnDecision&) const = default;
 };
 
-// The lateral shifts [lo, hi] of a formation `required` wide (InterlacedGenerator::
-// required_width) at which every sample's free interval, [center - width / 2, center + width / 2]
-// across the route, holds it: the columns spread across the navigable width (paper Sec. II-B)
-// where an obstacle on or beside the route leaves more of it on one side. None where no one
-// shift fits every sample (or the profile is empty, or a sample or `required` not finite or
-// negative).
-struct ShiftRange {
-  double lo = 0.0;  // [m], positive left
-  double hi = 0.0;  // [m], >= lo
-  bool contains(double shift) const { return lo <= shift && shift <= hi; }
-  // The shift in the range nearest `shift`.
-  double nearest(double shift) const { return shift < lo ? lo : (shift > hi ? hi : shift); }
-};
-std::optional<ShiftRange> lateral_shift_range(std::span<const WidthSample> profile,
-                                              double required);
+// The lateral shifts of a formation `required` wide (InterlacedGenerator::required_width) at
+// which it lies inside one of every sample's free runs (WidthSample::free) that it gets to: the
+// columns spread across the navigable width (paper Sec. II-B) where an obstacle on or beside the
+// route leaves more of it on one side. A run is got to if it holds the sample's interval or
+// overlaps one got to at the previous sample by `required` (a run behind a wall beside the route
+// never is). Disjoint ranges, ascending; between two of them some sample blocks the formation,
+// so moving from one to the other drives it through an obstacle. None where no one shift fits
+// every sample (or the profile is empty, or a sample or `required` not finite or negative).
+// Shown by LateralShiftRanges.*.
+using ShiftRange = LateralInterval;
+std::vector<ShiftRange> lateral_shift_ranges(std::span<const WidthSample> profile, double required);
 
 class ColumnSelector {
  public:
