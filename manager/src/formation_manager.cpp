@@ -317,18 +317,30 @@ int FormationManager::aligned_columns(const std::vector<formation::WidthSample>&
                                       int columns, int current_columns) const {
   // More columns than now need widening_band to spare, as the selector's widening does: a
   // range that only just exists would be gone again a sample on.
-  const auto fits = [&](int c) {
+  const auto fits = [&](int c, std::optional<double> side_of) {
     const double band = c > current_columns ? selector_.options().widening_band : 0.0;
-    return !formation::lateral_shift_ranges(profile, generator_.required_width(c) + band).empty();
+    return !formation::lateral_shift_ranges(profile, generator_.required_width(c) + band, side_of)
+                .empty();
   };
-  while (columns > 1 && !fits(columns)) --columns;
-  return columns;
+  // On the formation's side of what it passes, else on any: fewer columns beside an obstacle
+  // rather than all of them across its way to the other side.
+  for (const std::optional<double> side_of :
+       {std::optional<double>(shift_), std::optional<double>()}) {
+    for (int c = columns; c >= 1; --c) {
+      if (fits(c, side_of)) return c;
+    }
+  }
+  return 1;  // none fits
 }
 
 double FormationManager::lateral_shift(const std::vector<formation::WidthSample>& profile,
                                        int columns, bool same, double route_left) const {
-  const std::vector<formation::ShiftRange> ranges =
-      formation::lateral_shift_ranges(profile, generator_.required_width(columns));
+  // On the formation's side of what it passes (see aligned_columns), else on any.
+  std::vector<formation::ShiftRange> ranges =
+      formation::lateral_shift_ranges(profile, generator_.required_width(columns), shift_);
+  if (ranges.empty()) {
+    ranges = formation::lateral_shift_ranges(profile, generator_.required_width(columns));
+  }
   // No shift fits every sample: as it is, or centred.
   if (ranges.empty()) return same ? shift_ : 0.0;
   // The range the formation is in, else the nearest: moving to another one would drive it

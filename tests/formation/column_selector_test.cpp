@@ -331,5 +331,24 @@ TEST(LateralShiftRanges, ARunBehindAWallIsNotGotTo) {
   }
 }
 
+// An obstacle on the route ([-0.3, 0.3] blocked) with room for the formation each side: from a
+// shift left of it only the left range is on its side; from one on the route (its centre in the
+// obstacle's way) both are; without side_of both.
+TEST(LateralShiftRanges, OnTheSideOfAShiftOnlyThoseItNeedNotCrossAnObstacleFor) {
+  const WidthSample before{-0.5, 4.0, 0.0};
+  WidthSample obstacle{0.0, 1.7, -1.15};
+  obstacle.free = {{-2.0, -0.3}, {0.3, 1.5}};
+  const std::vector<WidthSample> profile{before, obstacle};
+  ASSERT_EQ(lateral_shift_ranges(profile, 1.0).size(), 2u);
+  const std::vector<ShiftRange> left = lateral_shift_ranges(profile, 1.0, 0.9);
+  ASSERT_EQ(left.size(), 1u);
+  EXPECT_DOUBLE_EQ(left[0].lo, 0.8);
+  EXPECT_DOUBLE_EQ(left[0].hi, 1.0);
+  const std::vector<ShiftRange> right = lateral_shift_ranges(profile, 1.0, -1.0);
+  ASSERT_EQ(right.size(), 1u);
+  EXPECT_DOUBLE_EQ(right[0].hi, -0.8);
+  EXPECT_EQ(lateral_shift_ranges(profile, 1.0, 0.0).size(), 2u);
+}
+
 }  // namespace
 }  // namespace react::formation

@@ -347,6 +347,44 @@ TEST(FormationManager, AnObstacleOnTheRouteIsPassedOnTheSideThatClearsWhatFollow
   EXPECT_EQ(published.back().decision.shift, 0.0);
 }
 
+// A box on the right shifts the formation left; past it a post on the route, with room for two
+// columns left of it (under a box on the left) and for three right of it. The formation stays on
+// its side of the post in two columns, rather than going back to three across the post's way to
+// the other side, and widens to three behind it. Choosing by column count alone, its slots
+// jumped 1.8 m across (in montecarlo's mixed 701110160 the robots then drove across in front
+// of a slow obstacle on the route, and one stood 1.4 m off its slot).
+TEST(FormationManager, AFormationKeepsItsSideOfAnObstacleRatherThanCrossToWhereMoreColumnsFit) {
+  const OccupancyGrid grid = test::corridor_grid(20.0, 5.0, 0.05,
+                                                 {{0.0, 3.0, 0.5, 4.5},
+                                                  {3.0, 5.0, 2.3, 4.5},
+                                                  {5.0, 8.0, 0.5, 4.5},
+                                                  {8.0, 8.6, 0.5, 3.8},
+                                                  {8.6, 20.0, 0.5, 4.5}});
+  ManagerOptions options;
+  options.width.static_obstacles.push_back({{8.3, 2.5}, 0.2});
+  const double half = 0.5 * options.robot_size + options.safety_margin;
+  int beside_the_post = 0;
+  const auto on_its_side = [&](double t, const ManagerDecision& d) {
+    const Pose2 centre = route().pose_at(from_seconds(t));
+    if (centre.position.x() > 4.0 && centre.position.x() < 8.9) {
+      EXPECT_GT(d.shift, 0.0) << "t = " << t;  // left of the post
+      beside_the_post += std::abs(centre.position.x() - 8.3) < 0.3;
+    }
+    for (const FormationSlot& slot : d.formation.slots) {
+      const Eigen::Vector2d p = centre.position + slot.offset;
+      if (std::abs(p.x() - 8.3) < 0.2 + half) {
+        EXPECT_GE(std::abs(p.y() - 2.5), 0.2 + half - 0.03)
+            << "t = " << t << ", robot " << slot.robot_id;
+        EXPECT_LE(p.y() + half, 3.8 + 0.03) << "t = " << t << ", robot " << slot.robot_id;
+      }
+    }
+  };
+  const std::vector<Published> published = drive_on_slots(options, grid, 34.0, on_its_side);
+  EXPECT_GE(beside_the_post, 1);
+  ASSERT_FALSE(published.empty());
+  EXPECT_EQ(published.back().decision.formation.columns, 3);
+}
+
 // What lasts across the route counts for the shift: an obstacle meeting the formation head-on
 // shifts it away from its lane until it is behind it (near the route's end, to the goal), one
 // overtaken on the route's other side shifts it the other way, one crossing the route leaves it

@@ -146,8 +146,8 @@ Result<ColumnDecision> ColumnSelector::decide(int current_columns, int num_robot
   return ColumnDecision{current, ColumnChange::kKeep};
 }
 
-std::vector<ShiftRange> lateral_shift_ranges(std::span<const WidthSample> profile,
-                                             double required) {
+std::vector<ShiftRange> lateral_shift_ranges(std::span<const WidthSample> profile, double required,
+                                             std::optional<double> side_of) {
   if (profile.empty() || !std::isfinite(required) || required < 0.0) return {};
   // Each sample's runs, and which of them the formation gets to: the one holding the sample's
   // interval, and those that overlap one got to at the sample before or after by `required`
@@ -208,6 +208,19 @@ std::vector<ShiftRange> lateral_shift_ranges(std::span<const WidthSample> profil
     }
     ranges.swap(both);
   }
+  if (!side_of || !std::isfinite(*side_of)) return ranges;
+  // On side_of's side of every gap between two runs: no sample with a gap wholly between
+  // side_of and the range (a run too narrow for the formation still has an obstacle beside it).
+  const double x = *side_of;
+  std::erase_if(ranges, [&](const ShiftRange& range) {
+    const double y = range.nearest(x);
+    for (const std::vector<LateralInterval>& at : runs) {
+      for (std::size_t i = 1; i < at.size(); ++i) {
+        if (std::min(x, y) <= at[i - 1].hi && at[i].lo <= std::max(x, y)) return true;
+      }
+    }
+    return false;
+  });
   return ranges;
 }
 

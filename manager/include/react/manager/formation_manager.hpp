@@ -88,12 +88,13 @@ struct ManagerOptions {
   // no longer fits, once it could stand more than shift_band nearer the route, or back on it once
   // that fits with shift_band to spare; but the current one while it fits where less of the route
   // is left than the larger of the lookahead and the move across (arriving at the goal). Where an
-  // obstacle on the route leaves room each side, the side of it the formation is on, or the
-  // nearest, stays (AnObstacleOnTheRouteIsPassedOnTheSide...). Where no shift fits (a chicane: the
-  // free intervals, each wide enough, do not line up; an obstacle driving along a passage with room
-  // for fewer columns beside it) the formation narrows to the most columns some shift fits, and
-  // widens once more fit with widening_band to spare. false: centred on the route, the columns from
-  // the widths alone.
+  // obstacle on the route leaves room each side, the formation stays on the side it is on, with
+  // fewer columns if need be, and takes the other only where no column count fits its own
+  // (AnObstacleOnTheRouteIsPassedOnTheSide..., AFormationKeepsItsSideOfAnObstacle...). Where no
+  // shift fits (a chicane: the free intervals, each wide enough, do not line up; an obstacle
+  // driving along a passage with room for fewer columns beside it) the formation narrows to the
+  // most columns some shift fits, and widens once more fit with widening_band to spare. false:
+  // centred on the route, the columns from the widths alone.
   // formation_manager_test AnObstacleOnTheRouteShiftsTheColumnsBesideIt,
   // AChicaneNarrowsTheFormationToColumnsThatLineUp,
   // AnObstacleDrivingAlongTheRouteShiftsTheFormationOneCrossingItDoesNot.
@@ -213,7 +214,8 @@ class FormationManager {
       const OccupancyGrid* grid, const TrackedObstacles* obstacles) const;
   // At most `columns` and at least 1, the most columns for which some lateral shift fits the
   // lasting `profile` (formation::lateral_shift_ranges; more than current_columns with
-  // widening_band to spare); 1 where none does.
+  // widening_band to spare) on the current shift's side of every obstacle, else on any side;
+  // 1 where none does. FormationManager.AFormationKeepsItsSideOfAnObstacle...
   int aligned_columns(const std::vector<formation::WidthSample>& profile, int columns,
                       int current_columns) const;
   // The lateral shift for a formation of `columns` columns in the lasting `profile`

@@ -96,9 +96,12 @@ struct ColumnDecision {
 // never is). Disjoint ranges, ascending; between two of them some sample blocks the formation,
 // so moving from one to the other drives it through an obstacle. None where no one shift fits
 // every sample (or the profile is empty, or a sample or `required` not finite or negative).
-// Shown by LateralShiftRanges.*.
+// With side_of (a shift): only the ranges on its side of every gap between two runs, at every
+// sample, so that moving there from side_of does not take the formation's centre across an
+// obstacle. Shown by LateralShiftRanges.*.
 using ShiftRange = LateralInterval;
-std::vector<ShiftRange> lateral_shift_ranges(std::span<const WidthSample> profile, double required);
+std::vector<ShiftRange> lateral_shift_ranges(std::span<const WidthSample> profile, double required,
+                                             std::optional<double> side_of = std::nullopt);
 
 class ColumnSelector {
  public:
