@@ -343,8 +343,8 @@ double FormationManager::lateral_shift(const std::vector<formation::WidthSample>
   }
   // No shift fits every sample: as it is, or centred.
   if (ranges.empty()) return same ? shift_ : 0.0;
-  // The range the formation is in, else the nearest: moving to another one would drive it
-  // through what separates them (an obstacle on the route with room each side).
+  // The range the formation is in, else the nearest: the least move across, and (from the
+  // same-side ranges) none through an obstacle.
   const auto away = [this](const formation::ShiftRange& r) {
     return std::abs(r.nearest(shift_) - shift_);
   };

@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace react::formation {
@@ -304,10 +305,16 @@ TEST(LateralShiftRanges, KeepTheSideOfAnObstacleOnTheRouteThatHoldsEverySample) 
   WidthSample non_finite = obstacle;
   non_finite.free[1].hi = std::nan("");
   EXPECT_TRUE(lateral_shift_ranges(std::vector{before, non_finite}, 0.5).empty());
-  // On its own the obstacle's sample says nothing of how the formation gets round it: the
-  // interval's side alone.
-  ASSERT_EQ(lateral_shift_ranges(std::vector{obstacle}, 0.5).size(), 1u);
-  EXPECT_DOUBLE_EQ(lateral_shift_ranges(std::vector{obstacle}, 0.5)[0].hi, -0.45);
+  // On its own the obstacle's sample, its route point blocked, says nothing of which side the
+  // formation gets to: none.
+  EXPECT_TRUE(lateral_shift_ranges(std::vector{obstacle}, 0.5).empty());
+  // Runs out of order or inverted are refused.
+  WidthSample unordered = obstacle;
+  std::swap(unordered.free[0], unordered.free[1]);
+  EXPECT_TRUE(lateral_shift_ranges(std::vector{before, unordered}, 0.5).empty());
+  WidthSample inverted = obstacle;
+  inverted.free[1] = {1.5, 0.3};
+  EXPECT_TRUE(lateral_shift_ranges(std::vector{before, inverted}, 0.5).empty());
 }
 
 // A corridor beside the route behind a wall (free [1.0, 2.5] at every sample), the route's own
@@ -329,6 +336,17 @@ TEST(LateralShiftRanges, ARunBehindAWallIsNotGotTo) {
     EXPECT_DOUBLE_EQ(through[0].lo, 1.5);
     EXPECT_DOUBLE_EQ(through[0].hi, 1.5);
   }
+  // An obstacle on the route ([-0.2, 0.2]) where the corridor behind the wall ([1.2, 2.5]) is the
+  // widest run: the ranges are beside the obstacle, none behind the wall.
+  const std::vector<WidthSample> widest_behind{
+      {0.0, 1.3, 1.85, {{-1.0, -0.2}, {0.2, 0.9}, {1.2, 2.5}}},
+      {0.5, 1.9, -0.05, {{-1.0, 0.9}, {1.2, 2.5}}}};
+  const std::vector<ShiftRange> beside = lateral_shift_ranges(widest_behind, 0.6);
+  ASSERT_EQ(beside.size(), 2u);
+  EXPECT_DOUBLE_EQ(beside[0].lo, -0.7);
+  EXPECT_DOUBLE_EQ(beside[0].hi, -0.5);
+  EXPECT_DOUBLE_EQ(beside[1].lo, 0.5);
+  EXPECT_DOUBLE_EQ(beside[1].hi, 0.6);
 }
 
 // An obstacle on the route ([-0.3, 0.3] blocked) with room for the formation each side: from a

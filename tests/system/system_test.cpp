@@ -88,6 +88,10 @@ struct Expectation {
   // a static obstacle, the harness's column changes), and is then reported and skipped with
   // this reason, not passed; a run that does not is held to everything.
   const char* known_problem = nullptr;
+  // Whether the known problem may show as a collision with a dynamic obstacle, or as the goal
+  // missed; else such a run fails even with a known problem.
+  bool problem_may_collide = true;
+  bool problem_may_miss_goal = true;
 };
 
 // Collision events with anything but a dynamic obstacle (robots, the map, static obstacles).
@@ -129,6 +133,12 @@ TEST_P(SystemTest, RunsAsSeparateProcessesOverDdsLikeTheHarness) {
   const char* problem = GetParam().known_problem;
   if (problem != nullptr && !agrees) {
     EXPECT_EQ(collisions_without_dynamic_obstacles(m), 0);
+    if (!GetParam().problem_may_collide) {
+      EXPECT_EQ(metric(m, "collisions"), 0.0);
+    }
+    if (!GetParam().problem_may_miss_goal) {
+      EXPECT_EQ(metric(m, "goal_reached"), 1.0);
+    }
     EXPECT_EQ(metric(m, "assignment_conflicts"), 0.0);
     EXPECT_GE(metric(m, "min_robot_distance"), kMinRobotDistance);
     EXPECT_EQ(metric(m, "column_changes"), static_cast<double>(harness.column_changes));
@@ -389,13 +399,14 @@ TEST(SystemFaults, AKilledManagerIsRestartedAndResumesItsFormation) {
 //  - dynamic_obstacle: see kDynamicObstacleStartShift;
 //  - obstacle_rich: f_e mean 0.16 to 0.34 against 0.14, goal up to 6.9 s later (3 runs): robots
 //    wait beside obstacles longer.
-INSTANTIATE_TEST_SUITE_P(
-    Scenarios, SystemTest,
-    ::testing::Values(Expectation{"convergence"},
-                      Expectation{"transition", 0.1, 0.0, kTransitionCrossing},
-                      Expectation{"dynamic_obstacle", 0.1, 0.0, kDynamicObstacleStartShift},
-                      Expectation{"obstacle_rich", 0.4, 0.25, kObstacleRichJam}),
-    [](const auto& p) { return std::string(p.param.scenario); });
+INSTANTIATE_TEST_SUITE_P(Scenarios, SystemTest,
+                         ::testing::Values(Expectation{"convergence"},
+                                           Expectation{"transition", 0.1, 0.0, kTransitionCrossing},
+                                           Expectation{"dynamic_obstacle", 0.1, 0.0,
+                                                       kDynamicObstacleStartShift, false, false},
+                                           Expectation{"obstacle_rich", 0.4, 0.25,
+                                                       kObstacleRichJam}),
+                         [](const auto& p) { return std::string(p.param.scenario); });
 
 // Discovery Server (config/dds/discovery_server.xml): every process a client of one
 // `fast-discovery-server` (Debian's fastdds-tools) on a port of this test's own, no multicast.

@@ -149,9 +149,10 @@ Result<ColumnDecision> ColumnSelector::decide(int current_columns, int num_robot
 std::vector<ShiftRange> lateral_shift_ranges(std::span<const WidthSample> profile, double required,
                                              std::optional<double> side_of) {
   if (profile.empty() || !std::isfinite(required) || required < 0.0) return {};
-  // Each sample's runs, and which of them the formation gets to: the one holding the sample's
-  // interval, and those that overlap one got to at the sample before or after by `required`
-  // (one sweep ahead, one back; a run behind a wall beside the route overlaps none).
+  // Each sample's runs, and which of them the formation gets to: the one holding the route point,
+  // with side_of the one holding it beside the formation (s <= 0, where the formation is), and
+  // those that overlap one got to at the sample before or after by `required` (one sweep ahead,
+  // one back; a run behind a wall beside the route overlaps none).
   const std::size_t n = profile.size();
   std::vector<std::vector<LateralInterval>> runs(n);
   std::vector<std::vector<char>> reached(n);
@@ -164,9 +165,15 @@ std::vector<ShiftRange> lateral_shift_ranges(std::span<const WidthSample> profil
     if (runs[k].empty()) {
       runs[k].push_back({sample.center - 0.5 * sample.width, sample.center + 0.5 * sample.width});
     }
-    for (const LateralInterval& run : runs[k]) {
-      if (!std::isfinite(run.lo) || !std::isfinite(run.hi)) return {};
-      reached[k].push_back(run.contains(sample.center) ? 1 : 0);
+    for (std::size_t i = 0; i < runs[k].size(); ++i) {
+      const LateralInterval& run = runs[k][i];
+      // Finite, lo <= hi, ascending and disjoint (the merges below rely on it).
+      if (!std::isfinite(run.lo) || !std::isfinite(run.hi) || run.lo > run.hi ||
+          (i > 0 && run.lo <= runs[k][i - 1].hi)) {
+        return {};
+      }
+      const bool where = side_of && sample.s <= 0.0 && run.contains(*side_of);
+      reached[k].push_back(run.contains(0.0) || where ? 1 : 0);
     }
   }
   const auto spread = [&](std::size_t from, std::size_t to) {
@@ -187,9 +194,9 @@ std::vector<ShiftRange> lateral_shift_ranges(std::span<const WidthSample> profil
   // sample: ranges and each sample's fits are ascending and disjoint, intersected in one merge.
   constexpr double kInf = std::numeric_limits<double>::infinity();
   std::vector<ShiftRange> ranges{{-kInf, kInf}};
-  std::vector<ShiftRange> both;
+  std::vector<ShiftRange> intersected;
   for (std::size_t k = 0; k < n && !ranges.empty(); ++k) {
-    both.clear();
+    intersected.clear();
     std::size_t a = 0;
     for (std::size_t i = 0; i < runs[k].size() && a < ranges.size();) {
       if (!reached[k][i]) {
@@ -199,14 +206,14 @@ std::vector<ShiftRange> lateral_shift_ranges(std::span<const WidthSample> profil
       const ShiftRange fit{runs[k][i].lo + 0.5 * required, runs[k][i].hi - 0.5 * required};
       const double lo = std::max(ranges[a].lo, fit.lo);
       const double hi = std::min(ranges[a].hi, fit.hi);
-      if (lo <= hi) both.push_back({lo, hi});
+      if (lo <= hi) intersected.push_back({lo, hi});
       if (ranges[a].hi < fit.hi) {
         ++a;
       } else {
         ++i;
       }
     }
-    ranges.swap(both);
+    ranges.swap(intersected);
   }
   if (!side_of || !std::isfinite(*side_of)) return ranges;
   // On side_of's side of every gap between two runs: no sample with a gap wholly between
@@ -214,9 +221,11 @@ std::vector<ShiftRange> lateral_shift_ranges(std::span<const WidthSample> profil
   const double x = *side_of;
   std::erase_if(ranges, [&](const ShiftRange& range) {
     const double y = range.nearest(x);
-    for (const std::vector<LateralInterval>& at : runs) {
-      for (std::size_t i = 1; i < at.size(); ++i) {
-        if (std::min(x, y) <= at[i - 1].hi && at[i].lo <= std::max(x, y)) return true;
+    for (const std::vector<LateralInterval>& sample_runs : runs) {
+      for (std::size_t i = 1; i < sample_runs.size(); ++i) {
+        if (std::min(x, y) <= sample_runs[i - 1].hi && sample_runs[i].lo <= std::max(x, y)) {
+          return true;
+        }
       }
     }
     return false;

@@ -51,7 +51,8 @@ struct WidthAt {
                                //   the route point is blocked and the free run lies right) [m]
   double right = 0.0;          // free extent to the right (likewise) [m]
   double center_offset = 0.0;  // lateral offset of the interval's centre, positive left [m]
-  // Every free run on the line, ascending, bounds as left and right (the interval among them).
+  // Every free run on the line, ascending, [lo, hi] positive left (the interval, [-right, left],
+  // among them).
   std::vector<formation::LateralInterval> free;
 };
 

@@ -91,14 +91,16 @@ struct ColumnDecision {
 // The lateral shifts of a formation `required` wide (InterlacedGenerator::required_width) at
 // which it lies inside one of every sample's free runs (WidthSample::free) that it gets to: the
 // columns spread across the navigable width (paper Sec. II-B) where an obstacle on or beside the
-// route leaves more of it on one side. A run is got to if it holds the sample's interval or
-// overlaps one got to at the previous sample by `required` (a run behind a wall beside the route
-// never is). Disjoint ranges, ascending; between two of them some sample blocks the formation,
-// so moving from one to the other drives it through an obstacle. None where no one shift fits
-// every sample (or the profile is empty, or a sample or `required` not finite or negative).
-// With side_of (a shift): only the ranges on its side of every gap between two runs, at every
-// sample, so that moving there from side_of does not take the formation's centre across an
-// obstacle. Shown by LateralShiftRanges.*.
+// route leaves more of it on one side. A run is got to if it holds the route point (or, with
+// side_of, side_of at a sample beside the formation, s <= 0) or overlaps one got to at the
+// neighbouring sample by `required`: a corridor behind a wall beside the route never is.
+// Disjoint ranges, ascending; between two of them some sample blocks the formation, so moving
+// from one to the other drives it through an obstacle. None where no one shift fits every
+// sample (or the profile is empty, or a sample, a run or `required` not finite, a run's lo above
+// its hi, runs not ascending and disjoint, `required` negative). With side_of (a shift): only
+// the ranges on its side of every gap between two runs, at every sample, so that moving there
+// from side_of does not take the formation's centre across an obstacle. Shown by
+// LateralShiftRanges.*.
 using ShiftRange = LateralInterval;
 std::vector<ShiftRange> lateral_shift_ranges(std::span<const WidthSample> profile, double required,
                                              std::optional<double> side_of = std::nullopt);
