@@ -309,6 +309,20 @@ TEST(FormationManager, AChicaneNarrowsTheFormationToColumnsThatLineUp) {
   EXPECT_TRUE(drive(false).empty());
 }
 
+// Each slot of `d` (about the virtual centre at t) beside a post of radius 0.2 at `post` clears
+// it by `half` (half a robot and the safety margin), to 3 cm.
+void expect_slots_clear_of_post(double t, const ManagerDecision& d, const Eigen::Vector2d& post,
+                                double half) {
+  const Pose2 centre = route().pose_at(from_seconds(t));
+  for (const FormationSlot& slot : d.formation.slots) {
+    const Eigen::Vector2d p = centre.position + slot.offset;
+    if (std::abs(p.x() - post.x()) < 0.2 + half) {
+      EXPECT_GE(std::abs(p.y() - post.y()), 0.2 + half - 0.03)
+          << "t = " << t << ", robot " << slot.robot_id;
+    }
+  }
+}
+
 // A post just left of the route (free runs beside it: right of it 2.1 m, left of it 1.5 m) and,
 // 2 m on, a box on the right (free from 0.33 m right of the route). The wider run, right of
 // the post, holds three columns, but no shift that does also clears the box: the formation
@@ -323,13 +337,10 @@ TEST(FormationManager, AnObstacleOnTheRouteIsPassedOnTheSideThatClearsWhatFollow
   const double half = 0.5 * options.robot_size + options.safety_margin;
   int decisions_beside_the_post = 0;
   const auto clear = [&](double t, const ManagerDecision& d) {
+    expect_slots_clear_of_post(t, d, {7.0, 2.8}, half);
     const Pose2 centre = route().pose_at(from_seconds(t));
     for (const FormationSlot& slot : d.formation.slots) {
       const Eigen::Vector2d p = centre.position + slot.offset;
-      if (std::abs(p.x() - 7.0) < 0.2 + half) {
-        EXPECT_GE(std::abs(p.y() - 2.8), 0.2 + half - 0.03)
-            << "t = " << t << ", robot " << slot.robot_id;
-      }
       if (p.x() > 9.0 - half && p.x() < 9.6 + half) {
         EXPECT_GE(p.y() - half, 2.17 - 0.03) << "t = " << t << ", robot " << slot.robot_id;
       }
@@ -370,11 +381,10 @@ TEST(FormationManager, AFormationKeepsItsSideOfAnObstacleRatherThanCrossToWhereM
       EXPECT_GT(d.shift, 0.0) << "t = " << t;  // left of the post
       beside_the_post += std::abs(centre.position.x() - 8.3) < 0.3;
     }
+    expect_slots_clear_of_post(t, d, {8.3, 2.5}, half);
     for (const FormationSlot& slot : d.formation.slots) {
       const Eigen::Vector2d p = centre.position + slot.offset;
       if (std::abs(p.x() - 8.3) < 0.2 + half) {
-        EXPECT_GE(std::abs(p.y() - 2.5), 0.2 + half - 0.03)
-            << "t = " << t << ", robot " << slot.robot_id;
         EXPECT_LE(p.y() + half, 3.8 + 0.03) << "t = " << t << ", robot " << slot.robot_id;
       }
     }

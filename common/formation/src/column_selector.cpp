@@ -172,8 +172,8 @@ std::vector<ShiftRange> lateral_shift_ranges(std::span<const WidthSample> profil
           (i > 0 && run.lo <= runs[k][i - 1].hi)) {
         return {};
       }
-      const bool where = side_of && sample.s <= 0.0 && run.contains(*side_of);
-      reached[k].push_back(run.contains(0.0) || where ? 1 : 0);
+      const bool holds_the_formation = side_of && sample.s <= 0.0 && run.contains(*side_of);
+      reached[k].push_back(run.contains(0.0) || holds_the_formation ? 1 : 0);
     }
   }
   const auto spread = [&](std::size_t from, std::size_t to) {
